@@ -1,0 +1,8 @@
+//! EditRoom: language-driven editing of 3D room layouts (ICLR 2025, *EditRoom*).
+//!
+//! The pure core (scene, ops, data, planner) has no UI or GPU code, so the CLI, the tests and the
+//! benchmarks drive it headless.
+
+pub mod atomic_file;
+pub mod scene;
+pub mod ops;

@@ -1,0 +1,297 @@
+//! The six atomic edit ops (DESIGN §4): their JSON form, validation against a scene, exact
+//! geometric application, and the paper's template commands.
+
+mod apply;
+mod template;
+
+pub use apply::{apply, apply_all, Placement, ApplyResult};
+pub use template::{mention, template};
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+use crate::scene::graph::Relation;
+use crate::scene::{Category, Scene};
+
+/// A room-frame direction for `translate`: left = −x, right = +x, front = +z, back = −z.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    Left,
+    Right,
+    Front,
+    Back,
+}
+
+impl Direction {
+    pub const ALL: [Direction; 4] = [Direction::Left, Direction::Right, Direction::Front, Direction::Back];
+
+    /// The unit `[x, z]` vector.
+    pub fn vector(self) -> [f32; 2] {
+        match self {
+            Direction::Left => [-1.0, 0.0],
+            Direction::Right => [1.0, 0.0],
+            Direction::Front => [0.0, 1.0],
+            Direction::Back => [0.0, -1.0],
+        }
+    }
+
+    pub fn opposite(self) -> Direction {
+        match self {
+            Direction::Left => Direction::Right,
+            Direction::Right => Direction::Left,
+            Direction::Front => Direction::Back,
+            Direction::Back => Direction::Front,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::Left => "left",
+            Direction::Right => "right",
+            Direction::Front => "front",
+            Direction::Back => "back",
+        }
+    }
+}
+
+impl fmt::Display for Direction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Direction {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Direction::ALL.iter().copied().find(|d| d.name() == s).ok_or_else(|| format!("unknown direction \"{s}\""))
+    }
+}
+
+/// One atomic edit, grounded to object ids. Serialised as the op JSON of DESIGN §4.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "op", rename_all = "snake_case", deny_unknown_fields)]
+pub enum EditOp {
+    Translate { target: String, direction: Direction, distance: f32 },
+    Rotate { target: String, angle: f32 },
+    Scale { target: String, factor: f32 },
+    Replace { target: String, category: Category, description: String },
+    Add { category: Category, description: String, relation: Relation, reference: String },
+    Remove { target: String },
+}
+
+/// The op kinds, for per-kind reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OpKind {
+    Translate,
+    Rotate,
+    Scale,
+    Replace,
+    Add,
+    Remove,
+}
+
+impl OpKind {
+    pub const ALL: [OpKind; 6] =
+        [OpKind::Translate, OpKind::Rotate, OpKind::Scale, OpKind::Replace, OpKind::Add, OpKind::Remove];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            OpKind::Translate => "translate",
+            OpKind::Rotate => "rotate",
+            OpKind::Scale => "scale",
+            OpKind::Replace => "replace",
+            OpKind::Add => "add",
+            OpKind::Remove => "remove",
+        }
+    }
+}
+
+impl fmt::Display for OpKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Largest distance (m) and scale factor range an op may carry; beyond them it is a typo.
+pub const MAX_DISTANCE: f32 = 20.0;
+pub const MIN_FACTOR: f32 = 0.05;
+pub const MAX_FACTOR: f32 = 20.0;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OpError {
+    #[error("no object with id \"{0}\" in the scene")]
+    UnknownId(String),
+    #[error("category \"{category}\" is not allowed in a {room}")]
+    CategoryNotAllowed { category: Category, room: crate::scene::RoomType },
+    #[error("{0}")]
+    BadNumber(String),
+    #[error("the {0} op needs a box for the new object (position, size, yaw)")]
+    NeedsPlacement(OpKind),
+    #[error("the room already holds {0} objects, the most this room type allows")]
+    RoomFull(usize),
+}
+
+impl EditOp {
+    pub fn kind(&self) -> OpKind {
+        match self {
+            EditOp::Translate { .. } => OpKind::Translate,
+            EditOp::Rotate { .. } => OpKind::Rotate,
+            EditOp::Scale { .. } => OpKind::Scale,
+            EditOp::Replace { .. } => OpKind::Replace,
+            EditOp::Add { .. } => OpKind::Add,
+            EditOp::Remove { .. } => OpKind::Remove,
+        }
+    }
+
+    /// The id of the object the op changes (`None` for add, whose object does not exist yet).
+    pub fn target(&self) -> Option<&str> {
+        match self {
+            EditOp::Translate { target, .. }
+            | EditOp::Rotate { target, .. }
+            | EditOp::Scale { target, .. }
+            | EditOp::Replace { target, .. }
+            | EditOp::Remove { target } => Some(target),
+            EditOp::Add { .. } => None,
+        }
+    }
+
+    /// The id the op's location is relative to (add only).
+    pub fn reference(&self) -> Option<&str> {
+        match self {
+            EditOp::Add { reference, .. } => Some(reference),
+            _ => None,
+        }
+    }
+
+    /// Checks the op against a scene: ids exist, categories fit the room, numbers are sane.
+    pub fn validate(&self, scene: &Scene) -> Result<(), OpError> {
+        for id in self.target().into_iter().chain(self.reference()) {
+            if scene.get(id).is_none() {
+                return Err(OpError::UnknownId(id.to_string()));
+            }
+        }
+        let room = scene.room.room_type;
+        match self {
+            EditOp::Translate { distance, .. } => {
+                if !distance.is_finite() || *distance <= 0.0 || *distance > MAX_DISTANCE {
+                    return Err(OpError::BadNumber(format!(
+                        "translate distance must be in (0, {MAX_DISTANCE}] m, got {distance}"
+                    )));
+                }
+            }
+            EditOp::Rotate { angle, .. } => {
+                if !angle.is_finite() || angle.abs() > 360.0 || *angle == 0.0 {
+                    return Err(OpError::BadNumber(format!("rotate angle must be non-zero within ±360°, got {angle}")));
+                }
+            }
+            EditOp::Scale { factor, .. } => {
+                if !factor.is_finite() || *factor < MIN_FACTOR || *factor > MAX_FACTOR || *factor == 1.0 {
+                    return Err(OpError::BadNumber(format!(
+                        "scale factor must be in [{MIN_FACTOR}, {MAX_FACTOR}] and not 1, got {factor}"
+                    )));
+                }
+            }
+            EditOp::Replace { category, .. } | EditOp::Add { category, .. } => {
+                if !room.allows(*category) {
+                    return Err(OpError::CategoryNotAllowed { category: *category, room });
+                }
+                if matches!(self, EditOp::Add { .. }) && scene.objects.len() >= room.max_objects() {
+                    return Err(OpError::RoomFull(scene.objects.len()));
+                }
+            }
+            EditOp::Remove { .. } => {}
+        }
+        Ok(())
+    }
+
+    /// The op that undoes this one on the edited scene, where it is defined by the op alone
+    /// (translate, rotate, scale). The dataset uses it for the reverse direction of a pair.
+    pub fn inverse(&self) -> Option<EditOp> {
+        match self {
+            EditOp::Translate { target, direction, distance } => {
+                Some(EditOp::Translate { target: target.clone(), direction: direction.opposite(), distance: *distance })
+            }
+            EditOp::Rotate { target, angle } => Some(EditOp::Rotate { target: target.clone(), angle: -angle }),
+            EditOp::Scale { target, factor } => Some(EditOp::Scale { target: target.clone(), factor: 1.0 / factor }),
+            _ => None,
+        }
+    }
+}
+
+/// Parses an op JSON array (or a single op object).
+pub fn parse_ops(text: &str) -> Result<Vec<EditOp>, String> {
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("not valid JSON: {e}"))?;
+    let items = match v {
+        serde_json::Value::Array(a) => a,
+        o @ serde_json::Value::Object(_) => vec![o],
+        _ => return Err("expected an array of op objects".into()),
+    };
+    items
+        .into_iter()
+        .enumerate()
+        .map(|(i, item)| serde_json::from_value(item).map_err(|e| format!("[{i}]: {e}")))
+        .collect()
+}
+
+/// Sorts the ops of one command into the reference order: scale, rotate, translate, then the
+/// others in their given order (DESIGN §4).
+pub fn canonical_order(ops: &mut [EditOp]) {
+    ops.sort_by_key(|op| match op.kind() {
+        OpKind::Scale => 0,
+        OpKind::Rotate => 1,
+        OpKind::Translate => 2,
+        _ => 3,
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn op_json_matches_design_examples() {
+        let text = r#"[{"op":"translate","target":"double_bed-1","direction":"left","distance":0.5},
+ {"op":"rotate","target":"armchair-2","angle":90},
+ {"op":"scale","target":"wardrobe-1","factor":1.2},
+ {"op":"replace","target":"double_bed-1","category":"double_bed","description":"a king-size bed with a tufted headboard"},
+ {"op":"add","category":"nightstand","description":"a small white nightstand","relation":"left of","reference":"double_bed-1"},
+ {"op":"remove","target":"ceiling_lamp-1"}]"#;
+        let ops = parse_ops(text).unwrap();
+        assert_eq!(ops.len(), 6);
+        assert_eq!(
+            ops[0],
+            EditOp::Translate { target: "double_bed-1".into(), direction: Direction::Left, distance: 0.5 }
+        );
+        assert_eq!(ops[4].reference(), Some("double_bed-1"));
+        let back: Vec<EditOp> = serde_json::from_str(&serde_json::to_string(&ops).unwrap()).unwrap();
+        assert_eq!(back, ops);
+        let json = serde_json::to_value(&ops[4]).unwrap();
+        assert_eq!(json["relation"], "left of");
+        assert_eq!(json["op"], "add");
+    }
+
+    #[test]
+    fn bad_op_json_is_an_error() {
+        assert!(parse_ops(r#"[{"op":"fly","target":"a"}]"#).is_err());
+        assert!(parse_ops(r#"[{"op":"translate","target":"a","direction":"up","distance":1}]"#).is_err());
+        assert!(parse_ops(r#"[{"op":"rotate","target":"a"}]"#).is_err());
+        assert!(parse_ops(r#"[{"op":"remove","target":"a","extra":1}]"#).is_err());
+        assert!(parse_ops("7").is_err());
+    }
+
+    #[test]
+    fn canonical_order_is_scale_rotate_translate() {
+        let mut ops = vec![
+            EditOp::Translate { target: "a".into(), direction: Direction::Left, distance: 1.0 },
+            EditOp::Remove { target: "b".into() },
+            EditOp::Rotate { target: "a".into(), angle: 90.0 },
+            EditOp::Scale { target: "a".into(), factor: 2.0 },
+        ];
+        canonical_order(&mut ops);
+        let kinds: Vec<_> = ops.iter().map(|o| o.kind()).collect();
+        assert_eq!(kinds, [OpKind::Scale, OpKind::Rotate, OpKind::Translate, OpKind::Remove]);
+    }
+}

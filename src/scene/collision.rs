@@ -1,0 +1,194 @@
+//! Collision and containment (DESIGN §5): boxes turn only about y, so two objects collide iff
+//! their yaw-rotated footprints overlap (separating axis theorem) and their height intervals
+//! overlap. Touching is not colliding: overlaps up to `EPS` are ignored.
+
+use super::{Object, Room, Scene};
+
+/// Tolerance in metres: contact, rounding and furniture flush against a wall are not faults.
+pub const EPS: f32 = 1e-3;
+
+/// Shoelace signed area of an `[x, z]` polygon (positive for the floor's winding).
+pub fn signed_area(p: &[[f32; 2]]) -> f32 {
+    let n = p.len();
+    (0..n).map(|i| cross(p[i], p[(i + 1) % n])).sum::<f32>() / 2.0
+}
+
+fn cross(a: [f32; 2], b: [f32; 2]) -> f32 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+fn sub(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn dot(a: [f32; 2], b: [f32; 2]) -> f32 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// How far two convex polygons overlap along their least-overlapping edge normal; ≤ 0 means
+/// separated (a separating axis exists).
+pub fn polygon_overlap_depth(a: &[[f32; 2]], b: &[[f32; 2]]) -> f32 {
+    let mut depth = f32::INFINITY;
+    for poly in [a, b] {
+        let n = poly.len();
+        for i in 0..n {
+            let e = sub(poly[(i + 1) % n], poly[i]);
+            let len = (e[0] * e[0] + e[1] * e[1]).sqrt();
+            if len <= f32::EPSILON {
+                continue;
+            }
+            let axis = [-e[1] / len, e[0] / len];
+            let (amin, amax) = project(a, axis);
+            let (bmin, bmax) = project(b, axis);
+            depth = depth.min(amax.min(bmax) - amin.max(bmin));
+        }
+    }
+    depth
+}
+
+fn project(p: &[[f32; 2]], axis: [f32; 2]) -> (f32, f32) {
+    p.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), q| {
+        let d = dot(*q, axis);
+        (lo.min(d), hi.max(d))
+    })
+}
+
+/// Whether the footprints of `a` and `b` overlap by more than `EPS`.
+pub fn footprints_overlap(a: &Object, b: &Object) -> bool {
+    polygon_overlap_depth(&a.footprint(), &b.footprint()) > EPS
+}
+
+/// Whether the height intervals of `a` and `b` overlap by more than `EPS`.
+pub fn heights_overlap(a: &Object, b: &Object) -> bool {
+    a.top().min(b.top()) - a.bottom().max(b.bottom()) > EPS
+}
+
+/// Whether two objects' boxes intersect.
+pub fn collides(a: &Object, b: &Object) -> bool {
+    heights_overlap(a, b) && footprints_overlap(a, b)
+}
+
+/// All colliding index pairs `(i, j)`, `i < j`.
+pub fn collisions(scene: &Scene) -> Vec<(usize, usize)> {
+    let o = &scene.objects;
+    let mut out = Vec::new();
+    for i in 0..o.len() {
+        for j in i + 1..o.len() {
+            if collides(&o[i], &o[j]) {
+                out.push((i, j));
+            }
+        }
+    }
+    out
+}
+
+/// Indices of objects that collide with `scene.objects[i]`.
+pub fn colliders_of(scene: &Scene, i: usize) -> Vec<usize> {
+    let o = &scene.objects;
+    (0..o.len()).filter(|&j| j != i && collides(&o[i], &o[j])).collect()
+}
+
+/// Whether a point lies inside the polygon or within `EPS` of its boundary.
+pub fn point_in_polygon(p: [f32; 2], poly: &[[f32; 2]]) -> bool {
+    let n = poly.len();
+    let mut inside = false;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        if segment_distance(p, a, b) <= EPS {
+            return true;
+        }
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+            if p[0] < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+fn segment_distance(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
+    let ab = sub(b, a);
+    let len2 = dot(ab, ab);
+    let t = if len2 > 0.0 { (dot(sub(p, a), ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let q = [a[0] + t * ab[0], a[1] + t * ab[1]];
+    let d = sub(p, q);
+    dot(d, d).sqrt()
+}
+
+/// Whether segments `ab` and `cd` cross properly (each strictly separates the other's ends).
+fn segments_cross(a: [f32; 2], b: [f32; 2], c: [f32; 2], d: [f32; 2]) -> bool {
+    let d1 = cross(sub(b, a), sub(c, a));
+    let d2 = cross(sub(b, a), sub(d, a));
+    let d3 = cross(sub(d, c), sub(a, c));
+    let d4 = cross(sub(d, c), sub(b, c));
+    let tol = 1e-9;
+    ((d1 > tol && d2 < -tol) || (d1 < -tol && d2 > tol)) && ((d3 > tol && d4 < -tol) || (d3 < -tol && d4 > tol))
+}
+
+fn segments_touch(a: [f32; 2], b: [f32; 2], c: [f32; 2], d: [f32; 2]) -> bool {
+    segments_cross(a, b, c, d)
+        || segment_distance(c, a, b) <= 1e-6
+        || segment_distance(d, a, b) <= 1e-6
+        || segment_distance(a, c, d) <= 1e-6
+        || segment_distance(b, c, d) <= 1e-6
+}
+
+/// The first pair of non-adjacent edges `(i, j)` that touch or cross, if the polygon is not simple.
+pub fn first_self_intersection(poly: &[[f32; 2]]) -> Option<(usize, usize)> {
+    let n = poly.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            let (a, b, c, d) = (poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n]);
+            if adjacent {
+                // Adjacent edges share one point; they must not fold back onto each other.
+                let (shared, p, q) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
+                let (u, v) = (sub(p, shared), sub(q, shared));
+                if cross(u, v).abs() <= 1e-9 && dot(u, v) > 0.0 {
+                    return Some((i, j));
+                }
+                continue;
+            }
+            if segments_touch(a, b, c, d) {
+                return Some((i, j));
+            }
+        }
+    }
+    None
+}
+
+/// Whether the object stands within the room: its footprint inside the floor polygon (touching
+/// a wall allowed) and its box between the floor and the ceiling.
+pub fn inside_room(room: &Room, o: &Object) -> bool {
+    if o.bottom() < -EPS || o.top() > room.height() + EPS {
+        return false;
+    }
+    let poly = room.floor_polygon();
+    let fp = o.footprint();
+    if !fp.iter().all(|&c| point_in_polygon(c, &poly)) {
+        return false;
+    }
+    // For a non-convex floor, a wall corner can poke into the footprint with all corners outside it.
+    let inner = shrink(&fp, EPS);
+    !poly.iter().any(|&v| convex_contains(&inner, v))
+}
+
+fn shrink(fp: &[[f32; 2]; 4], by: f32) -> [[f32; 2]; 4] {
+    let c = [(fp[0][0] + fp[2][0]) / 2.0, (fp[0][1] + fp[2][1]) / 2.0];
+    fp.map(|p| {
+        let d = sub(p, c);
+        let len = dot(d, d).sqrt().max(f32::EPSILON);
+        let k = ((len - by) / len).max(0.0);
+        [c[0] + d[0] * k, c[1] + d[1] * k]
+    })
+}
+
+fn convex_contains(poly: &[[f32; 2]; 4], p: [f32; 2]) -> bool {
+    (0..4).all(|i| cross(sub(poly[(i + 1) % 4], poly[i]), sub(p, poly[i])) > 0.0)
+}
+
+/// Indices of objects not inside the room.
+pub fn out_of_room(scene: &Scene) -> Vec<usize> {
+    (0..scene.objects.len()).filter(|&i| !inside_room(&scene.room, &scene.objects[i])).collect()
+}

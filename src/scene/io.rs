@@ -1,0 +1,262 @@
+//! Reading, validating and writing `*.room.json` (DESIGN §3).
+//!
+//! Loading never trusts the file: it caps the size, rejects non-text, parses with serde_json's
+//! recursion limit, then checks every field by hand so the first problem is reported with its
+//! JSON path (`$.objects[2].size[1]: must be > 0, got -0.5`).
+
+use serde_json::{Map, Value};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use super::{Category, FORMAT, Object, Room, RoomType, Scene, VERSION};
+use crate::atomic_file::write_atomic;
+
+/// Scene files are a few kilobytes; anything far larger is not a scene.
+pub const MAX_SCENE_BYTES: u64 = 8 * 1024 * 1024;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: file is {size} bytes, larger than the {limit}-byte limit for a scene file")]
+    TooLarge { path: PathBuf, size: u64, limit: u64 },
+    #[error("not a text file: invalid UTF-8 at byte {0}")]
+    NotText(usize),
+    #[error("not valid JSON: {0}")]
+    Syntax(String),
+    #[error("{path}: {message}")]
+    Invalid { path: String, message: String },
+}
+
+fn invalid(path: impl Into<String>, message: impl Into<String>) -> SceneError {
+    SceneError::Invalid { path: path.into(), message: message.into() }
+}
+
+/// Loads and validates a scene file.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let io_err = |source| SceneError::Io { path: path.to_path_buf(), source };
+    let file = std::fs::File::open(path).map_err(io_err)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes).map_err(io_err)?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(bytes.len() as u64);
+        return Err(SceneError::TooLarge { path: path.to_path_buf(), size, limit: MAX_SCENE_BYTES });
+    }
+    let text = std::str::from_utf8(&bytes).map_err(|e| SceneError::NotText(e.valid_up_to()))?;
+    from_json_str(text)
+}
+
+/// Parses and validates scene JSON text.
+pub fn from_json_str(text: &str) -> Result<Scene, SceneError> {
+    if let Some(i) = text.find('\0') {
+        return Err(SceneError::NotText(i));
+    }
+    let value: Value = serde_json::from_str(text).map_err(|e| SceneError::Syntax(e.to_string()))?;
+    from_value(&value)
+}
+
+/// Validates a parsed JSON value and converts it to a scene.
+pub fn from_value(v: &Value) -> Result<Scene, SceneError> {
+    let root = as_object(v, "$")?;
+    allow_only(root, "$", &["format", "version", "room", "objects"])?;
+    match root.get("format") {
+        Some(Value::String(s)) if s == FORMAT => {}
+        Some(other) => return Err(invalid("$.format", format!("expected \"{FORMAT}\", got {}", short(other)))),
+        None => return Err(invalid("$.format", format!("missing (expected \"{FORMAT}\")"))),
+    }
+    match root.get("version") {
+        Some(Value::Number(n)) if n.as_u64() == Some(VERSION as u64) => {}
+        Some(other) => {
+            return Err(invalid("$.version", format!("unsupported version {} (this build reads version {VERSION})", short(other))));
+        }
+        None => return Err(invalid("$.version", "missing")),
+    }
+    let room = room_from(required(root, "$", "room")?, "$.room")?;
+    let objects_v = required(root, "$", "objects")?;
+    let Value::Array(items) = objects_v else {
+        return Err(invalid("$.objects", format!("expected an array, got {}", kind(objects_v))));
+    };
+    let mut objects: Vec<Object> = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let path = format!("$.objects[{i}]");
+        let o = object_from(item, &path, room.room_type)?;
+        if let Some(j) = objects.iter().position(|p| p.id == o.id) {
+            return Err(invalid(format!("{path}.id"), format!("duplicate id \"{}\" (also $.objects[{j}])", o.id)));
+        }
+        objects.push(o);
+    }
+    Ok(Scene { room, objects })
+}
+
+/// Checks a scene built in memory (after an edit) with the same rules as loading.
+pub fn validate(scene: &Scene) -> Result<(), SceneError> {
+    from_value(&to_value(scene)).map(|_| ())
+}
+
+fn to_value(scene: &Scene) -> Value {
+    let mut root = Map::new();
+    root.insert("format".into(), Value::from(FORMAT));
+    root.insert("version".into(), Value::from(VERSION));
+    root.insert("room".into(), serde_json::to_value(&scene.room).expect("room serialises"));
+    root.insert("objects".into(), serde_json::to_value(&scene.objects).expect("objects serialise"));
+    Value::Object(root)
+}
+
+/// The scene as pretty JSON text, with format and version.
+pub fn to_json_string(scene: &Scene) -> String {
+    serde_json::to_string_pretty(&to_value(scene)).expect("scene serialises") + "\n"
+}
+
+/// Validates, then writes the scene atomically.
+pub fn save(path: &Path, scene: &Scene) -> Result<(), SceneError> {
+    validate(scene)?;
+    write_atomic(path, to_json_string(scene).as_bytes())
+        .map_err(|source| SceneError::Io { path: path.to_path_buf(), source })
+}
+
+fn room_from(v: &Value, path: &str) -> Result<Room, SceneError> {
+    let m = as_object(v, path)?;
+    allow_only(m, path, &["type", "size", "floor"])?;
+    let type_v = required(m, path, "type")?;
+    let room_type: RoomType = as_str(type_v, &format!("{path}.type"))?
+        .parse()
+        .map_err(|e: String| invalid(format!("{path}.type"), e))?;
+    let size = positive_vec3(required(m, path, "size")?, &format!("{path}.size"))?;
+    let floor = match m.get("floor") {
+        None | Some(Value::Null) => None,
+        Some(f) => Some(floor_from(f, &format!("{path}.floor"))?),
+    };
+    Ok(Room { room_type, size, floor })
+}
+
+fn floor_from(v: &Value, path: &str) -> Result<Vec<[f32; 2]>, SceneError> {
+    let Value::Array(points) = v else {
+        return Err(invalid(path, format!("expected an array of [x, z] points, got {}", kind(v))));
+    };
+    if points.len() < 3 {
+        return Err(invalid(path, format!("a floor polygon needs at least 3 points, got {}", points.len())));
+    }
+    if points.len() > 1024 {
+        return Err(invalid(path, format!("a floor polygon may have at most 1024 points, got {}", points.len())));
+    }
+    let pts = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let a = numbers::<2>(p, &format!("{path}[{i}]"))?;
+            Ok([a[0], a[1]])
+        })
+        .collect::<Result<Vec<_>, SceneError>>()?;
+    let area = super::collision::signed_area(&pts);
+    if area <= 0.0 {
+        return Err(invalid(path, format!(
+            "the floor polygon must be counter-clockwise (positive shoelace area on x, z); its area is {area:.4}"
+        )));
+    }
+    if let Some((i, j)) = super::collision::first_self_intersection(&pts) {
+        return Err(invalid(path, format!("the floor polygon is not simple: edge {i} crosses edge {j}")));
+    }
+    Ok(pts)
+}
+
+fn object_from(v: &Value, path: &str, room_type: RoomType) -> Result<Object, SceneError> {
+    let m = as_object(v, path)?;
+    allow_only(m, path, &["id", "category", "description", "asset", "position", "size", "yaw"])?;
+    let id = as_str(required(m, path, "id")?, &format!("{path}.id"))?.to_string();
+    if id.trim().is_empty() {
+        return Err(invalid(format!("{path}.id"), "must not be empty"));
+    }
+    if id.len() > 200 {
+        return Err(invalid(format!("{path}.id"), "longer than 200 characters"));
+    }
+    let cat_path = format!("{path}.category");
+    let category: Category = as_str(required(m, path, "category")?, &cat_path)?
+        .parse()
+        .map_err(|e: String| invalid(&cat_path, e))?;
+    if !room_type.allows(category) {
+        return Err(invalid(&cat_path, format!("category \"{category}\" is not allowed in a {room_type}")));
+    }
+    let description = match m.get("description") {
+        None | Some(Value::Null) => String::new(),
+        Some(d) => as_str(d, &format!("{path}.description"))?.to_string(),
+    };
+    let asset = match m.get("asset") {
+        None | Some(Value::Null) => None,
+        Some(a) => Some(as_str(a, &format!("{path}.asset"))?.to_string()),
+    };
+    let position = numbers::<3>(required(m, path, "position")?, &format!("{path}.position"))?;
+    let size = positive_vec3(required(m, path, "size")?, &format!("{path}.size"))?;
+    let yaw = match m.get("yaw") {
+        None => 0.0,
+        Some(y) => finite(y, &format!("{path}.yaw"))?,
+    };
+    Ok(Object { id, category, description, asset, position, size, yaw })
+}
+
+fn as_object<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, SceneError> {
+    v.as_object().ok_or_else(|| invalid(path, format!("expected an object, got {}", kind(v))))
+}
+
+fn as_str<'a>(v: &'a Value, path: &str) -> Result<&'a str, SceneError> {
+    v.as_str().ok_or_else(|| invalid(path, format!("expected a string, got {}", kind(v))))
+}
+
+fn required<'a>(m: &'a Map<String, Value>, path: &str, key: &str) -> Result<&'a Value, SceneError> {
+    m.get(key).ok_or_else(|| invalid(format!("{path}.{key}"), "missing"))
+}
+
+fn allow_only(m: &Map<String, Value>, path: &str, keys: &[&str]) -> Result<(), SceneError> {
+    match m.keys().find(|k| !keys.contains(&k.as_str())) {
+        Some(k) => Err(invalid(format!("{path}.{k}"), format!("unknown field (expected one of: {})", keys.join(", ")))),
+        None => Ok(()),
+    }
+}
+
+fn finite(v: &Value, path: &str) -> Result<f32, SceneError> {
+    let x = v.as_f64().ok_or_else(|| invalid(path, format!("expected a number, got {}", kind(v))))?;
+    let f = x as f32;
+    if !f.is_finite() {
+        return Err(invalid(path, format!("{x} is out of range")));
+    }
+    Ok(f)
+}
+
+fn numbers<const N: usize>(v: &Value, path: &str) -> Result<[f32; N], SceneError> {
+    let Value::Array(a) = v else {
+        return Err(invalid(path, format!("expected an array of {N} numbers, got {}", kind(v))));
+    };
+    if a.len() != N {
+        return Err(invalid(path, format!("expected {N} numbers, got {}", a.len())));
+    }
+    let mut out = [0.0; N];
+    for (i, x) in a.iter().enumerate() {
+        out[i] = finite(x, &format!("{path}[{i}]"))?;
+    }
+    Ok(out)
+}
+
+fn positive_vec3(v: &Value, path: &str) -> Result<[f32; 3], SceneError> {
+    let s = numbers::<3>(v, path)?;
+    for (i, x) in s.iter().enumerate() {
+        if *x <= 0.0 {
+            return Err(invalid(format!("{path}[{i}]"), format!("must be > 0, got {x}")));
+        }
+    }
+    Ok(s)
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+fn short(v: &Value) -> String {
+    let s = v.to_string();
+    if s.chars().count() > 40 { format!("{}…", s.chars().take(40).collect::<String>()) } else { s }
+}
