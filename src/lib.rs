@@ -6,3 +6,5 @@
 pub mod atomic_file;
 pub mod scene;
 pub mod ops;
+pub mod report;
+pub mod model;
