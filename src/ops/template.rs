@@ -61,3 +61,71 @@ pub fn template(op: &EditOp, scene: &Scene) -> String {
         EditOp::Remove { target } => format!("Remove object : {}", mention(scene, target)),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ops::Direction;
+    use crate::scene::graph::Relation;
+    use crate::scene::{Category, Object, Room, RoomType};
+
+    fn scene() -> Scene {
+        let mut s = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 4.0));
+        let mk = |id: &str, cat, x: f32, desc: &str| Object {
+            id: id.into(),
+            category: cat,
+            description: desc.into(),
+            asset: None,
+            position: [x, 0.3, -1.5],
+            size: [0.5, 0.6, 0.4],
+            yaw: 0.0,
+        };
+        s.objects.push(mk("double_bed-1", Category::DoubleBed, 0.0, "a wooden double bed"));
+        s.objects.push(mk("nightstand-1", Category::Nightstand, -1.3, "a white nightstand"));
+        s.objects.push(mk("nightstand-2", Category::Nightstand, 1.3, "a white nightstand"));
+        s
+    }
+
+    #[test]
+    fn templates_follow_the_paper() {
+        let s = scene();
+        let t = |op: EditOp| template(&op, &s);
+        assert_eq!(
+            t(EditOp::Translate { target: "double_bed-1".into(), direction: Direction::Left, distance: 0.5 }),
+            "Move object towards the left direction for 0.5 meters : a wooden double bed"
+        );
+        assert_eq!(t(EditOp::Rotate { target: "double_bed-1".into(), angle: 90.0 }), "Rotate object 90 degrees : a wooden double bed");
+        assert_eq!(
+            t(EditOp::Scale { target: "double_bed-1".into(), factor: 0.75 }),
+            "Shrink object by 0.75 times : a wooden double bed"
+        );
+        assert_eq!(
+            t(EditOp::Scale { target: "double_bed-1".into(), factor: 1.2 }),
+            "Enlarge object by 1.2 times : a wooden double bed"
+        );
+        assert_eq!(
+            t(EditOp::Replace { target: "double_bed-1".into(), category: Category::DoubleBed, description: "a king bed".into() }),
+            "Replace source with target : a wooden double bed to a king bed"
+        );
+        assert_eq!(
+            t(EditOp::Add {
+                category: Category::Wardrobe,
+                description: "a tall wardrobe".into(),
+                relation: Relation::RightOf,
+                reference: "double_bed-1".into()
+            }),
+            "Add object : a tall wardrobe ; location : right of a wooden double bed"
+        );
+        assert_eq!(t(EditOp::Remove { target: "double_bed-1".into() }), "Remove object : a wooden double bed");
+    }
+
+    #[test]
+    fn non_unique_objects_are_named_by_a_unique_neighbour() {
+        let s = scene();
+        assert_eq!(mention(&s, "nightstand-1"), "a white nightstand, left of the double bed");
+        assert_eq!(mention(&s, "nightstand-2"), "a white nightstand, right of the double bed");
+        assert_eq!(fmt_num(1.0), "1");
+        assert_eq!(fmt_num(0.1 + 0.2), "0.3");
+        assert_eq!(fmt_num(-0.001), "0");
+    }
+}

@@ -192,3 +192,115 @@ fn convex_contains(poly: &[[f32; 2]; 4], p: [f32; 2]) -> bool {
 pub fn out_of_room(scene: &Scene) -> Vec<usize> {
     (0..scene.objects.len()).filter(|&i| !inside_room(&scene.room, &scene.objects[i])).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Category, RoomType};
+
+    fn boxy(x: f32, y: f32, z: f32, size: [f32; 3], yaw: f32) -> Object {
+        Object {
+            id: "o".into(),
+            category: Category::Cabinet,
+            description: String::new(),
+            asset: None,
+            position: [x, y, z],
+            size,
+            yaw,
+        }
+    }
+
+    const UNIT: [f32; 3] = [1.0, 1.0, 1.0];
+
+    #[test]
+    fn axis_aligned_touching_is_not_colliding() {
+        let a = boxy(0.0, 0.5, 0.0, UNIT, 0.0);
+        assert!(!collides(&a, &boxy(1.0, 0.5, 0.0, UNIT, 0.0)));
+        assert!(collides(&a, &boxy(0.9, 0.5, 0.0, UNIT, 0.0)));
+        assert!(!collides(&a, &boxy(0.0, 0.5, 1.0005, UNIT, 0.0)));
+    }
+
+    #[test]
+    fn rotated_corner_against_face() {
+        // A unit square turned 45° reaches √2/2 ≈ 0.7071 from its centre along x.
+        let a = boxy(0.0, 0.5, 0.0, UNIT, 0.0);
+        let reach = 0.5 + std::f32::consts::FRAC_1_SQRT_2;
+        assert!(!collides(&a, &boxy(reach + 0.0005, 0.5, 0.0, UNIT, 45.0)));
+        assert!(collides(&a, &boxy(reach - 0.05, 0.5, 0.0, UNIT, 45.0)));
+    }
+
+    #[test]
+    fn rotated_faces_touching_where_bounding_boxes_overlap() {
+        // Two squares turned 45°, one unit apart along their shared face normal (1, 1)/√2: they
+        // touch, though their axis-aligned bounding boxes overlap by a lot.
+        let d = std::f32::consts::FRAC_1_SQRT_2;
+        let a = boxy(0.0, 0.5, 0.0, UNIT, 45.0);
+        assert!(!collides(&a, &boxy(d * 1.0005, 0.5, d * 1.0005, UNIT, 45.0)));
+        assert!(collides(&a, &boxy(d * 0.95, 0.5, d * 0.95, UNIT, 45.0)));
+        assert!(polygon_overlap_depth(&a.footprint(), &boxy(d, 0.5, d, UNIT, 45.0).footprint()).abs() < 1e-4);
+    }
+
+    #[test]
+    fn nested_and_stacked() {
+        let big = boxy(0.0, 1.0, 0.0, [2.0, 2.0, 2.0], 30.0);
+        assert!(collides(&big, &boxy(0.1, 0.5, 0.1, [0.2, 0.2, 0.2], 0.0)));
+        assert!(collides(&boxy(0.1, 0.5, 0.1, [0.2, 0.2, 0.2], 0.0), &big));
+        // Resting on top (bottom = top) is contact, sinking 5 cm is a collision.
+        let low = boxy(0.0, 0.25, 0.0, [0.6, 0.5, 0.6], 0.0);
+        assert!(!collides(&low, &boxy(0.0, 0.65, 0.0, [0.3, 0.3, 0.3], 10.0)));
+        assert!(collides(&low, &boxy(0.0, 0.60, 0.0, [0.3, 0.3, 0.3], 10.0)));
+        // A lamp over a bed: footprints overlap, heights do not.
+        let bed = boxy(0.0, 0.55, 0.0, [1.9, 1.1, 2.1], 0.0);
+        let lamp = boxy(0.0, 2.55, 0.0, [0.6, 0.5, 0.6], 0.0);
+        assert!(footprints_overlap(&bed, &lamp) && !heights_overlap(&bed, &lamp));
+        assert!(!collides(&bed, &lamp));
+    }
+
+    #[test]
+    fn inside_rectangular_room() {
+        let room = Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 3.0);
+        assert!(inside_room(&room, &boxy(-1.5, 0.5, 0.0, UNIT, 0.0))); // flush with the left wall
+        assert!(!inside_room(&room, &boxy(-1.55, 0.5, 0.0, UNIT, 0.0)));
+        assert!(!inside_room(&room, &boxy(-1.5, 0.5, 0.0, UNIT, 45.0))); // corner pokes out
+        assert!(!inside_room(&room, &boxy(0.0, 2.5, 0.0, UNIT, 0.0))); // through the ceiling
+        assert!(inside_room(&room, &boxy(0.0, 2.3, 0.0, UNIT, 0.0))); // touching the ceiling
+        assert!(!inside_room(&room, &boxy(0.0, 0.4, 0.0, UNIT, 0.0))); // below the floor
+    }
+
+    #[test]
+    fn inside_l_shaped_room() {
+        // An L: the square (2..4, 2..4) is cut away; (2, 2) is the reflex corner.
+        let floor = vec![[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [2.0, 2.0], [2.0, 4.0], [0.0, 4.0]];
+        assert!(signed_area(&floor) > 0.0);
+        assert_eq!(first_self_intersection(&floor), None);
+        let room = Room { room_type: RoomType::LivingRoom, size: [4.0, 2.8, 4.0], floor: Some(floor) };
+        assert!(inside_room(&room, &boxy(1.0, 0.5, 1.0, UNIT, 0.0)));
+        assert!(!inside_room(&room, &boxy(3.0, 0.5, 3.0, UNIT, 0.0))); // in the cut-away square
+        // A long thin diagonal plank with all four corners on the floor but spanning the reflex
+        // corner: the wall corner pokes into it.
+        let plank = boxy(2.05, 0.5, 2.05, [0.2, 1.0, 4.0], -45.0);
+        assert!(plank.footprint().iter().all(|&c| point_in_polygon(c, &room.floor_polygon())));
+        assert!(!inside_room(&room, &plank));
+    }
+
+    #[test]
+    fn polygon_checks() {
+        let bowtie = [[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]];
+        assert!(first_self_intersection(&bowtie).is_some());
+        let clockwise = [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]];
+        assert!(signed_area(&clockwise) < 0.0);
+        let spike = [[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]];
+        assert!(first_self_intersection(&spike).is_some());
+    }
+
+    #[test]
+    fn scene_lists() {
+        let mut s = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 4.0));
+        s.objects.push(boxy(0.0, 0.5, 0.0, UNIT, 0.0));
+        s.objects.push(boxy(0.5, 0.5, 0.0, UNIT, 0.0));
+        s.objects.push(boxy(1.8, 0.5, 1.8, UNIT, 0.0));
+        assert_eq!(collisions(&s), vec![(0, 1)]);
+        assert_eq!(colliders_of(&s, 1), vec![0]);
+        assert_eq!(out_of_room(&s), vec![2]);
+    }
+}

@@ -231,3 +231,122 @@ pub fn named_edges(scene: &Scene) -> Vec<NamedEdge> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Category, Object, Room, RoomType};
+
+    fn obj(cat: Category, pos: [f32; 3], size: [f32; 3], yaw: f32) -> Object {
+        Object { id: cat.name().into(), category: cat, description: String::new(), asset: None, position: pos, size, yaw }
+    }
+
+    fn at(x: f32, z: f32) -> Object {
+        obj(Category::Cabinet, [x, 0.4, z], [0.4, 0.8, 0.4], 0.0)
+    }
+
+    #[test]
+    fn horizontal_relations_by_angle_and_distance() {
+        let b = at(0.0, 0.0);
+        assert_eq!(relation(&at(2.0, 0.0), &b), Some(Relation::RightOf));
+        assert_eq!(relation(&at(-2.0, 0.0), &b), Some(Relation::LeftOf));
+        assert_eq!(relation(&at(0.0, 2.0), &b), Some(Relation::InFrontOf));
+        assert_eq!(relation(&at(0.0, -2.0), &b), Some(Relation::Behind));
+        assert_eq!(relation(&at(0.6, 0.0), &b), Some(Relation::CloselyRightOf));
+        assert_eq!(relation(&at(-0.6, 0.0), &b), Some(Relation::CloselyLeftOf));
+        assert_eq!(relation(&at(0.0, 0.6), &b), Some(Relation::CloselyInFrontOf));
+        assert_eq!(relation(&at(0.0, -0.6), &b), Some(Relation::CloselyBehind));
+        // Distance thresholds: > 3 m no edge; exactly 1 m is not "closely".
+        assert_eq!(relation(&at(3.01, 0.0), &b), None);
+        assert_eq!(relation(&at(3.0, 0.0), &b), Some(Relation::RightOf));
+        assert_eq!(relation(&at(1.0, 0.0), &b), Some(Relation::RightOf));
+        assert_eq!(relation(&at(2.2, 2.2), &b), None); // 3.11 m on the diagonal
+    }
+
+    #[test]
+    fn sector_boundaries_are_half_open() {
+        let b = at(0.0, 0.0);
+        // θ = π/4 starts "in front of"; θ = −π/4 starts "right of"; θ = −3π/4 starts "behind";
+        // θ = 3π/4 and θ = π are "left of".
+        assert_eq!(relation(&at(1.5, 1.5), &b), Some(Relation::InFrontOf));
+        assert_eq!(relation(&at(1.5, -1.5), &b), Some(Relation::RightOf));
+        assert_eq!(relation(&at(-1.5, -1.5), &b), Some(Relation::Behind));
+        assert_eq!(relation(&at(-1.5, 1.5), &b), Some(Relation::LeftOf));
+        assert_eq!(relation(&at(-1.5, 0.0), &b), Some(Relation::LeftOf));
+        assert_eq!(relation(&at(1.5, 1.4), &b), Some(Relation::RightOf));
+        assert_eq!(relation(&at(1.4, 1.5), &b), Some(Relation::InFrontOf));
+    }
+
+    #[test]
+    fn vertical_relations_need_footprint_overlap() {
+        let bed = obj(Category::DoubleBed, [0.0, 0.55, 0.0], [1.9, 1.1, 2.1], 0.0);
+        let lamp = obj(Category::PendantLamp, [0.3, 2.5, 0.2], [0.6, 0.5, 0.6], 0.0);
+        assert_eq!(relation(&lamp, &bed), Some(Relation::Above));
+        assert_eq!(relation(&bed, &lamp), Some(Relation::Below));
+        // Stacked exactly: Δ = H counts as above.
+        let stand = obj(Category::Nightstand, [2.0, 0.25, 0.0], [0.5, 0.5, 0.4], 0.0);
+        let top = obj(Category::Shelf, [2.0, 0.6, 0.0], [0.3, 0.2, 0.3], 0.0);
+        assert_eq!(relation(&top, &stand), Some(Relation::Above));
+        assert_eq!(relation(&stand, &top), Some(Relation::Below));
+        // A lamp is "above" whatever it overlaps, even at the same height.
+        let floor_lamp = obj(Category::CeilingLamp, [0.0, 0.55, 0.1], [0.3, 0.3, 0.3], 0.0);
+        assert_eq!(relation(&floor_lamp, &bed), Some(Relation::Above));
+        assert_eq!(relation(&bed, &floor_lamp), Some(Relation::Below));
+        // Overlapping footprints at the same height without lamps fall through to horizontal.
+        let table = obj(Category::Table, [0.0, 0.375, 0.0], [1.6, 0.75, 0.9], 0.0);
+        let chair = obj(Category::Chair, [0.0, 0.45, 0.3], [0.45, 0.9, 0.5], 180.0);
+        assert_eq!(relation(&chair, &table), Some(Relation::CloselyInFrontOf));
+        // High above but beside (no footprint overlap): horizontal.
+        let lamp_far = obj(Category::PendantLamp, [2.0, 2.5, 0.0], [0.4, 0.4, 0.4], 0.0);
+        assert_eq!(relation(&lamp_far, &bed), Some(Relation::RightOf));
+    }
+
+    #[test]
+    fn footprint_overlap_respects_yaw() {
+        // A long object turned 90° covers a point that its unturned footprint misses.
+        let long = obj(Category::Wardrobe, [0.0, 1.0, 0.0], [2.0, 2.0, 0.4], 90.0);
+        let lamp = obj(Category::Cabinet, [0.0, 2.3, 0.8], [0.2, 0.2, 0.2], 0.0);
+        assert_eq!(relation(&lamp, &long), Some(Relation::Above));
+        let unturned = obj(Category::Wardrobe, [0.0, 1.0, 0.0], [2.0, 2.0, 0.4], 0.0);
+        assert_eq!(relation(&lamp, &unturned), Some(Relation::CloselyInFrontOf));
+    }
+
+    #[test]
+    fn reverse_pairs_and_graph_mirror() {
+        for r in Relation::ALL {
+            assert_eq!(r.reverse().reverse(), r);
+            assert_ne!(r.reverse(), r);
+            assert_eq!(r.name().parse::<Relation>().unwrap(), r);
+            assert_eq!(Relation::from_index(r.index()), Some(r));
+        }
+        assert_eq!(Relation::LeftOf.reverse(), Relation::RightOf);
+        assert_eq!(Relation::Above.reverse(), Relation::Below);
+        assert_eq!(Relation::CloselyInFrontOf.reverse(), Relation::CloselyBehind);
+        let mut scene = crate::scene::Scene::new(Room::rectangle(RoomType::Bedroom, 6.0, 2.8, 6.0));
+        for (i, (x, z)) in [(0.0, 0.0), (1.5, 0.2), (-0.5, 1.0), (2.9, 2.9)].into_iter().enumerate() {
+            let mut o = at(x, z);
+            o.id = format!("cabinet-{}", i + 1);
+            scene.objects.push(o);
+        }
+        let g = SceneGraph::build(&scene);
+        for i in 0..4 {
+            assert_eq!(g.get(i, i), None);
+            for j in 0..4 {
+                if i != j {
+                    assert_eq!(g.get(i, j).map(Relation::reverse), g.get(j, i));
+                }
+            }
+        }
+        assert_eq!(g.get(1, 0), Some(Relation::RightOf));
+        assert_eq!(g.get(3, 0), None);
+        let named = named_edges(&scene);
+        assert_eq!(named.len(), g.edges().count());
+        assert!(named.contains(&NamedEdge {
+            subject: "cabinet-2".into(),
+            relation: Relation::RightOf,
+            object: "cabinet-1".into()
+        }));
+        let json = serde_json::to_value(&named[0]).unwrap();
+        assert!(json.get("subject").is_some() && json.get("relation").unwrap().is_string());
+    }
+}
