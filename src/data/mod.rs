@@ -1,0 +1,61 @@
+//! The dataset side of EditRoom (DESIGN §6, §7): real furniture, procedural rooms and the
+//! EditRoom-DB edit pairs the scene editor trains on.
+//!
+//! * [`furniture`]: the embedded database of 3,417 real furniture captions with real sizes.
+//! * [`room_gen`]: a seeded generator of believable bedrooms, living rooms and dining rooms whose
+//!   bedroom class mix follows the published 3D-FRONT counts; every room it emits is
+//!   collision-free, inside its walls and within the room type's limits.
+//! * [`pairs`]: edit pairs of the six atomic ops, both directions, each target produced exactly
+//!   by `ops::apply`.
+//! * [`dataset`]: writing and reading a dataset folder (`scene-NNNNN.room.json`, `pairs.jsonl`,
+//!   `dataset.json`).
+//! * [`stats`]: the real 3D-FRONT figures and the same figures measured on a generated dataset.
+
+pub mod dataset;
+pub mod furniture;
+pub mod pairs;
+pub mod room_gen;
+pub mod stats;
+
+pub use dataset::{GenerateOptions, GenerateSummary, generate, read_pairs};
+pub use furniture::{FurnitureDb, FurnitureItem};
+pub use pairs::EditPair;
+pub use room_gen::{check_room, generate_room, generate_rooms};
+pub use stats::{DatasetStats, RealStats};
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong reading or writing dataset files.
+#[derive(Debug, thiserror::Error)]
+pub enum DataError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {message}")]
+    Invalid { path: String, message: String },
+    #[error("embedded data is broken (a build bug): {0}")]
+    Embedded(String),
+    #[error("{0}")]
+    Scene(#[from] crate::scene::SceneError),
+    #[error("{0}")]
+    Other(String),
+}
+
+impl DataError {
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> DataError {
+        DataError::Io { path: path.into(), source }
+    }
+
+    pub(crate) fn invalid(path: impl Into<String>, message: impl Into<String>) -> DataError {
+        DataError::Invalid { path: path.into(), message: message.into() }
+    }
+}
+
+/// Wraps degrees into (−180, 180] with the same arithmetic as `ops::apply`, so yaws the data
+/// side writes are fixed points of the op code's wrapping (replace-back reproduces them bit for bit).
+pub(crate) fn wrap_degrees(a: f32) -> f32 {
+    let mut r = a.rem_euclid(360.0);
+    if r > 180.0 {
+        r -= 360.0;
+    }
+    r
+}
