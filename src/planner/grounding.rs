@@ -1,0 +1,428 @@
+//! Mention → object ids. A mention ("the big white wardrobe", "the chair left of the desk",
+//! "the nightstand on the left", "it") is resolved by filtering the scene's objects on the
+//! noun's categories, then description words, relations to other (already resolved) objects,
+//! position words and size words. When more than one object is left for a singular mention,
+//! or none at all, the answer is an error that lists the candidates: grounding never guesses.
+
+use super::lexicon::{self, Det, Head, RelKind, SizeAxis};
+use super::parser::{Np, NpHead};
+use super::{PlanError, aabb_half};
+use crate::scene::graph::{Relation, relation};
+use crate::scene::{Object, Scene};
+
+/// A relation a candidate must have to an already resolved reference object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RelFilter {
+    pub kind: RelKind,
+    pub reference: String,
+    /// The phrase as typed, for messages ("left of the desk").
+    pub text: String,
+}
+
+/// What earlier parts of the command established: what "it" and "one" refer to, and which
+/// objects were already named ("the other nightstand").
+#[derive(Debug, Clone, Default)]
+pub struct Context {
+    pub last: Vec<String>,
+    pub last_head: Option<Head>,
+    pub referenced: Vec<String>,
+}
+
+/// The resolved ids and anything the designer should know about how.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Grounded {
+    pub ids: Vec<String>,
+    pub head: Option<Head>,
+    pub notes: Vec<String>,
+}
+
+/// Position margins: a "left"/"back" word picks one object only if it is this much (metres)
+/// further that way than the next one.
+const POSITION_MARGIN: f32 = 0.15;
+/// "nearest"/"next to": the nearest must be this much (metres) nearer than the next.
+const NEAREST_MARGIN: f32 = 0.25;
+/// Size words: the largest must exceed the next by this ratio.
+const SIZE_RATIO: f32 = 1.08;
+
+/// Resolves `np` (with the relation filters and position words that followed it) in `scene`.
+pub fn ground(
+    scene: &Scene,
+    np: &Np,
+    rels: &[RelFilter],
+    positions: &[[f32; 2]],
+    ctx: &Context,
+) -> Result<Grounded, PlanError> {
+    let mut out = Grounded::default();
+    let head = match &np.head {
+        NpHead::Id(id) => {
+            return match scene.objects.iter().find(|o| o.id.eq_ignore_ascii_case(id)) {
+                Some(o) => Ok(Grounded { ids: vec![o.id.clone()], head: None, notes: Vec::new() }),
+                None => Err(PlanError::NotFound { mention: id.clone(), candidates: all_ids(scene) }),
+            };
+        }
+        NpHead::Pronoun { .. } => {
+            if ctx.last.is_empty() {
+                return Err(PlanError::NotUnderstood(format!(
+                    "“{}” does not refer to anything yet: name the object, e.g. “the bed”",
+                    np.text
+                )));
+            }
+            let ids: Vec<String> = ctx.last.iter().filter(|id| scene.get(id).is_some()).cloned().collect();
+            if ids.is_empty() {
+                return Err(PlanError::NotUnderstood(format!(
+                    "“{}” refers to an object an earlier part of the command removed",
+                    np.text
+                )));
+            }
+            return Ok(Grounded { ids, head: ctx.last_head, notes: Vec::new() });
+        }
+        NpHead::Room => {
+            return Err(PlanError::NotUnderstood("the room itself cannot be edited; name a piece of furniture".into()));
+        }
+        NpHead::Wall(_) => {
+            return Err(PlanError::NotUnderstood(
+                "walls are not objects that can be edited; name a piece of furniture".into(),
+            ));
+        }
+        NpHead::NonFurniture(name) => {
+            return Err(PlanError::NotUnderstood(format!(
+                "this scene has no {name} (EditRoom's rooms hold furniture only); refer to furniture \
+                 or to left/right/front/back instead"
+            )));
+        }
+        NpHead::One => match ctx.last_head {
+            Some(h) => h,
+            None => {
+                return Err(PlanError::NotUnderstood(format!(
+                    "“{}”: one what? Name the kind of object, e.g. “the left nightstand”",
+                    np.text
+                )));
+            }
+        },
+        NpHead::Noun(h, _) => *h,
+    };
+    out.head = Some(head);
+    let mention = np.text.clone();
+    // 1. Category: the exact category if any object has it, else the noun's family.
+    let mut cands: Vec<&Object> = scene.objects.iter().filter(|o| head.exact == Some(o.category)).collect();
+    if cands.is_empty() {
+        cands = scene.objects.iter().filter(|o| head.matches(o.category)).collect();
+    }
+    if cands.is_empty() {
+        return Err(PlanError::NotFound { mention, candidates: all_ids(scene) });
+    }
+    // 2. "chair 2" → chair-2.
+    if let Some(n) = np.suffix {
+        let suffix = format!("-{n}");
+        let hit: Vec<&Object> = cands.iter().copied().filter(|o| o.id.ends_with(&suffix)).collect();
+        if hit.is_empty() {
+            return Err(PlanError::NotFound { mention, candidates: ids_of(&cands) });
+        }
+        cands = hit;
+    }
+    // 3. "the other one": not an object named earlier in the command.
+    if np.modifiers.iter().any(|m| m == "other") && !ctx.referenced.is_empty() {
+        let rest: Vec<&Object> = cands.iter().copied().filter(|o| !ctx.referenced.contains(&o.id)).collect();
+        if !rest.is_empty() {
+            cands = rest;
+        }
+    }
+    // 4. Description words.
+    let words = description_words(np);
+    if !words.is_empty() {
+        let scores: Vec<usize> = cands.iter().map(|o| description_score(o, &words)).collect();
+        let best = scores.iter().copied().max().unwrap_or(0);
+        if best == 0 {
+            if cands.len() == 1 {
+                out.notes.push(format!(
+                    "no {} is described as “{}”; used {}, the only one",
+                    cands[0].label(),
+                    words.join(" "),
+                    cands[0].id
+                ));
+            } else {
+                return Err(PlanError::NotFound { mention, candidates: ids_of(&cands) });
+            }
+        } else {
+            cands = cands.iter().zip(&scores).filter(|(_, s)| **s == best).map(|(o, _)| *o).collect();
+        }
+    }
+    // 5. Relations to other objects.
+    for f in rels {
+        let Some(r) = scene.get(&f.reference) else { continue };
+        let before = cands.clone();
+        cands = match f.kind {
+            RelKind::Side | RelKind::Nearest => nearest(&cands, r),
+            RelKind::BothSides => cands,
+            RelKind::Facing => cands
+                .iter()
+                .copied()
+                .filter(|o| {
+                    let l = r.world_to_local_xz([o.position[0], o.position[2]]);
+                    o.id != r.id && l[1] > 0.0 && l[0].abs() <= l[1]
+                })
+                .collect(),
+            kind => {
+                let want = match kind {
+                    RelKind::Left => Relation::LeftOf,
+                    RelKind::Right => Relation::RightOf,
+                    RelKind::Front => Relation::InFrontOf,
+                    RelKind::Behind => Relation::Behind,
+                    RelKind::Above => Relation::Above,
+                    _ => Relation::Below,
+                };
+                cands
+                    .iter()
+                    .copied()
+                    .filter(|o| o.id != r.id && relation(o, r).map(Relation::loose) == Some(want))
+                    .collect()
+            }
+        };
+        cands.retain(|o| o.id != r.id);
+        if cands.is_empty() {
+            return Err(PlanError::NotFound { mention: format!("{mention} {}", f.text), candidates: ids_of(&before) });
+        }
+    }
+    // 6. Position words ("the left nightstand", "the back left chair", "the chair at the
+    // back"), applied in turn: each keeps the objects furthest that way.
+    for v in np.modifiers.iter().filter_map(|m| lexicon::position_word(m)).chain(positions.iter().copied()) {
+        if cands.len() > 1 {
+            cands = by_position(&cands, v, v == [0.0, 0.0]);
+        }
+    }
+    // 7. Size words ("the big wardrobe").
+    if cands.len() > 1
+        && let Some((axis, sign)) = np.modifiers.iter().find_map(|m| lexicon::size_word(m))
+    {
+        cands = by_size(&cands, axis, sign);
+    }
+    let plural = np.plural || matches!(np.det, Some(Det::All | Det::Both));
+    let ids = ids_of(&cands);
+    if plural {
+        let want = match np.det {
+            Some(Det::Both) => Some(2),
+            _ => np.count.map(|c| c as usize),
+        };
+        if let Some(n) = want
+            && n != ids.len()
+        {
+            return Err(PlanError::Ambiguous {
+                hint: format!("{} match; name them one by one.", ids.len()),
+                mention,
+                candidates: ids,
+            });
+        }
+        out.ids = ids;
+        return Ok(out);
+    }
+    if ids.len() > 1 {
+        let hint = disambiguation_hint(&cands);
+        return Err(PlanError::Ambiguous { mention, candidates: ids, hint });
+    }
+    out.ids = ids;
+    Ok(out)
+}
+
+fn all_ids(scene: &Scene) -> Vec<String> {
+    scene.objects.iter().map(|o| o.id.clone()).collect()
+}
+
+fn ids_of(objs: &[&Object]) -> Vec<String> {
+    objs.iter().map(|o| o.id.clone()).collect()
+}
+
+/// The words of a mention that should be found in an object's description: modifiers and
+/// trailing words that are not size, position, noise or category words.
+pub fn description_words(np: &Np) -> Vec<String> {
+    let noun_words: Vec<String> = match &np.head {
+        NpHead::Noun(_, text) => text.split(' ').map(lexicon::norm_word).collect(),
+        _ => Vec::new(),
+    };
+    let mut out: Vec<String> = Vec::new();
+    for w in np.modifiers.iter().chain(np.extra.iter()) {
+        if lexicon::size_word(w).is_some()
+            || lexicon::position_word(w).is_some()
+            || lexicon::is_noise_modifier(w)
+            || lexicon::is_stop_word(w)
+            || lexicon::is_phrase_break(w)
+            || w == "other"
+            || w.chars().any(|c| !c.is_alphabetic())
+            || w.len() < 2
+        {
+            continue;
+        }
+        let n = lexicon::norm_word(w);
+        if !noun_words.contains(&n) && !out.contains(&n) {
+            out.push(n);
+        }
+    }
+    out
+}
+
+/// How many of `words` the object's description (or category name) contains.
+fn description_score(o: &Object, words: &[String]) -> usize {
+    let desc: Vec<String> = o
+        .description
+        .to_lowercase()
+        .split(|c: char| !c.is_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .map(lexicon::norm_word)
+        .chain(o.category.name().split('_').map(lexicon::norm_word))
+        .collect();
+    words.iter().filter(|w| desc.iter().any(|d| same_word(d, w))).count()
+}
+
+/// Equal, or one a short extension of the other ("pattern"/"patterned", "velvet"/"velvety").
+fn same_word(a: &str, b: &str) -> bool {
+    if a == b {
+        return true;
+    }
+    let (short, long) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+    short.len() >= 4 && long.len() - short.len() <= 3 && long.starts_with(short)
+}
+
+fn dist_xz(a: &Object, b: &Object) -> f32 {
+    let (dx, dz) = (a.position[0] - b.position[0], a.position[2] - b.position[2]);
+    (dx * dx + dz * dz).sqrt()
+}
+
+/// The candidate nearest to `r`, or the tied nearest ones when no one is clearly nearest.
+fn nearest<'a>(cands: &[&'a Object], r: &Object) -> Vec<&'a Object> {
+    let mut v: Vec<(&Object, f32)> =
+        cands.iter().copied().filter(|o| o.id != r.id).map(|o| (o, dist_xz(o, r))).collect();
+    v.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let Some(&(_, best)) = v.first() else { return Vec::new() };
+    v.into_iter().filter(|(_, d)| *d < best + NEAREST_MARGIN).map(|(o, _)| o).collect()
+}
+
+fn by_position<'a>(cands: &[&'a Object], dir: [f32; 2], middle: bool) -> Vec<&'a Object> {
+    let score: Vec<f32> = if dir == [0.0, 0.0] && middle {
+        let n = cands.len() as f32;
+        let cx = cands.iter().map(|o| o.position[0]).sum::<f32>() / n;
+        let cz = cands.iter().map(|o| o.position[2]).sum::<f32>() / n;
+        cands.iter().map(|o| -((o.position[0] - cx).powi(2) + (o.position[2] - cz).powi(2)).sqrt()).collect()
+    } else {
+        let len = (dir[0] * dir[0] + dir[1] * dir[1]).sqrt().max(1e-6);
+        cands.iter().map(|o| (o.position[0] * dir[0] + o.position[2] * dir[1]) / len).collect()
+    };
+    let best = score.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    cands.iter().zip(&score).filter(|(_, s)| **s > best - POSITION_MARGIN).map(|(o, _)| *o).collect()
+}
+
+fn measure(o: &Object, axis: SizeAxis) -> f32 {
+    let (hx, hz) = aabb_half(o);
+    match axis {
+        SizeAxis::Volume => o.size[0] * o.size[1] * o.size[2],
+        SizeAxis::Height => o.size[1],
+        SizeAxis::Width => 2.0 * hx.max(hz).min(o.size[0].max(o.size[2])),
+        SizeAxis::Length => o.size[0].max(o.size[2]),
+    }
+}
+
+fn by_size<'a>(cands: &[&'a Object], axis: SizeAxis, sign: i8) -> Vec<&'a Object> {
+    let m: Vec<f32> = cands.iter().map(|o| measure(o, axis)).collect();
+    if sign > 0 {
+        let best = m.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        cands.iter().zip(&m).filter(|(_, v)| **v * SIZE_RATIO > best).map(|(o, _)| *o).collect()
+    } else {
+        let best = m.iter().copied().fold(f32::INFINITY, f32::min);
+        cands.iter().zip(&m).filter(|(_, v)| **v < best * SIZE_RATIO).map(|(o, _)| *o).collect()
+    }
+}
+
+/// A suggestion that would tell the candidates apart.
+fn disambiguation_hint(cands: &[&Object]) -> String {
+    let xs: Vec<f32> = cands.iter().map(|o| o.position[0]).collect();
+    let zs: Vec<f32> = cands.iter().map(|o| o.position[2]).collect();
+    let spread = |v: &[f32]| {
+        v.iter().copied().fold(f32::NEG_INFINITY, f32::max) - v.iter().copied().fold(f32::INFINITY, f32::min)
+    };
+    let label = cands.first().map(|o| o.label()).unwrap_or_default();
+    let ids = cands.iter().map(|o| o.id.as_str()).collect::<Vec<_>>().join(", ");
+    let how = if spread(&xs) >= spread(&zs) && spread(&xs) > 2.0 * POSITION_MARGIN {
+        format!("“the left {label}” or “the right {label}”")
+    } else if spread(&zs) > 2.0 * POSITION_MARGIN {
+        format!("“the front {label}” or “the back {label}”")
+    } else {
+        format!("its id ({ids})")
+    };
+    format!("Say which one, e.g. {how}.")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::parser::{self, Item};
+    use crate::scene::{Category, Room, RoomType};
+
+    fn obj(id: &str, c: Category, x: f32, z: f32, size: [f32; 3], desc: &str) -> Object {
+        Object {
+            id: id.into(),
+            category: c,
+            description: desc.into(),
+            asset: None,
+            position: [x, size[1] / 2.0, z],
+            size,
+            yaw: 0.0,
+        }
+    }
+
+    fn scene() -> Scene {
+        let mut s = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 4.0));
+        s.objects = vec![
+            obj("double_bed-1", Category::DoubleBed, 0.0, -0.8, [1.8, 1.0, 2.1], "a wooden double bed"),
+            obj("nightstand-1", Category::Nightstand, -1.3, -1.5, [0.5, 0.5, 0.4], "a white nightstand"),
+            obj("nightstand-2", Category::Nightstand, 1.3, -1.5, [0.5, 0.5, 0.4], "a black nightstand"),
+            obj("wardrobe-1", Category::Wardrobe, -1.5, 1.2, [1.0, 2.2, 0.6], "a tall wardrobe"),
+            obj("wardrobe-2", Category::Wardrobe, 1.4, 1.2, [1.8, 2.2, 0.6], "a big oak wardrobe"),
+        ];
+        s
+    }
+
+    fn np(text: &str) -> Np {
+        let ids: Vec<String> = scene().objects.iter().map(|o| o.id.clone()).collect();
+        let c = parser::parse_with_ids(&parser::tokenize(&format!("remove {text}"), &ids), &ids);
+        c[0].items.iter().find_map(|i| if let Item::Np(n) = i { Some(n.clone()) } else { None }).unwrap()
+    }
+
+    fn g(text: &str) -> Result<Vec<String>, PlanError> {
+        ground(&scene(), &np(text), &[], &[], &Context::default()).map(|g| g.ids)
+    }
+
+    #[test]
+    fn grounds_by_category_synonym_description_position_size() {
+        assert_eq!(g("the bed").unwrap(), ["double_bed-1"]);
+        assert_eq!(g("the white bedside table").unwrap(), ["nightstand-1"]);
+        assert_eq!(g("the right nightstand").unwrap(), ["nightstand-2"]);
+        assert_eq!(g("the big wardrobe").unwrap(), ["wardrobe-2"]);
+        assert_eq!(g("the small wardrobe").unwrap(), ["wardrobe-1"]);
+        assert_eq!(g("nightstand 2").unwrap(), ["nightstand-2"]);
+        assert_eq!(g("both nightstands").unwrap().len(), 2);
+    }
+
+    #[test]
+    fn ambiguity_and_absence_are_errors_with_candidates() {
+        match g("the nightstand") {
+            Err(PlanError::Ambiguous { candidates, hint, .. }) => {
+                assert_eq!(candidates, ["nightstand-1", "nightstand-2"]);
+                assert!(hint.contains("left"), "{hint}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(matches!(g("the sofa"), Err(PlanError::NotFound { .. })));
+        assert!(matches!(g("the green nightstand"), Err(PlanError::NotFound { .. })));
+        assert!(matches!(g("the window"), Err(PlanError::NotUnderstood(_))));
+        assert!(matches!(g("it"), Err(PlanError::NotUnderstood(_))));
+    }
+
+    #[test]
+    fn relation_filters() {
+        let s = scene();
+        let f = RelFilter { kind: RelKind::Left, reference: "double_bed-1".into(), text: "left of the bed".into() };
+        let r = ground(&s, &np("the nightstand"), &[f], &[], &Context::default()).unwrap();
+        assert_eq!(r.ids, ["nightstand-1"]);
+        let f = RelFilter { kind: RelKind::Nearest, reference: "wardrobe-2".into(), text: "near the wardrobe".into() };
+        let r = ground(&s, &np("the nightstand"), &[f], &[], &Context::default()).unwrap();
+        assert_eq!(r.ids, ["nightstand-2"]);
+    }
+}

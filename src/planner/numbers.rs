@@ -1,0 +1,336 @@
+//! Quantities in commands: numbers in digits or words ("30", "0.5", "two", "twenty-five",
+//! "half", "one and a half") with units, converted to metres, degrees, scale factors or percent.
+//!
+//! Works on the parser's word list, where the tokenizer already split "30cm" into "30" "cm",
+//! "90°" into "90" "°", and turned "½" into "0.5" and "1,5" into "1.5".
+
+/// A quantity with its unit resolved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Quantity {
+    /// Metres.
+    Length(f32),
+    /// Degrees.
+    Angle(f32),
+    /// A multiplier: "twice", "1.5 times", "x2".
+    Factor(f32),
+    /// "10%", "ten percent".
+    Percent(f32),
+    /// A number with no unit.
+    Bare(f32),
+}
+
+/// Metres per unit for length unit words.
+fn length_unit(w: &str, next: &str) -> Option<f64> {
+    Some(match w {
+        "m" | "meter" | "meters" | "metre" | "metres" | "mtr" | "mtrs" | "mt" => 1.0,
+        "cm" | "cms" | "centimeter" | "centimeters" | "centimetre" | "centimetres" | "centi" => 0.01,
+        "mm" | "millimeter" | "millimeters" | "millimetre" | "millimetres" => 0.001,
+        "dm" | "decimeter" | "decimeters" | "decimetre" | "decimetres" => 0.1,
+        "ft" | "foot" | "feet" | "'" => 0.3048,
+        "inch" | "inches" | "\"" | "ins" => 0.0254,
+        // "in" is an inch only when it does not start a phrase ("2 in front of").
+        "in" if !matches!(next, "front" | "the" | "a" | "its" | "place" | "back") => 0.0254,
+        "yd" | "yard" | "yards" => 0.9144,
+        "km" => return None,
+        _ => return None,
+    })
+}
+
+fn angle_unit(w: &str) -> Option<f64> {
+    Some(match w {
+        "°" | "º" | "deg" | "degs" | "degree" | "degrees" => 1.0,
+        "rad" | "rads" | "radian" | "radians" => 180.0 / std::f64::consts::PI,
+        "turn" | "turns" | "revolution" | "revolutions" | "rotation" | "rotations" => 360.0,
+        _ => return None,
+    })
+}
+
+fn small_number(w: &str) -> Option<f64> {
+    Some(match w {
+        "zero" | "nil" => 0.0,
+        "one" => 1.0,
+        "two" => 2.0,
+        "three" => 3.0,
+        "four" => 4.0,
+        "five" => 5.0,
+        "six" => 6.0,
+        "seven" => 7.0,
+        "eight" => 8.0,
+        "nine" => 9.0,
+        "ten" => 10.0,
+        "eleven" => 11.0,
+        "twelve" => 12.0,
+        "thirteen" => 13.0,
+        "fourteen" => 14.0,
+        "fifteen" => 15.0,
+        "sixteen" => 16.0,
+        "seventeen" => 17.0,
+        "eighteen" => 18.0,
+        "nineteen" => 19.0,
+        _ => return None,
+    })
+}
+
+fn tens(w: &str) -> Option<f64> {
+    Some(match w {
+        "twenty" => 20.0,
+        "thirty" => 30.0,
+        "forty" | "fourty" => 40.0,
+        "fifty" => 50.0,
+        "sixty" => 60.0,
+        "seventy" => 70.0,
+        "eighty" => 80.0,
+        "ninety" => 90.0,
+        _ => return None,
+    })
+}
+
+fn fraction_word(w: &str) -> Option<f64> {
+    Some(match w {
+        "half" => 0.5,
+        "quarter" => 0.25,
+        "quarters" => 0.25,
+        "third" | "thirds" => 1.0 / 3.0,
+        _ => return None,
+    })
+}
+
+/// A number written in digits: "30", "0.5", "-45", "3/4".
+pub fn digits(w: &str) -> Option<f64> {
+    if w.is_empty() || w.len() > 24 {
+        return None;
+    }
+    let first = w.as_bytes()[0];
+    if !(first.is_ascii_digit() || ((first == b'-' || first == b'.') && w.len() > 1)) {
+        return None;
+    }
+    if let Some((a, b)) = w.split_once('/') {
+        let (a, b) = (a.parse::<f64>().ok()?, b.parse::<f64>().ok()?);
+        return (b != 0.0).then(|| a / b).filter(|v| v.is_finite());
+    }
+    w.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// A plain number at `words[i]` (digits or words, without units) and how many words it spans.
+/// "a"/"an" count as 1 only before "half"/"quarter"/"third" here; `quantity_at` also accepts
+/// them before a unit ("a metre").
+pub fn number_at(words: &[&str], i: usize) -> Option<(f64, usize)> {
+    let w = *words.get(i)?;
+    let at = |k: usize| words.get(i + k).copied().unwrap_or("");
+    let (mut value, mut n) = if let Some(v) = digits(w) {
+        (v, 1)
+    } else if let Some(t) = tens(w) {
+        match small_number(at(1)) {
+            Some(u) if u > 0.0 && u < 10.0 => (t + u, 2),
+            _ => (t, 1),
+        }
+    } else if let Some(v) = small_number(w) {
+        (v, 1)
+    } else if matches!(w, "a" | "an" | "one") && fraction_word(at(1)).is_some() {
+        (fraction_word(at(1))?, 2)
+    } else if let Some(f) = fraction_word(w) {
+        if w == "quarters" || w == "thirds" {
+            return None;
+        }
+        (f, 1)
+    } else if w == "couple" || (w == "a" && at(1) == "couple") {
+        let n = if w == "a" { 2 } else { 1 };
+        let n = if words.get(i + n) == Some(&"of") { n + 1 } else { n };
+        return Some((2.0, n));
+    } else if (w == "a" || w == "one") && at(1) == "hundred" {
+        (100.0, 2)
+    } else {
+        return None;
+    };
+    // "one hundred and twenty", "two hundred".
+    if words.get(i + n) == Some(&"hundred") && (1.0..10.0).contains(&value) {
+        value *= 100.0;
+        n += 1;
+        let skip = usize::from(words.get(i + n) == Some(&"and"));
+        if let Some((rest, m)) = number_at(words, i + n + skip)
+            && (1.0..100.0).contains(&rest)
+            && rest.fract() == 0.0
+        {
+            value += rest;
+            n += skip + m;
+        }
+    }
+    // "three quarters", "two thirds".
+    if value >= 1.0 && value.fract() == 0.0 && value < 10.0 {
+        match words.get(i + n).copied() {
+            Some("quarters" | "quarter") => return Some((value * 0.25, n + 1)),
+            Some("thirds" | "third") if value < 3.0 => return Some((value / 3.0, n + 1)),
+            _ => {}
+        }
+    }
+    // "one and a half", "2 and a quarter".
+    if value.fract() == 0.0
+        && words.get(i + n) == Some(&"and")
+        && matches!(words.get(i + n + 1).copied(), Some("a" | "one"))
+        && let Some(f) = words.get(i + n + 2).and_then(|w| fraction_word(w))
+    {
+        value += f;
+        n += 3;
+    }
+    Some((value, n))
+}
+
+/// The quantity at `words[i]`: a number with an optional unit, or a word like "twice" or
+/// "a quarter turn". Returns it and how many words it spans.
+pub fn quantity_at(words: &[&str], i: usize) -> Option<(Quantity, usize)> {
+    let w = *words.get(i)?;
+    let at = |k: usize| words.get(i + k).copied().unwrap_or("");
+    // Turns and right angles.
+    let turn = |k: usize| matches!(at(k), "turn" | "turns" | "rotation" | "revolution" | "spin");
+    {
+        let (skip, rest) = if matches!(w, "a" | "an" | "one") { (1, at(1)) } else { (0, w) };
+        let angle = match rest {
+            "quarter" if turn(skip + 1) => Some((90.0, skip + 2)),
+            "quarter" if at(skip + 1) == "of" && at(skip + 2) == "a" && turn(skip + 3) => Some((90.0, skip + 4)),
+            "half" if turn(skip + 1) => Some((180.0, skip + 2)),
+            "half" if at(skip + 1) == "a" && turn(skip + 2) => Some((180.0, skip + 3)),
+            "full" | "complete" | "whole" if turn(skip + 1) => Some((360.0, skip + 2)),
+            "right" if at(skip + 1) == "angle" => Some((90.0, skip + 2)),
+            "u" if turn(skip + 1) => Some((180.0, skip + 2)),
+            _ => None,
+        };
+        if let Some((a, n)) = angle {
+            return Some((Quantity::Angle(a), n));
+        }
+    }
+    match w {
+        "twice" => return Some((Quantity::Factor(2.0), 1)),
+        "thrice" => return Some((Quantity::Factor(3.0), 1)),
+        "double" if !matches!(at(1), "bed" | "beds") => return Some((Quantity::Factor(2.0), 1)),
+        "triple" => return Some((Quantity::Factor(3.0), 1)),
+        "x" | "×" => {
+            if let Some(v) = digits(at(1)) {
+                return Some((Quantity::Factor(v as f32), 2));
+            }
+        }
+        "factor" if at(1) == "of" => {
+            let (v, n) = number_at(words, i + 2)?;
+            return Some((Quantity::Factor(v as f32), n + 2));
+        }
+        _ => {}
+    }
+    // "a metre", "an inch", "a foot and a half".
+    let (value, mut n) = match number_at(words, i) {
+        Some(v) => v,
+        None if matches!(w, "a" | "an") && (length_unit(at(1), at(2)).is_some() || angle_unit(at(1)).is_some()) => {
+            (1.0, 1)
+        }
+        None => return None,
+    };
+    // "half a metre", "a quarter of a metre".
+    if value < 1.0 && fraction_word(words.get(i + n - 1).copied().unwrap_or("")).is_some() {
+        if matches!(at(n), "of") && matches!(at(n + 1), "a" | "an") {
+            n += 2;
+        } else if matches!(at(n), "a" | "an") {
+            n += 1;
+        }
+    }
+    let unit = at(n);
+    if let Some(k) = length_unit(unit, at(n + 1)) {
+        let mut metres = value * k;
+        n += 1;
+        // "a metre and a half"
+        if at(n) == "and" && matches!(at(n + 1), "a" | "one") && fraction_word(at(n + 2)).is_some() {
+            metres += fraction_word(at(n + 2)).unwrap_or(0.0) * k;
+            n += 3;
+        }
+        // "2 feet 6 inches", "1 m 20 cm", "2'6\"".
+        let skip = usize::from(at(n) == "and");
+        if let Some(v2) = digits(at(n + skip)).or_else(|| small_number(at(n + skip)))
+            && let Some(k2) = length_unit(at(n + skip + 1), at(n + skip + 2))
+            && k2 < k
+        {
+            metres += v2 * k2;
+            n += skip + 2;
+        }
+        return Some((Quantity::Length(metres as f32), n));
+    }
+    if let Some(k) = angle_unit(unit) {
+        // "90 degree turn": the noun "turn" after a degree count is part of the quantity.
+        let mut m = n + 1;
+        if k == 1.0 && turn(m) {
+            m += 1;
+        }
+        return Some((Quantity::Angle((value * k) as f32), m));
+    }
+    match unit {
+        "%" | "percent" | "pct" => return Some((Quantity::Percent(value as f32), n + 1)),
+        "per" if at(n + 1) == "cent" => return Some((Quantity::Percent(value as f32), n + 2)),
+        "times" | "x" | "×" | "fold" => return Some((Quantity::Factor(value as f32), n + 1)),
+        _ => {}
+    }
+    // A bare "a"/"one" is an article, not a number.
+    if matches!(w, "a" | "an") || (w == "one" && n == 1) {
+        return None;
+    }
+    Some((Quantity::Bare(value as f32), n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(s: &str) -> Option<(Quantity, usize)> {
+        let words: Vec<&str> = s.split(' ').collect();
+        quantity_at(&words, 0)
+    }
+
+    fn len(s: &str) -> f32 {
+        match q(s) {
+            Some((Quantity::Length(m), _)) => m,
+            other => panic!("{s}: {other:?}"),
+        }
+    }
+
+    fn ang(s: &str) -> f32 {
+        match q(s) {
+            Some((Quantity::Angle(a), _)) => a,
+            other => panic!("{s}: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn lengths_in_digits_and_words() {
+        let close = |a: f32, b: f32| (a - b).abs() < 1e-4;
+        assert!(close(len("half a metre"), 0.5));
+        assert!(close(len("30 cm"), 0.3));
+        assert!(close(len("two feet"), 0.6096));
+        assert!(close(len("a metre"), 1.0));
+        assert!(close(len("a metre and a half"), 1.5));
+        assert!(close(len("one and a half meters"), 1.5));
+        assert!(close(len("0.75 m"), 0.75));
+        assert!(close(len("twenty five centimetres"), 0.25));
+        assert!(close(len("2 feet 6 inches"), 0.762));
+        assert!(close(len("2 ' 6 \""), 0.762));
+        assert!(close(len("a quarter of a meter"), 0.25));
+        assert!(close(len("3/4 m"), 0.75));
+        assert!(close(len("a couple of feet"), 0.6096));
+        assert!(close(len("one hundred and twenty cm"), 1.2));
+        assert!(close(len("6 inches"), 0.1524));
+    }
+
+    #[test]
+    fn angles_factors_percent() {
+        assert_eq!(ang("a quarter turn"), 90.0);
+        assert_eq!(ang("90 °"), 90.0);
+        assert_eq!(ang("forty five degrees"), 45.0);
+        assert_eq!(ang("half a turn"), 180.0);
+        assert_eq!(ang("a right angle"), 90.0);
+        assert_eq!(ang("90 degree turn"), 90.0);
+        assert_eq!(q("twice"), Some((Quantity::Factor(2.0), 1)));
+        assert_eq!(q("1.5 times"), Some((Quantity::Factor(1.5), 2)));
+        assert_eq!(q("x 2"), Some((Quantity::Factor(2.0), 2)));
+        assert_eq!(q("10 %"), Some((Quantity::Percent(10.0), 2)));
+        assert_eq!(q("ten per cent"), Some((Quantity::Percent(10.0), 3)));
+        assert_eq!(q("factor of 3"), Some((Quantity::Factor(3.0), 3)));
+        assert_eq!(q("45"), Some((Quantity::Bare(45.0), 1)));
+        assert_eq!(q("a nightstand"), None);
+        assert_eq!(q("one"), None);
+        assert_eq!(q("2 in front"), Some((Quantity::Bare(2.0), 1)));
+    }
+}

@@ -1,0 +1,1904 @@
+//! The offline rules planner: parse the command into clauses (`parser`), resolve every mention
+//! against the scene (`grounding`), and turn each clause into atomic ops with its numbers,
+//! directions and relations. No network, no model; well under a millisecond per command.
+//!
+//! Choices a designer should know (also written into the plan's notes when they apply):
+//! * "left"/"right"/"front"/"back" are room directions (left = −x, front = +z), also in
+//!   relations ("left of the bed" is the bed's room-left side, as in the scene graph).
+//! * No distance → 0.5 m ("a bit" 0.2 m, "a lot" 1 m); no angle → 90° counter-clockwise
+//!   ("slightly" 15°); "bigger"/"smaller" with no number → ×1.2 / ×0.8 ("slightly" ×1.1 / ×0.9,
+//!   "much" ×1.5 / ×0.6). A bare number is metres for moves up to 5, centimetres above.
+//! * Turning "left" is counter-clockwise seen from above (positive yaw), "right" clockwise.
+//! * "next to"/"beside" for add is "left of" or "right of" the reference, on the side with more
+//!   free floor (ties go left), and "closely …" when the two centres would end up under 1 m
+//!   apart (the scene graph's own threshold), judged from the reference's width and the new
+//!   category's typical width. Explicit "left of"/"right of" stay as said; "right next to",
+//!   "just left of", "close to the left of" make them "closely".
+//! * "on top of"/"on"/"above"/"over" → "above"; "under"/"below" → "below".
+//! * "opposite"/"facing"/"across from" X → the relation on X's own front side (room frame).
+//! * An add with no place goes next to the largest object (lamps: above it), with a note.
+
+use super::grounding::{self, Context, Grounded, RelFilter};
+use super::lexicon::{self, Degree, Det, Head, RelKind, ScaleSense, VerbKind};
+use super::numbers::Quantity;
+use super::parser::{self, Clause, Item, Np, NpHead, Prep, WallMode};
+use super::{Plan, PlanError, Planner, aabb_half, approx_placement, check_ops, order_ops};
+use crate::ops::{self, Direction, EditOp};
+use crate::scene::graph::{CLOSE_DISTANCE, Relation};
+use crate::scene::{Category, Object, Scene};
+
+/// The numbers a command gets when it gives none.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Defaults {
+    pub step: f32,
+    pub small_step: f32,
+    pub big_step: f32,
+    pub angle: f32,
+    pub small_angle: f32,
+    pub bigger: f32,
+    pub smaller: f32,
+    pub slightly_bigger: f32,
+    pub slightly_smaller: f32,
+    pub much_bigger: f32,
+    pub much_smaller: f32,
+}
+
+impl Default for Defaults {
+    fn default() -> Self {
+        Defaults {
+            step: 0.5,
+            small_step: 0.2,
+            big_step: 1.0,
+            angle: 90.0,
+            small_angle: 15.0,
+            bigger: 1.2,
+            smaller: 0.8,
+            slightly_bigger: 1.1,
+            slightly_smaller: 0.9,
+            much_bigger: 1.5,
+            much_smaller: 0.6,
+        }
+    }
+}
+
+/// The offline planner.
+#[derive(Debug, Clone, Default)]
+pub struct RulesPlanner {
+    pub defaults: Defaults,
+}
+
+impl RulesPlanner {
+    pub fn new() -> RulesPlanner {
+        RulesPlanner::default()
+    }
+}
+
+const EXAMPLE: &str = "e.g. “move the bed 30 cm left”, “rotate the chair 90°”, “add a nightstand next to the bed”";
+
+impl Planner for RulesPlanner {
+    fn name(&self) -> &'static str {
+        "rules"
+    }
+
+    fn plan(&self, scene: &Scene, command: &str) -> Result<Plan, PlanError> {
+        let trimmed = command.trim();
+        if trimmed.is_empty() {
+            return Err(PlanError::NotUnderstood(format!("the command is empty; type an edit, {EXAMPLE}")));
+        }
+        let n = trimmed.chars().count();
+        if n > parser::MAX_COMMAND_CHARS {
+            return Err(PlanError::NotUnderstood(format!(
+                "the command is {n} characters long; keep it under {} (one or a few edits at a time)",
+                parser::MAX_COMMAND_CHARS
+            )));
+        }
+        let ids: Vec<String> = scene.objects.iter().map(|o| o.id.to_lowercase()).collect();
+        let tokens = parser::tokenize(trimmed, &ids);
+        let clauses = parser::parse_with_ids(&tokens, &ids);
+        if clauses.is_empty() {
+            return Err(PlanError::NotUnderstood(format!("“{trimmed}” has no edit in it; {EXAMPLE}")));
+        }
+        let mut st = State {
+            d: &self.defaults,
+            scene: scene.clone(),
+            ops: Vec::new(),
+            notes: Vec::new(),
+            ctx: Context::default(),
+            last_verb: None,
+        };
+        for c in &clauses {
+            st.clause(c)?;
+        }
+        if st.ops.is_empty() {
+            if st.notes.is_empty() {
+                return Err(PlanError::NotUnderstood(format!("“{trimmed}” did not give any edit; {EXAMPLE}")));
+            }
+            return Ok(Plan { ops: Vec::new(), notes: st.notes });
+        }
+        let mut ops = st.ops;
+        order_ops(&mut ops);
+        if let Err((i, e)) = check_ops(scene, &ops) {
+            return Err(PlanError::Invalid(format!("op {} ({}) does not fit the scene: {e}", i + 1, ops[i].kind())));
+        }
+        let mut notes = Vec::new();
+        for n in st.notes {
+            if !notes.contains(&n) {
+                notes.push(n);
+            }
+        }
+        Ok(Plan { ops, notes })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Clause structure: items regrouped into phrases with their attached relation/position words.
+
+#[derive(Debug, Clone)]
+struct Phrase {
+    np: Np,
+    posts: Vec<Post>,
+}
+
+#[derive(Debug, Clone)]
+enum Post {
+    Rel { kind: RelKind, text: String, reference: RefTo },
+    Pos([f32; 2]),
+}
+
+#[derive(Debug, Clone)]
+enum RefTo {
+    Phrase(Box<Phrase>),
+    /// "on its left": the previous mention.
+    Previous,
+    Missing,
+}
+
+#[derive(Debug, Clone)]
+enum AimTo {
+    Phrase(Box<Phrase>),
+    Wall(Option<Direction>),
+    Dir(Direction),
+    Center,
+    Missing,
+}
+
+#[derive(Debug, Clone)]
+enum Elem {
+    Np(Phrase),
+    Rel {
+        kind: RelKind,
+        closely: bool,
+        text: String,
+        reference: RefTo,
+    },
+    Pos([f32; 2]),
+    /// "toward X", "away from X", "to face X".
+    Aim {
+        face: bool,
+        away: bool,
+        to: AimTo,
+    },
+    PrepNp(Prep, Phrase),
+    Item(Item),
+}
+
+/// Mentions nest at most this deep ("the lamp above the chair left of the desk" is 2): deeper
+/// relation phrases are left to the clause, which keeps pathological input cheap.
+const MAX_NESTING: usize = 3;
+
+fn ref_phrase(items: &[Item], j: usize) -> Option<(Phrase, usize)> {
+    ref_phrase_at(items, j, 1)
+}
+
+fn ref_phrase_at(items: &[Item], j: usize, depth: usize) -> Option<(Phrase, usize)> {
+    let Some(Item::Np(np)) = items.get(j) else { return None };
+    let mut p = Phrase { np: np.clone(), posts: Vec::new() };
+    let mut k = j + 1;
+    while depth < MAX_NESTING {
+        match items.get(k) {
+            Some(Item::Pos(v, _)) => {
+                p.posts.push(Post::Pos(*v));
+                k += 1;
+            }
+            Some(Item::Rel { kind, text, .. })
+                if !parser::rel_is_possessive(text) && !matches!(kind, RelKind::BothSides) =>
+            {
+                match ref_phrase_at(items, k + 1, depth + 1) {
+                    Some((sub, used)) => {
+                        p.posts.push(Post::Rel {
+                            kind: *kind,
+                            text: text.clone(),
+                            reference: RefTo::Phrase(Box::new(sub)),
+                        });
+                        k += 1 + used;
+                    }
+                    None => break,
+                }
+            }
+            _ => break,
+        }
+    }
+    Some((p, k - j))
+}
+
+fn build_elems(items: &[Item]) -> Vec<Elem> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < items.len() {
+        match &items[i] {
+            Item::Np(np) => {
+                out.push(Elem::Np(Phrase { np: np.clone(), posts: Vec::new() }));
+                i += 1;
+            }
+            Item::Rel { kind, closely, text } => {
+                if parser::rel_is_possessive(text) {
+                    out.push(Elem::Rel {
+                        kind: *kind,
+                        closely: *closely,
+                        text: parser::rel_text(text).to_string(),
+                        reference: RefTo::Previous,
+                    });
+                    i += 1;
+                } else if let Some((p, used)) = ref_phrase(items, i + 1) {
+                    out.push(Elem::Rel {
+                        kind: *kind,
+                        closely: *closely,
+                        text: text.clone(),
+                        reference: RefTo::Phrase(Box::new(p)),
+                    });
+                    i += 1 + used;
+                } else {
+                    out.push(Elem::Rel {
+                        kind: *kind,
+                        closely: *closely,
+                        text: text.clone(),
+                        reference: RefTo::Missing,
+                    });
+                    i += 1;
+                }
+            }
+            Item::Pos(v, _) => {
+                out.push(Elem::Pos(*v));
+                i += 1;
+            }
+            Item::Toward { away } | Item::Face { away } => {
+                let face = matches!(items[i], Item::Face { .. });
+                let (to, used) = match items.get(i + 1) {
+                    Some(Item::Np(np)) if matches!(np.head, NpHead::Room) => (AimTo::Center, 1),
+                    Some(Item::Np(_)) => match ref_phrase(items, i + 1) {
+                        Some((p, used)) => (AimTo::Phrase(Box::new(p)), used),
+                        None => (AimTo::Missing, 0),
+                    },
+                    Some(Item::Wall { side, .. }) => (AimTo::Wall(*side), 1),
+                    Some(Item::Dir(d)) => (AimTo::Dir(*d), 1),
+                    Some(Item::Pos(v, _)) if *v == [0.0, 0.0] => (AimTo::Center, 1),
+                    Some(Item::Center) => (AimTo::Center, 1),
+                    _ => (AimTo::Missing, 0),
+                };
+                out.push(Elem::Aim { face, away: *away, to });
+                i += 1 + used;
+            }
+            Item::Prep(p) => match ref_phrase(items, i + 1) {
+                Some((ph, used)) => {
+                    out.push(Elem::PrepNp(*p, ph));
+                    i += 1 + used;
+                }
+                None => {
+                    out.push(Elem::Item(Item::Prep(*p)));
+                    i += 1;
+                }
+            },
+            other => {
+                out.push(Elem::Item(other.clone()));
+                i += 1;
+            }
+        }
+    }
+    out
+}
+
+/// A clause's targets with the arguments that follow them.
+#[derive(Debug, Clone, Default)]
+struct Group {
+    targets: Vec<Phrase>,
+    args: Vec<Elem>,
+}
+
+fn is_op_arg(e: &Elem) -> bool {
+    !matches!(e, Elem::Item(Item::And | Item::Unknown(_)))
+}
+
+/// Splits elements into groups "targets + arguments". Relation and position words right after a
+/// target describe it when `attach` says so (otherwise they are arguments: a move's
+/// destination).
+fn group(elems: Vec<Elem>, attach: impl Fn(&Elem) -> bool) -> Vec<Group> {
+    let mut groups: Vec<Group> = Vec::new();
+    let mut cur = Group::default();
+    let mut after_target = false;
+    for e in elems {
+        match e {
+            Elem::Np(p) => {
+                if !cur.targets.is_empty() && cur.args.iter().any(is_op_arg) {
+                    groups.push(std::mem::take(&mut cur));
+                }
+                cur.targets.push(p);
+                after_target = true;
+            }
+            e @ (Elem::Rel { .. } | Elem::Pos(_)) if after_target && attach(&e) => {
+                let t = cur.targets.last_mut().expect("after_target implies a target");
+                match e {
+                    Elem::Rel { kind, text, reference, .. } => t.posts.push(Post::Rel { kind, text, reference }),
+                    Elem::Pos(v) => t.posts.push(Post::Pos(v)),
+                    _ => {}
+                }
+            }
+            Elem::Item(Item::And) => {}
+            e => {
+                after_target = false;
+                cur.args.push(e);
+            }
+        }
+    }
+    if !cur.targets.is_empty() || !cur.args.is_empty() {
+        groups.push(cur);
+    }
+    // Targets with no arguments share the next group's ("the bed and, left of the desk, the chair 1 m left").
+    for k in (0..groups.len()).rev() {
+        if !groups[k].args.iter().any(is_op_arg) && k + 1 < groups.len() {
+            groups[k].args = groups[k + 1].args.clone();
+        }
+    }
+    groups
+}
+
+// ---------------------------------------------------------------------------------------------
+
+struct State<'a> {
+    d: &'a Defaults,
+    /// The scene as the ops so far leave it (grounding of later clauses sees their effect).
+    scene: Scene,
+    ops: Vec<EditOp>,
+    notes: Vec<String>,
+    ctx: Context,
+    /// A verbless continuation ("… and then 30 cm forward") reuses the last clause's verb.
+    last_verb: Option<VerbKind>,
+}
+
+/// What a clause finally does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Action {
+    Move,
+    Rotate { flip: bool },
+    Scale(ScaleSense),
+    Replace,
+    Add,
+    Remove,
+}
+
+fn first_np(items: &[Item]) -> Option<&Np> {
+    items.iter().find_map(|i| if let Item::Np(n) = i { Some(n) } else { None })
+}
+
+fn has_prep(items: &[Item], p: &[Prep]) -> bool {
+    items.iter().any(|i| matches!(i, Item::Prep(x) if p.contains(x)))
+}
+
+impl State<'_> {
+    fn note(&mut self, s: impl Into<String>) {
+        self.notes.push(s.into());
+    }
+
+    fn push(&mut self, op: EditOp) -> Result<Option<String>, PlanError> {
+        let placement = approx_placement(&self.scene, &op);
+        match ops::apply(&self.scene, &op, Some(&placement)) {
+            Ok(r) => {
+                self.scene = r.scene;
+                self.ops.push(op);
+                Ok(r.changed)
+            }
+            Err(e) => Err(PlanError::Invalid(match e {
+                ops::OpError::CategoryNotAllowed { category, room } => {
+                    format!(
+                        "a {} does not belong in a {} (allowed here: {})",
+                        category.label(),
+                        room.name().replace('_', " "),
+                        allowed(room)
+                    )
+                }
+                e => format!("the {} op does not fit the scene: {e}", op.kind()),
+            })),
+        }
+    }
+
+    fn action(&self, c: &Clause) -> Result<Action, PlanError> {
+        let kind = match &c.verb {
+            Some(v) => v.kind,
+            None => match self.last_verb {
+                Some(k) => k,
+                None => {
+                    let words: Vec<String> = c
+                        .items
+                        .iter()
+                        .filter_map(|i| match i {
+                            Item::Np(n) => Some(n.text.clone()),
+                            Item::Unknown(w) => Some(w.clone()),
+                            _ => None,
+                        })
+                        .collect();
+                    return Err(PlanError::NotUnderstood(format!(
+                        "no action word in “{}”: start with move, rotate, scale, replace, add or remove ({EXAMPLE})",
+                        words.join(" ")
+                    )));
+                }
+            },
+        };
+        let items = &c.items;
+        let indefinite_first = first_np(items).is_some_and(|n| n.is_indefinite());
+        Ok(match kind {
+            VerbKind::Move => Action::Move,
+            VerbKind::Put => {
+                if has_prep(items, &[Prep::InsteadOf, Prep::InPlaceOf]) {
+                    Action::Replace
+                } else if indefinite_first {
+                    Action::Add
+                } else {
+                    Action::Move
+                }
+            }
+            VerbKind::Add => {
+                if has_prep(items, &[Prep::InsteadOf, Prep::InPlaceOf]) {
+                    Action::Replace
+                } else {
+                    Action::Add
+                }
+            }
+            VerbKind::Rotate => {
+                if has_prep(items, &[Prep::Into]) && items.iter().any(|i| matches!(i, Item::Np(n) if n.is_indefinite()))
+                {
+                    Action::Replace
+                } else {
+                    Action::Rotate { flip: false }
+                }
+            }
+            VerbKind::Flip => Action::Rotate { flip: true },
+            VerbKind::Face => Action::Rotate { flip: false },
+            VerbKind::Scale(s) => Action::Scale(s),
+            VerbKind::Make => {
+                if items.iter().any(|i| matches!(i, Item::Face { .. })) {
+                    Action::Rotate { flip: false }
+                } else if items.iter().any(|i| {
+                    matches!(
+                        i,
+                        Item::Comp { .. }
+                            | Item::AsBig(_)
+                            | Item::Qty(Quantity::Factor(_) | Quantity::Percent(_) | Quantity::Bare(_))
+                    )
+                }) || items.iter().any(|i| matches!(i, Item::Unknown(w) if lexicon::size_word(w).is_some()))
+                {
+                    Action::Scale(ScaleSense::Neutral)
+                } else {
+                    return Err(PlanError::NotUnderstood(
+                        "“make …” needs “bigger”, “smaller”, a factor (“twice as big”) or “face …”".into(),
+                    ));
+                }
+            }
+            VerbKind::Replace => Action::Replace,
+            VerbKind::Remove => Action::Remove,
+        })
+    }
+
+    fn clause(&mut self, c: &Clause) -> Result<(), PlanError> {
+        let action = self.action(c)?;
+        if let Some(v) = &c.verb {
+            self.last_verb = Some(v.kind);
+        }
+        for it in &c.items {
+            if let Item::Vertical(w) = it
+                && !matches!(action, Action::Scale(_))
+            {
+                return Err(PlanError::NotUnderstood(format!(
+                    "objects stay on the floor: “{w}” is not a direction here; use left, right, front or back"
+                )));
+            }
+        }
+        let before = self.ops.len();
+        let items: Vec<Item> = c.items.clone();
+        let (targets_used, head) = match action {
+            Action::Add => self.add(&items)?,
+            Action::Replace => self.replace(&items)?,
+            _ => self.edit(action, &items)?,
+        };
+        if self.ops.len() == before && targets_used.is_empty() {
+            let unknown: Vec<String> =
+                items.iter().filter_map(|i| if let Item::Unknown(w) = i { Some(w.clone()) } else { None }).collect();
+            if !unknown.is_empty() {
+                return Err(PlanError::NotUnderstood(format!(
+                    "could not read “{}” as part of an edit; {EXAMPLE}",
+                    unknown.join(" ")
+                )));
+            }
+        }
+        if !targets_used.is_empty() {
+            for id in &targets_used {
+                if !self.ctx.referenced.contains(id) {
+                    self.ctx.referenced.push(id.clone());
+                }
+            }
+            self.ctx.last = targets_used;
+            if head.is_some() {
+                self.ctx.last_head = head;
+            }
+        }
+        Ok(())
+    }
+
+    fn ground_phrase(&mut self, p: &Phrase) -> Result<Grounded, PlanError> {
+        let mut rels = Vec::new();
+        let mut positions = Vec::new();
+        for post in &p.posts {
+            match post {
+                Post::Pos(v) => positions.push(*v),
+                Post::Rel { kind, text, reference } => {
+                    let reference = match reference {
+                        RefTo::Phrase(sub) => match self.ground_one(sub) {
+                            Ok(id) => id,
+                            // "the lamp above the table" with two tables: the table that has a
+                            // lamp above it, if only one does. Checked against the filters so
+                            // far only, so each relation costs one pass over the candidates.
+                            Err(PlanError::Ambiguous { mention, candidates, hint }) => {
+                                let fits: Vec<String> = candidates
+                                    .iter()
+                                    .filter(|c| {
+                                        let mut trial = rels.clone();
+                                        trial.push(RelFilter {
+                                            kind: *kind,
+                                            reference: (*c).clone(),
+                                            text: text.clone(),
+                                        });
+                                        !matches!(
+                                            grounding::ground(&self.scene, &p.np, &trial, &positions, &self.ctx),
+                                            Err(PlanError::NotFound { .. })
+                                        )
+                                    })
+                                    .cloned()
+                                    .collect();
+                                if fits.len() == 1 {
+                                    fits[0].clone()
+                                } else {
+                                    return Err(PlanError::Ambiguous { mention, candidates, hint });
+                                }
+                            }
+                            Err(e) => return Err(e),
+                        },
+                        RefTo::Previous => match self.ctx.last.first() {
+                            Some(id) => id.clone(),
+                            None => continue,
+                        },
+                        RefTo::Missing => continue,
+                    };
+                    rels.push(RelFilter { kind: *kind, reference, text: text.clone() });
+                }
+            }
+        }
+        let g = grounding::ground(&self.scene, &p.np, &rels, &positions, &self.ctx)?;
+        self.notes.extend(g.notes.iter().cloned());
+        Ok(g)
+    }
+
+    /// A mention that must name exactly one object (a reference).
+    fn ground_one(&mut self, p: &Phrase) -> Result<String, PlanError> {
+        let g = self.ground_phrase(p)?;
+        match g.ids.len() {
+            1 => Ok(g.ids[0].clone()),
+            _ => Err(PlanError::Ambiguous {
+                mention: p.np.text.clone(),
+                candidates: g.ids,
+                hint: "A reference must be one object; name one of them.".into(),
+            }),
+        }
+    }
+
+    /// The previous clause's targets, for clauses that name none ("… then rotate 90°").
+    fn previous_targets(&self) -> Result<Vec<String>, PlanError> {
+        let ids: Vec<String> = self.ctx.last.iter().filter(|id| self.scene.get(id).is_some()).cloned().collect();
+        if ids.is_empty() {
+            return Err(PlanError::NotUnderstood(format!("which object? Name it, {EXAMPLE}")));
+        }
+        Ok(ids)
+    }
+
+    // -- move / rotate / scale / remove ------------------------------------------------------
+
+    fn edit(&mut self, action: Action, items: &[Item]) -> Result<(Vec<String>, Option<Head>), PlanError> {
+        let elems = build_elems(items);
+        let has_dir = elems
+            .iter()
+            .any(|e| matches!(e, Elem::Item(Item::Dir(_) | Item::Wall { .. } | Item::Center) | Elem::Aim { .. }));
+        let attach = |e: &Elem| match action {
+            Action::Move => has_dir,
+            Action::Rotate { .. } => !matches!(e, Elem::Rel { kind: RelKind::Facing, .. }),
+            _ => !matches!(e, Elem::Rel { kind: RelKind::BothSides, .. }),
+        };
+        let groups = group(elems, attach);
+        let mut used = Vec::new();
+        let mut head = None;
+        for g in groups {
+            let ids = if g.targets.is_empty() {
+                self.previous_targets()?
+            } else {
+                let mut ids = Vec::new();
+                for t in &g.targets {
+                    let gr = self.ground_phrase(t)?;
+                    if gr.head.is_some() {
+                        head = gr.head;
+                    }
+                    for id in gr.ids {
+                        if !ids.contains(&id) {
+                            ids.push(id);
+                        }
+                    }
+                }
+                ids
+            };
+            match action {
+                Action::Move => self.moves(&ids, &g.args)?,
+                Action::Rotate { flip } => self.rotates(&ids, &g.args, flip)?,
+                Action::Scale(sense) => self.scales(&ids, &g.args, sense)?,
+                Action::Remove => {
+                    for id in &ids {
+                        self.push(EditOp::Remove { target: id.clone() })?;
+                    }
+                }
+                Action::Add | Action::Replace => unreachable!("handled by add/replace"),
+            }
+            used.extend(ids);
+        }
+        if used.is_empty() {
+            let what = match action {
+                Action::Remove => "remove",
+                Action::Move => "move",
+                Action::Rotate { .. } => "rotate",
+                _ => "scale",
+            };
+            return Err(PlanError::NotUnderstood(format!("{what} what? Name the object, {EXAMPLE}")));
+        }
+        Ok((used, head))
+    }
+
+    fn degree(args: &[Elem]) -> Option<Degree> {
+        args.iter().find_map(|e| if let Elem::Item(Item::Degree(d)) = e { Some(*d) } else { None })
+    }
+
+    fn moves(&mut self, ids: &[String], args: &[Elem]) -> Result<(), PlanError> {
+        #[derive(Debug, Clone)]
+        enum Motion {
+            Step(Direction, Option<f32>),
+            Dest { kind: RelKind, reference: RefTo, text: String },
+            Aim { away: bool, to: AimTo, dist: Option<f32> },
+            Wall { side: Option<Direction>, mode: WallMode, dist: Option<f32> },
+            Center,
+        }
+        let degree = Self::degree(args);
+        let mut motions: Vec<Motion> = Vec::new();
+        // (index in motions of a Step, or None) paired with lengths in order typed.
+        #[derive(Clone, Copy)]
+        enum Ev {
+            Dir(usize),
+            Len(f32),
+        }
+        let mut evs: Vec<Ev> = Vec::new();
+        let mut pending_unit_note: Option<String> = None;
+        let has_explicit_dir = args.iter().any(|e| matches!(e, Elem::Item(Item::Dir(_))));
+        for e in args {
+            match e {
+                Elem::Item(Item::Dir(d)) => {
+                    motions.push(Motion::Step(*d, None));
+                    evs.push(Ev::Dir(motions.len() - 1));
+                }
+                Elem::Pos(v) if !has_explicit_dir => {
+                    if *v == [0.0, 0.0] {
+                        motions.push(Motion::Center);
+                    } else if let Some(d) = vec_dir(*v) {
+                        motions.push(Motion::Step(d, None));
+                        evs.push(Ev::Dir(motions.len() - 1));
+                    }
+                }
+                Elem::Item(Item::Qty(q)) => match *q {
+                    Quantity::Length(m) => evs.push(Ev::Len(m)),
+                    Quantity::Bare(v) => {
+                        let (m, note) = bare_length(v)?;
+                        pending_unit_note = Some(note);
+                        evs.push(Ev::Len(m));
+                    }
+                    Quantity::Angle(_) => {
+                        return Err(PlanError::NotUnderstood(
+                            "a move takes a distance (e.g. 30 cm); to turn the object, say “rotate … 90 degrees”"
+                                .into(),
+                        ));
+                    }
+                    Quantity::Factor(_) | Quantity::Percent(_) => {
+                        return Err(PlanError::NotUnderstood(
+                            "a move takes a distance (e.g. 30 cm); to resize, say “make … bigger”".into(),
+                        ));
+                    }
+                },
+                Elem::Rel { kind, reference, text, .. }
+                    if !motions.iter().any(|m| matches!(m, Motion::Dest { .. })) =>
+                {
+                    motions.push(Motion::Dest { kind: *kind, reference: reference.clone(), text: text.clone() });
+                }
+                Elem::PrepNp(Prep::To, p) => {
+                    if matches!(p.np.head, NpHead::Room) {
+                        continue;
+                    }
+                    motions.push(Motion::Dest {
+                        kind: RelKind::Side,
+                        reference: RefTo::Phrase(Box::new(p.clone())),
+                        text: format!("to {}", p.np.text),
+                    });
+                }
+                Elem::Aim { face: false, away, to } => match to {
+                    AimTo::Dir(d) => {
+                        let d = if *away { d.opposite() } else { *d };
+                        motions.push(Motion::Step(d, None));
+                        evs.push(Ev::Dir(motions.len() - 1));
+                    }
+                    AimTo::Wall(side) => motions.push(Motion::Wall {
+                        side: *side,
+                        mode: if *away { WallMode::Against } else { WallMode::Toward },
+                        dist: None,
+                    }),
+                    to => motions.push(Motion::Aim { away: *away, to: to.clone(), dist: None }),
+                },
+                Elem::Aim { face: true, .. } => {
+                    return Err(PlanError::NotUnderstood("to make it face something, say “rotate … to face …”".into()));
+                }
+                Elem::Item(Item::Wall { side, mode }) => {
+                    motions.push(Motion::Wall { side: *side, mode: *mode, dist: None })
+                }
+                Elem::Item(Item::Center) => motions.push(Motion::Center),
+                _ => {}
+            }
+        }
+        // Pair lengths with directions in the style the command uses ("30 cm left" or "left 30 cm").
+        let dirs: Vec<usize> =
+            evs.iter().enumerate().filter(|(_, e)| matches!(e, Ev::Dir(_))).map(|(k, _)| k).collect();
+        let lens: Vec<usize> =
+            evs.iter().enumerate().filter(|(_, e)| matches!(e, Ev::Len(_))).map(|(k, _)| k).collect();
+        let mut dist_of: Vec<Option<f32>> = vec![None; motions.len()];
+        let mut used_len = vec![false; evs.len()];
+        if !dirs.is_empty() && !lens.is_empty() {
+            let prefix = lens[0] < dirs[0];
+            if prefix {
+                for &l in &lens {
+                    if let Some(&d) = dirs.iter().find(|&&d| d > l && !dirs.iter().any(|&x| x < d && x > l))
+                        && let (Ev::Dir(m), Ev::Len(v)) = (evs[d], evs[l])
+                        && dist_of[m].is_none()
+                    {
+                        dist_of[m] = Some(v);
+                        used_len[l] = true;
+                    }
+                }
+            } else {
+                for (k, &d) in dirs.iter().enumerate() {
+                    let next_dir = dirs.get(k + 1).copied().unwrap_or(usize::MAX);
+                    if let Some(&l) = lens.iter().find(|&&l| l > d && l < next_dir && !used_len[l])
+                        && let (Ev::Dir(m), Ev::Len(v)) = (evs[d], evs[l])
+                    {
+                        dist_of[m] = Some(v);
+                        used_len[l] = true;
+                    }
+                }
+            }
+            // "left and forward by 1 m": one trailing length for every direction.
+            if lens.len() == 1
+                && dirs.len() > 1
+                && lens[0] > *dirs.last().unwrap_or(&0)
+                && let Ev::Len(v) = evs[lens[0]]
+            {
+                for &d in &dirs {
+                    if let Ev::Dir(m) = evs[d] {
+                        dist_of[m] = Some(v);
+                    }
+                }
+            }
+        }
+        let leftover: Vec<f32> = lens
+            .iter()
+            .filter(|&&l| !used_len[l])
+            .filter_map(|&l| if let Ev::Len(v) = evs[l] { Some(v) } else { None })
+            .collect();
+        for (m, motion) in motions.iter_mut().enumerate() {
+            match motion {
+                Motion::Step(_, dist) => *dist = dist_of[m],
+                Motion::Aim { dist, .. } | Motion::Wall { dist, .. } => *dist = leftover.first().copied(),
+                _ => {}
+            }
+        }
+        if motions.is_empty() {
+            let hint = if lens.is_empty() { "" } else { " (a distance alone is not enough)" };
+            return Err(PlanError::NotUnderstood(format!(
+                "which way? Say left, right, front or back{hint}, e.g. “move the bed 30 cm to the left”"
+            )));
+        }
+        if let Some(n) = pending_unit_note {
+            self.note(n);
+        }
+        let default_step = match degree {
+            Some(Degree::Slight) => self.d.small_step,
+            Some(Degree::Much) => self.d.big_step,
+            None => self.d.step,
+        };
+        for id in ids {
+            for motion in &motions {
+                match motion {
+                    Motion::Step(d, dist) => {
+                        let dist = match dist {
+                            Some(v) if *v < 0.0 => {
+                                self.step(id, d.opposite(), -v)?;
+                                continue;
+                            }
+                            Some(v) => *v,
+                            None => {
+                                self.note(format!(
+                                    "no distance given: moved {} m {} (the default step)",
+                                    fmt(default_step),
+                                    d.name()
+                                ));
+                                default_step
+                            }
+                        };
+                        self.step(id, *d, dist)?;
+                    }
+                    Motion::Dest { kind, reference, text } => {
+                        let r = match reference {
+                            RefTo::Phrase(p) => self.ground_one(p)?,
+                            RefTo::Previous => self.ctx.last.first().cloned().ok_or_else(|| {
+                                PlanError::NotUnderstood(format!("“{text}” of what? Name the object"))
+                            })?,
+                            RefTo::Missing => {
+                                return Err(PlanError::NotUnderstood(format!("“{text}” what? Name the object")));
+                            }
+                        };
+                        self.move_to(id, *kind, &r, text)?;
+                    }
+                    Motion::Aim { away, to, dist } => {
+                        let point = match to {
+                            AimTo::Phrase(p) => {
+                                let r = self.ground_one(p)?;
+                                if &r == id {
+                                    return Err(PlanError::NotUnderstood("an object cannot move toward itself".into()));
+                                }
+                                Target::Object(r)
+                            }
+                            AimTo::Center => Target::Center,
+                            AimTo::Missing => {
+                                return Err(PlanError::NotUnderstood(
+                                    "closer to what? e.g. “move the chair closer to the desk”".into(),
+                                ));
+                            }
+                            AimTo::Wall(_) | AimTo::Dir(_) => unreachable!("mapped above"),
+                        };
+                        self.move_toward(id, point, *away, *dist, default_step)?;
+                    }
+                    Motion::Wall { side, mode, dist } => self.move_wall(id, *side, *mode, *dist, default_step)?,
+                    Motion::Center => self.move_center(id)?,
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn step(&mut self, id: &str, d: Direction, dist: f32) -> Result<(), PlanError> {
+        let dist = round(dist, 4);
+        if dist <= 0.0 {
+            return Err(PlanError::NotUnderstood("the distance must be more than zero".into()));
+        }
+        self.push(EditOp::Translate { target: id.to_string(), direction: d, distance: dist })?;
+        Ok(())
+    }
+
+    /// Moves `id` by `dx`, `dz` as up to two translate ops (x first).
+    fn move_by(&mut self, id: &str, dx: f32, dz: f32) -> Result<bool, PlanError> {
+        let (dx, dz) = (round(dx, 2), round(dz, 2));
+        let mut moved = false;
+        if dx.abs() >= 0.01 {
+            self.step(id, if dx < 0.0 { Direction::Left } else { Direction::Right }, dx.abs())?;
+            moved = true;
+        }
+        if dz.abs() >= 0.01 {
+            self.step(id, if dz < 0.0 { Direction::Back } else { Direction::Front }, dz.abs())?;
+            moved = true;
+        }
+        Ok(moved)
+    }
+
+    fn obj(&self, id: &str) -> Result<Object, PlanError> {
+        self.scene
+            .get(id)
+            .cloned()
+            .ok_or_else(|| PlanError::NotFound { mention: id.to_string(), candidates: Vec::new() })
+    }
+
+    fn move_to(&mut self, id: &str, kind: RelKind, reference: &str, text: &str) -> Result<(), PlanError> {
+        if id == reference {
+            return Err(PlanError::NotUnderstood(format!("an object cannot be moved {text} itself")));
+        }
+        let o = self.obj(id)?;
+        let r = self.obj(reference)?;
+        let (ohx, ohz) = aabb_half(&o);
+        let (rhx, rhz) = aabb_half(&r);
+        let gap = 0.05;
+        let (ox, oz) = (o.position[0], o.position[2]);
+        let (rx, rz) = (r.position[0], r.position[2]);
+        let keep_z = if (oz - rz).abs() <= rhz { oz } else { rz };
+        let keep_x = if (ox - rx).abs() <= rhx { ox } else { rx };
+        let kind = match kind {
+            RelKind::Side | RelKind::Nearest => {
+                if ox < rx {
+                    RelKind::Left
+                } else {
+                    RelKind::Right
+                }
+            }
+            RelKind::Facing => match front_relation(&r) {
+                Relation::LeftOf => RelKind::Left,
+                Relation::RightOf => RelKind::Right,
+                Relation::Behind => RelKind::Behind,
+                _ => RelKind::Front,
+            },
+            k => k,
+        };
+        let (tx, tz) = match kind {
+            RelKind::Left => (rx - rhx - gap - ohx, keep_z),
+            RelKind::Right => (rx + rhx + gap + ohx, keep_z),
+            RelKind::Front => (keep_x, rz + rhz + gap + ohz),
+            RelKind::Behind => (keep_x, rz - rhz - gap - ohz),
+            RelKind::Above | RelKind::Below => (rx, rz),
+            _ => {
+                return Err(PlanError::NotUnderstood(format!(
+                    "cannot move one object {text}; move it left of or right of instead"
+                )));
+            }
+        };
+        if !self.move_by(id, tx - ox, tz - oz)? {
+            self.note(format!("{id} is already {text} {reference}; nothing to move"));
+        } else {
+            self.note(format!("moved {id} {} {reference}", rel_kind_name(kind)));
+        }
+        Ok(())
+    }
+
+    fn move_toward(
+        &mut self,
+        id: &str,
+        to: Target,
+        away: bool,
+        dist: Option<f32>,
+        default: f32,
+    ) -> Result<(), PlanError> {
+        let o = self.obj(id)?;
+        let (tx, tz, gap_fn): (f32, f32, Option<Object>) = match &to {
+            Target::Object(r) => {
+                let r = self.obj(r)?;
+                (r.position[0], r.position[2], Some(r))
+            }
+            Target::Center => {
+                let c = floor_center(&self.scene);
+                (c[0], c[1], None)
+            }
+        };
+        let (dx, dz) = (tx - o.position[0], tz - o.position[2]);
+        if dx.abs() < 1e-4 && dz.abs() < 1e-4 {
+            return Err(PlanError::NotUnderstood(format!("{id} is already there")));
+        }
+        let mut d = if dx.abs() >= dz.abs() {
+            if dx < 0.0 { Direction::Left } else { Direction::Right }
+        } else if dz < 0.0 {
+            Direction::Back
+        } else {
+            Direction::Front
+        };
+        if away {
+            d = d.opposite();
+        }
+        let mut want = match dist {
+            Some(v) => v,
+            None => {
+                self.note(format!("no distance given: moved {} m {} (the default step)", fmt(default), d.name()));
+                default
+            }
+        };
+        if !away {
+            // Stop short of touching: the free gap between the two boxes along that axis.
+            let free = match &gap_fn {
+                Some(r) => axis_gap(&o, r, d) - 0.05,
+                None => {
+                    if d.vector()[0] != 0.0 {
+                        dx.abs()
+                    } else {
+                        dz.abs()
+                    }
+                }
+            };
+            if free <= 0.01 {
+                self.note(format!("{id} is already as close as it can get; nothing to move"));
+                return Ok(());
+            }
+            if want > free {
+                let free = round(free, 2);
+                self.note(format!("moved {} m instead of {} m so {id} stops before touching", fmt(free), fmt(want)));
+                want = free;
+            }
+        } else {
+            let wall = wall_gap(&self.scene, &o, d);
+            if want > wall && wall > 0.01 {
+                self.note(format!("moved {} m instead of {} m so {id} stays in the room", fmt(wall), fmt(want)));
+                want = wall;
+            }
+        }
+        self.step(id, d, want)
+    }
+
+    fn move_wall(
+        &mut self,
+        id: &str,
+        side: Option<Direction>,
+        mode: WallMode,
+        dist: Option<f32>,
+        default: f32,
+    ) -> Result<(), PlanError> {
+        let o = self.obj(id)?;
+        let side = match side {
+            Some(s) => s,
+            None => {
+                let best = Direction::ALL
+                    .into_iter()
+                    .min_by(|a, b| wall_gap(&self.scene, &o, *a).total_cmp(&wall_gap(&self.scene, &o, *b)))
+                    .unwrap_or(Direction::Back);
+                self.note(format!("the nearest wall to {id} is the {} wall", best.name()));
+                best
+            }
+        };
+        let gap = wall_gap(&self.scene, &o, side);
+        let dist = match mode {
+            WallMode::Against => gap,
+            WallMode::Toward => {
+                let want = match dist {
+                    Some(v) => v,
+                    None => {
+                        self.note(format!(
+                            "no distance given: moved {} m {} (the default step)",
+                            fmt(default),
+                            side.name()
+                        ));
+                        default
+                    }
+                };
+                want.min(gap)
+            }
+        };
+        if dist < 0.01 {
+            self.note(format!("{id} is already against the {} wall; nothing to move", side.name()));
+            return Ok(());
+        }
+        self.step(id, side, round(dist, 2))
+    }
+
+    fn move_center(&mut self, id: &str) -> Result<(), PlanError> {
+        let o = self.obj(id)?;
+        let c = floor_center(&self.scene);
+        if !self.move_by(id, c[0] - o.position[0], c[1] - o.position[2])? {
+            self.note(format!("{id} is already in the middle of the room"));
+        }
+        Ok(())
+    }
+
+    fn rotates(&mut self, ids: &[String], args: &[Elem], flip: bool) -> Result<(), PlanError> {
+        let mut angle: Option<f32> = None;
+        let mut absolute = false;
+        let mut sense: Option<i8> = None;
+        let mut around = false;
+        let mut aim: Option<(bool, AimTo)> = None;
+        let mut prev_to = false;
+        for e in args {
+            match e {
+                Elem::Item(Item::Qty(q)) => match *q {
+                    Quantity::Angle(a) | Quantity::Bare(a) => {
+                        if angle.is_none() {
+                            angle = Some(a);
+                            absolute = prev_to;
+                        }
+                    }
+                    Quantity::Length(_) => {
+                        return Err(PlanError::NotUnderstood(
+                            "a rotation takes an angle (e.g. 90 degrees); to move the object, say “move … 30 cm left”"
+                                .into(),
+                        ));
+                    }
+                    Quantity::Factor(_) | Quantity::Percent(_) => {
+                        return Err(PlanError::NotUnderstood(
+                            "a rotation takes an angle, e.g. “rotate the chair 45 degrees”".into(),
+                        ));
+                    }
+                },
+                Elem::Item(Item::Sense(s)) => sense = Some(*s),
+                Elem::Item(Item::Dir(Direction::Left)) => sense = Some(1),
+                Elem::Item(Item::Dir(Direction::Right)) => sense = Some(-1),
+                Elem::Item(Item::Dir(d)) => aim = Some((false, AimTo::Dir(*d))),
+                Elem::Item(Item::Around) => around = true,
+                Elem::Aim { away, to, .. } => aim = Some((*away, to.clone())),
+                Elem::Rel { kind: RelKind::Facing, reference: RefTo::Phrase(p), .. } => {
+                    aim = Some((false, AimTo::Phrase(p.clone())));
+                }
+                Elem::PrepNp(Prep::To, p) if aim.is_none() => aim = Some((false, AimTo::Phrase(Box::new(p.clone())))),
+                Elem::Item(Item::Wall { side, .. }) if aim.is_none() => aim = Some((false, AimTo::Wall(*side))),
+                _ => {}
+            }
+            prev_to = matches!(e, Elem::Item(Item::Prep(Prep::To)));
+        }
+        if let Some((away, to)) = aim
+            && angle.is_none()
+        {
+            for id in ids {
+                self.face(id, away, &to)?;
+            }
+            return Ok(());
+        }
+        let degree = Self::degree(args);
+        let a = match angle {
+            Some(a) => {
+                let mut a = a;
+                if sense == Some(-1) && a > 0.0 {
+                    a = -a;
+                }
+                a
+            }
+            None if around || flip => 180.0,
+            None => {
+                let base = if degree == Some(Degree::Slight) { self.d.small_angle } else { self.d.angle };
+                let a = if sense == Some(-1) { -base } else { base };
+                self.note(format!(
+                    "no angle given: rotated {}° {} (the default)",
+                    fmt(base),
+                    if a > 0.0 { "counter-clockwise" } else { "clockwise" }
+                ));
+                a
+            }
+        };
+        for id in ids {
+            let a = if absolute {
+                let o = self.obj(id)?;
+                let d = wrap_degrees(a - o.yaw);
+                self.note(format!("rotated {id} by {}° to reach a yaw of {}°", fmt(d), fmt(a)));
+                d
+            } else {
+                a
+            };
+            let a = round(a, 3);
+            if a == 0.0 {
+                self.note(format!("{id} already has that orientation; nothing to rotate"));
+                continue;
+            }
+            if a.abs() > 360.0 {
+                return Err(PlanError::Invalid(format!("rotate angle must be within ±360°, got {}°", fmt(a))));
+            }
+            self.push(EditOp::Rotate { target: id.clone(), angle: a })?;
+        }
+        Ok(())
+    }
+
+    fn face(&mut self, id: &str, away: bool, to: &AimTo) -> Result<(), PlanError> {
+        let o = self.obj(id)?;
+        let desired = match to {
+            AimTo::Phrase(p) => {
+                if matches!(p.np.head, NpHead::Room) {
+                    let c = floor_center(&self.scene);
+                    yaw_to(&o, c)
+                } else {
+                    let r = self.ground_one(p)?;
+                    if r == id {
+                        return Err(PlanError::NotUnderstood("an object cannot face itself".into()));
+                    }
+                    let r = self.obj(&r)?;
+                    yaw_to(&o, [r.position[0], r.position[2]])
+                }
+            }
+            AimTo::Center => yaw_to(&o, floor_center(&self.scene)),
+            AimTo::Wall(Some(d)) | AimTo::Dir(d) => Some(dir_yaw(*d)),
+            AimTo::Wall(None) => {
+                return Err(PlanError::NotUnderstood("face which wall? Say left, right, front or back wall".into()));
+            }
+            AimTo::Missing => {
+                return Err(PlanError::NotUnderstood("face what? e.g. “turn the chair to face the desk”".into()));
+            }
+        };
+        let Some(mut desired) = desired else {
+            return Err(PlanError::NotUnderstood(format!("{id} is at that very spot; cannot face it")));
+        };
+        if away {
+            desired += 180.0;
+        }
+        let delta = round(wrap_degrees(desired - o.yaw), 1);
+        if delta.abs() < 0.5 {
+            self.note(format!("{id} already faces that way; nothing to rotate"));
+            return Ok(());
+        }
+        self.note(format!("rotated {id} by {}° so it faces {}", fmt(delta), if away { "away" } else { "that way" }));
+        self.push(EditOp::Rotate { target: id.to_string(), angle: delta })?;
+        Ok(())
+    }
+
+    fn scales(&mut self, ids: &[String], args: &[Elem], sense: ScaleSense) -> Result<(), PlanError> {
+        let mut sign: i8 = match sense {
+            ScaleSense::Bigger => 1,
+            ScaleSense::Smaller => -1,
+            _ => 0,
+        };
+        let fixed = if let ScaleSense::Fixed(f) = sense { Some(f) } else { None };
+        let mut qty: Option<(Quantity, bool)> = None;
+        let mut axis = lexicon::SizeAxis::Volume;
+        let mut prev_to = false;
+        for e in args {
+            match e {
+                Elem::Item(Item::Comp { sign: s, axis: a }) => {
+                    sign = *s;
+                    axis = *a;
+                }
+                Elem::Item(Item::AsBig(s)) if *s < 0 => {
+                    sign = -1;
+                }
+                Elem::Item(Item::Vertical(w)) => {
+                    sign = if matches!(w.as_str(), "up" | "upward" | "upwards" | "higher" | "raise" | "lift") {
+                        1
+                    } else {
+                        -1
+                    };
+                }
+                Elem::Item(Item::Qty(q)) if qty.is_none() => qty = Some((*q, prev_to)),
+                Elem::Item(Item::Unknown(w)) => {
+                    if let Some((a, s)) = lexicon::size_word(w) {
+                        sign = s;
+                        axis = a;
+                    }
+                }
+                _ => {}
+            }
+            prev_to = matches!(e, Elem::Item(Item::Prep(Prep::To)));
+        }
+        let as_big = args.iter().any(|e| matches!(e, Elem::Item(Item::AsBig(_))));
+        let degree = Self::degree(args);
+        let percent =
+            |p: f32, to: bool, sign: i8| if to || sign == 0 { p / 100.0 } else { 1.0 + sign as f32 * p / 100.0 };
+        for id in ids {
+            let f = match (fixed, qty) {
+                (Some(f), _) => f,
+                (None, Some((Quantity::Factor(f), _))) => {
+                    if as_big && sign >= 0 {
+                        f
+                    } else {
+                        orient(f, sign)
+                    }
+                }
+                (None, Some((Quantity::Percent(p), to))) => percent(p, to, sign),
+                (None, Some((Quantity::Bare(v), to))) => {
+                    if v > 0.0 && v <= 10.0 {
+                        if as_big && sign >= 0 { v } else { orient(v, sign) }
+                    } else if v > 10.0 && v < 1000.0 {
+                        self.note(format!("no unit given: read {} as {}%", fmt(v), fmt(v)));
+                        percent(v, to, sign)
+                    } else {
+                        return Err(PlanError::NotUnderstood(format!(
+                            "{} is not a scale factor; say e.g. “1.5 times bigger”",
+                            fmt(v)
+                        )));
+                    }
+                }
+                (None, Some((Quantity::Length(l), _))) => {
+                    if sign == 0 {
+                        return Err(PlanError::NotUnderstood(
+                            "bigger or smaller? e.g. “make the desk 20 cm wider”".into(),
+                        ));
+                    }
+                    // "20 cm wider": the uniform factor that adds 20 cm to that dimension.
+                    let o = self.obj(id)?;
+                    let dim = match axis {
+                        lexicon::SizeAxis::Height => o.size[1],
+                        lexicon::SizeAxis::Width => o.size[0],
+                        _ => o.size[0].max(o.size[2]),
+                    };
+                    let delta = l * sign as f32;
+                    let f = (dim + delta) / dim;
+                    self.note(format!(
+                        "scaling is uniform: ×{} changes {id}'s {} m dimension by {} m",
+                        fmt(round(f, 4)),
+                        fmt(dim),
+                        fmt(delta)
+                    ));
+                    f
+                }
+                (None, Some((Quantity::Angle(_), _))) => {
+                    return Err(PlanError::NotUnderstood(
+                        "a scale takes a factor (e.g. 1.5 times), not an angle".into(),
+                    ));
+                }
+                (None, None) => match (sign, degree) {
+                    (1, Some(Degree::Slight)) => self.default_scale(self.d.slightly_bigger, "slightly bigger"),
+                    (1, Some(Degree::Much)) => self.default_scale(self.d.much_bigger, "much bigger"),
+                    (1, None) => self.default_scale(self.d.bigger, "bigger"),
+                    (-1, Some(Degree::Slight)) => self.default_scale(self.d.slightly_smaller, "slightly smaller"),
+                    (-1, Some(Degree::Much)) => self.default_scale(self.d.much_smaller, "much smaller"),
+                    (-1, None) => self.default_scale(self.d.smaller, "smaller"),
+                    _ => {
+                        return Err(PlanError::NotUnderstood(
+                            "bigger or smaller? e.g. “scale the bed by 1.2” or “make the bed 10% smaller”".into(),
+                        ));
+                    }
+                },
+            };
+            let f = round(f, 4);
+            if f.is_nan() || f <= 0.0 || f == 1.0 {
+                return Err(PlanError::Invalid(format!("a scale factor of {} changes nothing", fmt(f))));
+            }
+            self.push(EditOp::Scale { target: id.clone(), factor: f })?;
+        }
+        Ok(())
+    }
+
+    fn default_scale(&mut self, f: f32, what: &str) -> f32 {
+        self.note(format!("no factor given: scaled by {} (the default for “{what}”)", fmt(f)));
+        f
+    }
+
+    // -- replace -----------------------------------------------------------------------------
+
+    fn replace(&mut self, items: &[Item]) -> Result<(Vec<String>, Option<Head>), PlanError> {
+        let elems = build_elems(items);
+        let mut target: Option<Phrase> = None;
+        let mut new: Option<Phrase> = None;
+        let mut last_target_idx = None;
+        for (k, e) in elems.iter().enumerate() {
+            match e {
+                Elem::Np(p) => {
+                    if p.np.is_indefinite() && new.is_none() {
+                        new = Some(p.clone());
+                    } else if target.is_none() {
+                        target = Some(p.clone());
+                        last_target_idx = Some(k);
+                    }
+                }
+                Elem::PrepNp(prep, p) => {
+                    let into = matches!(prep, Prep::With | Prep::For | Prep::Into | Prep::To | Prep::By | Prep::As);
+                    let instead = matches!(prep, Prep::InsteadOf | Prep::InPlaceOf);
+                    let definite = matches!(p.np.det, Some(Det::Definite | Det::All | Det::Both))
+                        || matches!(p.np.head, NpHead::Pronoun { .. } | NpHead::Id(_));
+                    if instead || (into && definite && new.is_some() && target.is_none()) {
+                        // "put a sofa instead of the bed", "substitute a sofa for the bed".
+                        if target.is_none() {
+                            target = Some(p.clone());
+                        }
+                    } else if into && definite && !p.np.is_indefinite() && !matches!(p.np.head, NpHead::One) {
+                        return Err(PlanError::NotUnderstood(format!(
+                            "“{}” is already in the room: swapping two objects is not one edit; move each of them, \
+                             or replace with a new one (“replace … with a sofa”)",
+                            p.np.text
+                        )));
+                    } else if into && new.is_none() {
+                        new = Some(p.clone());
+                    }
+                }
+                Elem::Rel { kind, text, reference, .. } if last_target_idx.is_some_and(|t| t + 1 == k) => {
+                    if let Some(t) = target.as_mut() {
+                        t.posts.push(Post::Rel { kind: *kind, text: text.clone(), reference: reference.clone() });
+                    }
+                    last_target_idx = Some(k);
+                }
+                Elem::Pos(v) if last_target_idx.is_some_and(|t| t + 1 == k) => {
+                    if let Some(t) = target.as_mut() {
+                        t.posts.push(Post::Pos(*v));
+                    }
+                    last_target_idx = Some(k);
+                }
+                _ => {}
+            }
+        }
+        let Some(target) = target else {
+            let ids = self.previous_targets().map_err(|_| {
+                PlanError::NotUnderstood("replace what? e.g. “replace the bed with a bigger one”".into())
+            })?;
+            let Some(new) = new else {
+                return Err(PlanError::NotUnderstood(
+                    "replace it with what? e.g. “replace the bed with a bigger one”".into(),
+                ));
+            };
+            return self.replace_ids(&ids, &new, None);
+        };
+        let Some(new) = new else {
+            return Err(PlanError::NotUnderstood(format!(
+                "replace “{}” with what? e.g. “replace {} with a bigger one”",
+                target.np.text, target.np.text
+            )));
+        };
+        let g = self.ground_phrase(&target)?;
+        self.replace_ids(&g.ids, &new, g.head)
+    }
+
+    fn replace_ids(
+        &mut self,
+        ids: &[String],
+        new: &Phrase,
+        head: Option<Head>,
+    ) -> Result<(Vec<String>, Option<Head>), PlanError> {
+        let room = self.scene.room.room_type;
+        let mut used = Vec::new();
+        for id in ids {
+            let o = self.obj(id)?;
+            let category = match &new.np.head {
+                NpHead::One => o.category,
+                NpHead::Noun(h, noun) => {
+                    if h.matches(o.category) && h.exact.is_none_or(|c| c == o.category) {
+                        o.category
+                    } else {
+                        h.new_category(room).ok_or_else(|| not_in_room(noun, room))?
+                    }
+                }
+                NpHead::NonFurniture(name) => {
+                    return Err(PlanError::NotUnderstood(format!(
+                        "EditRoom has no {name} category; allowed here: {}",
+                        allowed(room)
+                    )));
+                }
+                _ => {
+                    return Err(PlanError::NotUnderstood(format!(
+                        "replace {id} with what kind of object? e.g. “with a bigger one” or “with a sofa”"
+                    )));
+                }
+            };
+            let description = new_description(&new.np, category);
+            let changed = self.push(EditOp::Replace { target: id.clone(), category, description })?;
+            used.push(changed.unwrap_or_else(|| id.clone()));
+        }
+        let head = match &new.np.head {
+            NpHead::Noun(h, _) => Some(*h),
+            _ => head,
+        };
+        Ok((used, head))
+    }
+
+    // -- add ---------------------------------------------------------------------------------
+
+    fn add(&mut self, items: &[Item]) -> Result<(Vec<String>, Option<Head>), PlanError> {
+        struct Spec {
+            phrase: Phrase,
+            loc: Option<Elem>,
+        }
+        let elems = build_elems(items);
+        let mut specs: Vec<Spec> = Vec::new();
+        for e in elems {
+            match e {
+                Elem::Np(p) => specs.push(Spec { phrase: p, loc: None }),
+                e @ (Elem::Rel { .. } | Elem::Pos(_)) => {
+                    if let Some(s) = specs.last_mut()
+                        && s.loc.is_none()
+                    {
+                        s.loc = Some(e);
+                    }
+                }
+                Elem::PrepNp(Prep::To | Prep::By | Prep::With, p) => {
+                    if let Some(s) = specs.last_mut()
+                        && s.loc.is_none()
+                    {
+                        s.loc = Some(Elem::Rel {
+                            kind: RelKind::Side,
+                            closely: false,
+                            text: format!("by {}", p.np.text),
+                            reference: RefTo::Phrase(Box::new(p)),
+                        });
+                    }
+                }
+                Elem::Item(Item::Wall { .. }) => {
+                    return Err(PlanError::NotUnderstood(
+                        "a new object is placed relative to another object, not a wall; e.g. “add a shelf above the desk”".into(),
+                    ));
+                }
+                _ => {}
+            }
+        }
+        if specs.is_empty() {
+            return Err(PlanError::NotUnderstood("add what? e.g. “add a nightstand next to the bed”".into()));
+        }
+        let room = self.scene.room.room_type;
+        let mut used = Vec::new();
+        let mut head_out = None;
+        for spec in specs {
+            let np = &spec.phrase.np;
+            let head = match &np.head {
+                NpHead::Noun(h, _) => *h,
+                NpHead::One => self.ctx.last_head.ok_or_else(|| {
+                    PlanError::NotUnderstood(format!("“{}”: one what? Name the kind of object", np.text))
+                })?,
+                NpHead::NonFurniture(name) => {
+                    return Err(PlanError::NotUnderstood(format!(
+                        "EditRoom has no {name} category; it can add: {}",
+                        allowed(room)
+                    )));
+                }
+                NpHead::Id(id) => {
+                    return Err(PlanError::NotUnderstood(format!(
+                        "{id} is already in the room; to add a copy say “add another …”"
+                    )));
+                }
+                _ => {
+                    return Err(PlanError::NotUnderstood(format!(
+                        "add what? “{}” is not a kind of furniture",
+                        np.text
+                    )));
+                }
+            };
+            let noun = match &np.head {
+                NpHead::Noun(_, n) => n.clone(),
+                _ => "object".into(),
+            };
+            let category = head.new_category(room).ok_or_else(|| not_in_room(&noun, room))?;
+            let count = np.count.unwrap_or(1).clamp(1, 8) as usize;
+            let description = new_description(np, category);
+            // Where: a reference object and relation(s).
+            let (reference, kind, closely) = match &spec.loc {
+                Some(Elem::Rel { kind, closely, reference, text }) => {
+                    let r = match reference {
+                        RefTo::Phrase(p) => self.ground_one(p)?,
+                        RefTo::Previous => self
+                            .ctx
+                            .last
+                            .first()
+                            .cloned()
+                            .ok_or_else(|| PlanError::NotUnderstood(format!("“{text}” of what? Name the object")))?,
+                        RefTo::Missing => {
+                            return Err(PlanError::NotUnderstood(format!("“{}” what? Name the object", text.trim())));
+                        }
+                    };
+                    (r, *kind, *closely)
+                }
+                Some(Elem::Pos(v)) => {
+                    let anchor = self.anchor(category)?;
+                    let kind = match vec_dir(*v) {
+                        Some(Direction::Left) => RelKind::Left,
+                        Some(Direction::Right) => RelKind::Right,
+                        Some(Direction::Front) => RelKind::Front,
+                        Some(Direction::Back) => RelKind::Behind,
+                        None => RelKind::Side,
+                    };
+                    self.note(format!(
+                        "placed relative to {anchor}, the largest object (say “next to the …” to choose)"
+                    ));
+                    (anchor, kind, false)
+                }
+                _ => {
+                    let anchor = self.anchor(category)?;
+                    let kind = if category.is_lamp() { RelKind::Above } else { RelKind::Side };
+                    self.note(format!(
+                        "no place given: put the {} {} {anchor}, the largest object (say where, e.g. “next to the desk”)",
+                        category.label(),
+                        if category.is_lamp() { "above" } else { "next to" }
+                    ));
+                    (anchor, kind, false)
+                }
+            };
+            let r = self.obj(&reference)?;
+            let relations = self.add_relations(&r, category, kind, closely, count)?;
+            let mut added = Vec::new();
+            for relation in relations {
+                let op =
+                    EditOp::Add { category, description: description.clone(), relation, reference: reference.clone() };
+                if let Some(id) = self.push(op)? {
+                    added.push(id);
+                }
+            }
+            // "… and a lamp above it": "it" is the object just added.
+            self.ctx.last = added.clone();
+            self.ctx.last_head = Some(head);
+            used.extend(added);
+            head_out = Some(head);
+        }
+        Ok((used, head_out))
+    }
+
+    /// The largest non-lamp object: where an add with no place goes.
+    fn anchor(&self, category: Category) -> Result<String, PlanError> {
+        self.scene
+            .objects
+            .iter()
+            .filter(|o| !o.category.is_lamp())
+            .max_by(|a, b| (a.size[0] * a.size[2]).total_cmp(&(b.size[0] * b.size[2])))
+            .map(|o| o.id.clone())
+            .ok_or_else(|| {
+                PlanError::NotUnderstood(format!(
+                    "the room has nothing to place the new {} next to; add it by dragging it in the view",
+                    category.label()
+                ))
+            })
+    }
+
+    fn add_relations(
+        &mut self,
+        r: &Object,
+        category: Category,
+        kind: RelKind,
+        closely: bool,
+        count: usize,
+    ) -> Result<Vec<Relation>, PlanError> {
+        let close = |rel: Relation| if closely { closely_of(rel) } else { rel };
+        Ok(match kind {
+            RelKind::Left => vec![close(Relation::LeftOf); count],
+            RelKind::Right => vec![close(Relation::RightOf); count],
+            RelKind::Front => vec![close(Relation::InFrontOf); count],
+            RelKind::Behind => vec![close(Relation::Behind); count],
+            RelKind::Above => vec![Relation::Above; count],
+            RelKind::Below => vec![Relation::Below; count],
+            RelKind::Facing => {
+                let rel = front_relation(r);
+                self.note(format!("“facing” {}: {} it (its front side)", r.id, rel));
+                vec![rel; count]
+            }
+            RelKind::Side | RelKind::Nearest => {
+                let (left, right) = side_gaps(&self.scene, r);
+                let first = if right > left + 0.01 { Relation::RightOf } else { Relation::LeftOf };
+                let near = closely || beside_is_close(r, category);
+                let pick = |rel: Relation| if near { closely_of(rel) } else { rel };
+                let rels: Vec<Relation> =
+                    (0..count).map(|k| pick(if k % 2 == 0 { first } else { reverse_side(first) })).collect();
+                self.note(format!(
+                    "“next to” {}: {} it, the side with more free space",
+                    r.id,
+                    rels.first().map(|r| r.name()).unwrap_or("left of")
+                ));
+                rels
+            }
+            RelKind::BothSides => {
+                let near = closely || beside_is_close(r, category);
+                let pick = |rel: Relation| if near { closely_of(rel) } else { rel };
+                let n = count.max(2);
+                (0..n).map(|k| pick(if k % 2 == 0 { Relation::LeftOf } else { Relation::RightOf })).collect()
+            }
+        })
+    }
+}
+
+enum Target {
+    Object(String),
+    Center,
+}
+
+fn orient(f: f32, sign: i8) -> f32 {
+    if (sign < 0 && f > 1.0) || (sign > 0 && f < 1.0 && f > 0.0) { 1.0 / f } else { f }
+}
+
+fn bare_length(v: f32) -> Result<(f32, String), PlanError> {
+    let a = v.abs();
+    if a > 0.0 && a <= 5.0 {
+        Ok((v, format!("no unit given: read {} as metres", fmt(v))))
+    } else if a > 5.0 && a <= 500.0 {
+        Ok((v / 100.0, format!("no unit given: read {} as centimetres", fmt(v))))
+    } else {
+        Err(PlanError::NotUnderstood(format!("{} is not a distance a room allows; say e.g. “30 cm”", fmt(v))))
+    }
+}
+
+fn vec_dir(v: [f32; 2]) -> Option<Direction> {
+    if v == [0.0, 0.0] {
+        return None;
+    }
+    Some(if v[0].abs() >= v[1].abs() {
+        if v[0] < 0.0 { Direction::Left } else { Direction::Right }
+    } else if v[1] < 0.0 {
+        Direction::Back
+    } else {
+        Direction::Front
+    })
+}
+
+fn closely_of(r: Relation) -> Relation {
+    match r {
+        Relation::LeftOf => Relation::CloselyLeftOf,
+        Relation::RightOf => Relation::CloselyRightOf,
+        Relation::InFrontOf => Relation::CloselyInFrontOf,
+        Relation::Behind => Relation::CloselyBehind,
+        r => r,
+    }
+}
+
+fn reverse_side(r: Relation) -> Relation {
+    match r {
+        Relation::LeftOf => Relation::RightOf,
+        _ => Relation::LeftOf,
+    }
+}
+
+/// Whether a new `category` object placed beside `r` (a small gap between their boxes) ends up
+/// with centres under the scene graph's 1 m "closely" threshold.
+fn beside_is_close(r: &Object, category: Category) -> bool {
+    let (rhx, _) = aabb_half(r);
+    rhx + 0.05 + lexicon::typical_size(category)[0] / 2.0 < CLOSE_DISTANCE
+}
+
+/// The relation on `r`'s own front side, in the room frame.
+fn front_relation(r: &Object) -> Relation {
+    let f = r.front_xz();
+    if f[0].abs() > f[1].abs() {
+        if f[0] > 0.0 { Relation::RightOf } else { Relation::LeftOf }
+    } else if f[1] < 0.0 {
+        Relation::Behind
+    } else {
+        Relation::InFrontOf
+    }
+}
+
+fn rel_kind_name(k: RelKind) -> &'static str {
+    match k {
+        RelKind::Left => "left of",
+        RelKind::Right => "right of",
+        RelKind::Front => "in front of",
+        RelKind::Behind => "behind",
+        RelKind::Above => "above",
+        RelKind::Below => "below",
+        _ => "next to",
+    }
+}
+
+/// The floor's bounding box `(min x, max x, min z, max z)`.
+fn floor_bounds(scene: &Scene) -> (f32, f32, f32, f32) {
+    let poly = scene.room.floor_polygon();
+    let mut b = (f32::INFINITY, f32::NEG_INFINITY, f32::INFINITY, f32::NEG_INFINITY);
+    for p in poly {
+        b.0 = b.0.min(p[0]);
+        b.1 = b.1.max(p[0]);
+        b.2 = b.2.min(p[1]);
+        b.3 = b.3.max(p[1]);
+    }
+    if !b.0.is_finite() {
+        let (hx, hz) = (scene.room.size[0] / 2.0, scene.room.size[2] / 2.0);
+        return (-hx, hx, -hz, hz);
+    }
+    b
+}
+
+fn floor_center(scene: &Scene) -> [f32; 2] {
+    let b = floor_bounds(scene);
+    [(b.0 + b.1) / 2.0, (b.2 + b.3) / 2.0]
+}
+
+/// Free floor between `o`'s box and the wall in direction `d`.
+fn wall_gap(scene: &Scene, o: &Object, d: Direction) -> f32 {
+    let (x0, x1, z0, z1) = floor_bounds(scene);
+    let (hx, hz) = aabb_half(o);
+    let (x, z) = (o.position[0], o.position[2]);
+    let g = match d {
+        Direction::Left => (x - hx) - x0,
+        Direction::Right => x1 - (x + hx),
+        Direction::Back => (z - hz) - z0,
+        Direction::Front => z1 - (z + hz),
+    };
+    g.max(0.0)
+}
+
+/// Free space between the boxes of `o` and `r` along direction `d` (0 when they overlap).
+fn axis_gap(o: &Object, r: &Object, d: Direction) -> f32 {
+    let (ohx, ohz) = aabb_half(o);
+    let (rhx, rhz) = aabb_half(r);
+    let g = match d {
+        Direction::Left => (o.position[0] - ohx) - (r.position[0] + rhx),
+        Direction::Right => (r.position[0] - rhx) - (o.position[0] + ohx),
+        Direction::Back => (o.position[2] - ohz) - (r.position[2] + rhz),
+        Direction::Front => (r.position[2] - rhz) - (o.position[2] + ohz),
+    };
+    g.max(0.0)
+}
+
+/// Free floor to the left and right of `r`: to the nearest object beside it or the wall.
+fn side_gaps(scene: &Scene, r: &Object) -> (f32, f32) {
+    let (x0, x1, _, _) = floor_bounds(scene);
+    let (hx, hz) = aabb_half(r);
+    let (rx0, rx1, rz0, rz1) = (r.position[0] - hx, r.position[0] + hx, r.position[2] - hz, r.position[2] + hz);
+    let (mut left, mut right) = (rx0 - x0, x1 - rx1);
+    for o in &scene.objects {
+        if o.id == r.id || o.category.is_lamp() {
+            continue;
+        }
+        let (ohx, ohz) = aabb_half(o);
+        let (ox0, ox1, oz0, oz1) = (o.position[0] - ohx, o.position[0] + ohx, o.position[2] - ohz, o.position[2] + ohz);
+        if oz1 <= rz0 || oz0 >= rz1 {
+            continue;
+        }
+        if ox1 <= rx0 + 0.01 {
+            left = left.min(rx0 - ox1);
+        } else if ox0 >= rx1 - 0.01 {
+            right = right.min(ox0 - rx1);
+        }
+    }
+    (left.max(0.0), right.max(0.0))
+}
+
+/// The yaw (degrees) at which `o` faces the point `p`, or `None` when it is at `p`.
+fn yaw_to(o: &Object, p: [f32; 2]) -> Option<f32> {
+    let (dx, dz) = (p[0] - o.position[0], p[1] - o.position[2]);
+    if dx.abs() < 1e-4 && dz.abs() < 1e-4 {
+        return None;
+    }
+    Some(dx.atan2(dz).to_degrees())
+}
+
+/// The yaw at which an object faces room direction `d` (front faces +z at yaw 0).
+fn dir_yaw(d: Direction) -> f32 {
+    match d {
+        Direction::Front => 0.0,
+        Direction::Right => 90.0,
+        Direction::Back => 180.0,
+        Direction::Left => -90.0,
+    }
+}
+
+fn allowed(room: crate::scene::RoomType) -> String {
+    room.categories().iter().map(|c| c.label()).collect::<Vec<_>>().join(", ")
+}
+
+fn not_in_room(noun: &str, room: crate::scene::RoomType) -> PlanError {
+    PlanError::Invalid(format!(
+        "a {noun} does not belong in a {} (allowed here: {})",
+        room.name().replace('_', " "),
+        allowed(room)
+    ))
+}
+
+/// "a small white nightstand" from the noun phrase; "one" becomes the category's name, plurals
+/// become singular, "another"/"two" become "a".
+fn new_description(np: &Np, category: Category) -> String {
+    let label = category.label();
+    let mut body: Vec<String> = np.body.split(' ').filter(|w| !w.is_empty()).map(str::to_string).collect();
+    for w in body.iter_mut() {
+        if w == "one" || w == "ones" {
+            *w = label.clone();
+        }
+    }
+    if np.plural
+        && let NpHead::Noun(_, noun) = &np.head
+        && let Some(last) = noun.split(' ').next_back()
+        && let Some(pos) = body.iter().rposition(|w| w == last)
+    {
+        body[pos] = lexicon::singular(last).into_owned();
+    }
+    // Drop leading "other"/"more"/"new" left from "another"/"one more".
+    while body.first().is_some_and(|w| matches!(w.as_str(), "more" | "other" | "extra" | "additional" | "second")) {
+        body.remove(0);
+    }
+    if body.is_empty() {
+        body.push(label);
+    }
+    let text = body.join(" ");
+    // "an armchair", "an l-shaped sofa" (a lone letter is read by its name).
+    let first = text.split([' ', '-']).next().unwrap_or("");
+    let vowel_sound = text.starts_with(['a', 'e', 'i', 'o', 'u'])
+        || (first.chars().count() == 1 && first.starts_with(['f', 'h', 'l', 'm', 'n', 'r', 's', 'x']));
+    let article = if vowel_sound { "an" } else { "a" };
+    format!("{article} {text}")
+}
+
+fn round(x: f32, places: i32) -> f32 {
+    let k = 10f32.powi(places);
+    (x * k).round() / k
+}
+
+/// At most two decimals, no trailing zeros.
+fn fmt(x: f32) -> String {
+    let s = format!("{x:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.to_string() }
+}
+
+/// Degrees wrapped into (−180, 180].
+fn wrap_degrees(a: f32) -> f32 {
+    let mut r = a.rem_euclid(360.0);
+    if r > 180.0 {
+        r -= 360.0;
+    }
+    r
+}

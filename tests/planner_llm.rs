@@ -1,0 +1,452 @@
+//! The LLM planner against a real HTTP server on loopback, started by each test: a tiny
+//! HTTP/1.1 server (std::net) that speaks just enough of the chat-completions protocol to
+//! answer canned replies from a queue, and records every request. Covers good answers,
+//! malformed JSON, wrong ids, slow answers, HTTP errors and refused connections: retries with
+//! the validation error, validation, and fallback to the rules planner. Also checks the API key
+//! travels in the Authorization header and nowhere else.
+//!
+//! `real_local_model` runs against a real server only when `EDITROOM_LLM_URL` is set.
+
+use std::io::{Read, Write};
+use std::net::{SocketAddr, TcpListener, TcpStream};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use editroom::ops::{Direction, EditOp};
+use editroom::planner::{LlmPlanner, LlmSettings, PlanError, Planner, RulesPlanner, check_ops};
+use editroom::scene::{self, Scene};
+
+const KEY: &str = "sk-test-3f9a1c77e2b54d0e";
+
+fn bedroom() -> Scene {
+    scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bedroom.room.json")).expect("demo bedroom")
+}
+
+/// One canned reply.
+#[derive(Clone)]
+struct Reply {
+    status: u16,
+    body: String,
+    delay: Duration,
+}
+
+impl Reply {
+    fn content(text: &str) -> Reply {
+        let body = serde_json::json!({
+            "id": "chatcmpl-test",
+            "object": "chat.completion",
+            "created": 0,
+            "model": "canned",
+            "choices": [{"index": 0, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}],
+        });
+        Reply { status: 200, body: body.to_string(), delay: Duration::ZERO }
+    }
+
+    fn status(status: u16, body: &str) -> Reply {
+        Reply { status, body: body.to_string(), delay: Duration::ZERO }
+    }
+
+    fn slow(mut self, d: Duration) -> Reply {
+        self.delay = d;
+        self
+    }
+}
+
+/// A request as the server saw it.
+#[derive(Debug, Clone)]
+struct Recorded {
+    request_line: String,
+    headers: Vec<(String, String)>,
+    body: String,
+}
+
+impl Recorded {
+    fn header(&self, name: &str) -> Option<&str> {
+        self.headers.iter().find(|(k, _)| k.eq_ignore_ascii_case(name)).map(|(_, v)| v.as_str())
+    }
+
+    fn json(&self) -> serde_json::Value {
+        serde_json::from_str(&self.body).expect("request body is JSON")
+    }
+
+    /// The text of all messages after the first two (the retry conversation).
+    fn followups(&self) -> String {
+        let v = self.json();
+        v["messages"].as_array().map_or(String::new(), |m| {
+            m.iter().skip(2).filter_map(|x| x["content"].as_str()).collect::<Vec<_>>().join("\n")
+        })
+    }
+}
+
+struct Server {
+    addr: SocketAddr,
+    requests: Arc<Mutex<Vec<Recorded>>>,
+    stop: Arc<AtomicBool>,
+    handle: Option<JoinHandle<()>>,
+}
+
+impl Server {
+    fn start(replies: Vec<Reply>) -> Server {
+        let listener = TcpListener::bind("127.0.0.1:0").expect("bind loopback");
+        let addr = listener.local_addr().expect("local addr");
+        listener.set_nonblocking(true).expect("nonblocking");
+        let requests = Arc::new(Mutex::new(Vec::new()));
+        let stop = Arc::new(AtomicBool::new(false));
+        let (req2, stop2) = (requests.clone(), stop.clone());
+        let handle = std::thread::spawn(move || {
+            let mut queue = std::collections::VecDeque::from(replies);
+            let deadline = Instant::now() + Duration::from_secs(30);
+            while !stop2.load(Ordering::Relaxed) && Instant::now() < deadline {
+                match listener.accept() {
+                    Ok((stream, _)) => {
+                        let reply = queue
+                            .pop_front()
+                            .unwrap_or_else(|| Reply::status(500, "{\"error\":\"no more canned replies\"}"));
+                        serve(stream, reply, &req2, &stop2);
+                    }
+                    Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                        std::thread::sleep(Duration::from_millis(5))
+                    }
+                    Err(_) => std::thread::sleep(Duration::from_millis(5)),
+                }
+            }
+        });
+        Server { addr, requests, stop, handle: Some(handle) }
+    }
+
+    fn url(&self) -> String {
+        format!("http://{}", self.addr)
+    }
+
+    fn requests(&self) -> Vec<Recorded> {
+        self.requests.lock().expect("lock").clone()
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+fn serve(mut stream: TcpStream, reply: Reply, requests: &Mutex<Vec<Recorded>>, stop: &AtomicBool) {
+    let _ = stream.set_nonblocking(false);
+    let _ = stream.set_read_timeout(Some(Duration::from_secs(5)));
+    let mut buf = Vec::new();
+    let mut chunk = [0u8; 4096];
+    // Headers, bounded.
+    let header_end = loop {
+        if let Some(p) = buf.windows(4).position(|w| w == b"\r\n\r\n") {
+            break p + 4;
+        }
+        if buf.len() > 64 * 1024 {
+            return;
+        }
+        match stream.read(&mut chunk) {
+            Ok(0) | Err(_) => return,
+            Ok(n) => buf.extend_from_slice(&chunk[..n]),
+        }
+    };
+    let head = String::from_utf8_lossy(&buf[..header_end]).into_owned();
+    let mut lines = head.split("\r\n");
+    let request_line = lines.next().unwrap_or("").to_string();
+    let headers: Vec<(String, String)> =
+        lines.filter_map(|l| l.split_once(':').map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))).collect();
+    let length: usize = headers
+        .iter()
+        .find(|(k, _)| k.eq_ignore_ascii_case("content-length"))
+        .and_then(|(_, v)| v.parse().ok())
+        .unwrap_or(0)
+        .min(4 * 1024 * 1024);
+    while buf.len() < header_end + length {
+        match stream.read(&mut chunk) {
+            Ok(0) | Err(_) => break,
+            Ok(n) => buf.extend_from_slice(&chunk[..n]),
+        }
+    }
+    let body = String::from_utf8_lossy(&buf[header_end..buf.len().min(header_end + length)]).into_owned();
+    requests.lock().expect("lock").push(Recorded { request_line, headers, body });
+    // A slow server: wait (interruptibly) before answering.
+    let until = Instant::now() + reply.delay;
+    while Instant::now() < until && !stop.load(Ordering::Relaxed) {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let reason = match reply.status {
+        200 => "OK",
+        400 => "Bad Request",
+        401 => "Unauthorized",
+        500 => "Internal Server Error",
+        503 => "Service Unavailable",
+        _ => "Status",
+    };
+    let response = format!(
+        "HTTP/1.1 {} {reason}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{}",
+        reply.status,
+        reply.body.len(),
+        reply.body
+    );
+    let _ = stream.write_all(response.as_bytes());
+    let _ = stream.flush();
+    let _ = stream.shutdown(std::net::Shutdown::Both);
+}
+
+fn planner(url: &str, timeout: Duration) -> LlmPlanner {
+    let settings = LlmSettings::new(url, "canned-model").with_key(KEY).with_timeout(timeout);
+    let mut p = LlmPlanner::new(settings).expect("planner");
+    p.retry_pause = Duration::from_millis(10);
+    p
+}
+
+fn assert_no_key(text: &str) {
+    assert!(!text.contains(KEY), "the API key leaked into: {text}");
+}
+
+const GOOD: &str = r#"{"ops":[{"op":"translate","target":"double_bed-1","direction":"left","distance":0.3}]}"#;
+
+fn good_ops() -> Vec<EditOp> {
+    vec![EditOp::Translate { target: "double_bed-1".into(), direction: Direction::Left, distance: 0.3 }]
+}
+
+#[test]
+fn good_answer_is_used_and_request_is_well_formed() {
+    let server = Server::start(vec![Reply::content(GOOD)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let plan = p.plan(&bedroom(), "move the bed 30 cm to the left").expect("plan");
+    assert_eq!(plan.ops, good_ops());
+    assert!(plan.notes.iter().any(|n| n.contains("LLM")), "{:?}", plan.notes);
+    let reqs = server.requests();
+    assert_eq!(reqs.len(), 1);
+    let r = &reqs[0];
+    assert!(r.request_line.starts_with("POST /v1/chat/completions "), "{}", r.request_line);
+    assert_eq!(r.header("authorization"), Some(format!("Bearer {KEY}").as_str()));
+    let v = r.json();
+    assert_eq!(v["model"], "canned-model");
+    assert_eq!(v["response_format"]["type"], "json_object");
+    let system = v["messages"][0]["content"].as_str().unwrap();
+    for needle in ["double_bed-1", "nightstand-2", "translate", "closely left of", "position=", "yaw="] {
+        assert!(system.contains(needle), "system prompt lacks {needle}");
+    }
+    assert!(v["messages"][1]["content"].as_str().unwrap().contains("move the bed 30 cm to the left"));
+    assert_no_key(&r.body);
+    assert_no_key(&format!("{plan:?}"));
+}
+
+#[test]
+fn fenced_and_bare_array_answers_are_accepted() {
+    let fenced = format!("Here you go:\n```json\n{GOOD}\n```");
+    let bare = r#"[{"op":"rotate","target":"chair-1","angle":90}]"#;
+    let server = Server::start(vec![Reply::content(&fenced), Reply::content(bare)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    assert_eq!(p.plan(&bedroom(), "move the bed 30 cm left").unwrap().ops, good_ops());
+    let plan = p.plan(&bedroom(), "rotate the chair").unwrap();
+    assert_eq!(plan.ops, vec![EditOp::Rotate { target: "chair-1".into(), angle: 90.0 }]);
+}
+
+#[test]
+fn malformed_json_then_good_answer_retries_with_the_error() {
+    let server = Server::start(vec![Reply::content("{\"ops\": [ {\"op\": \"translate\", "), Reply::content(GOOD)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let plan = p.plan(&bedroom(), "move the bed 30 cm to the left").expect("plan");
+    assert_eq!(plan.ops, good_ops());
+    assert!(plan.notes.iter().any(|n| n.contains("asked again")), "{:?}", plan.notes);
+    let reqs = server.requests();
+    assert_eq!(reqs.len(), 2);
+    let follow = reqs[1].followups();
+    assert!(follow.contains("not valid JSON"), "retry message: {follow}");
+    // The model's bad answer is in the conversation too.
+    assert!(follow.contains("\"op\": \"translate\""), "{follow}");
+}
+
+#[test]
+fn wrong_ids_three_times_fall_back_to_rules() {
+    let bad = r#"{"ops":[{"op":"remove","target":"sofa-9"}]}"#;
+    let server =
+        Server::start(vec![Reply::content(bad), Reply::content(bad), Reply::content(bad), Reply::content(GOOD)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let scene = bedroom();
+    let plan = p.plan(&scene, "remove the stool").expect("fallback plan");
+    assert_eq!(plan.ops, RulesPlanner::new().plan(&scene, "remove the stool").unwrap().ops);
+    assert!(plan.notes[0].contains("offline rules planner") && plan.notes[0].contains("sofa-9"), "{:?}", plan.notes);
+    let reqs = server.requests();
+    assert_eq!(reqs.len(), 3, "one answer plus two retries");
+    assert!(reqs[1].followups().contains("no object with id \"sofa-9\""), "{}", reqs[1].followups());
+    assert!(reqs[2].followups().matches("rejected").count() >= 2);
+    for n in &plan.notes {
+        assert_no_key(n);
+    }
+}
+
+#[test]
+fn insane_numbers_are_rejected_and_retried() {
+    let bad = r#"[{"op":"scale","target":"desk-1","factor":500}]"#;
+    let ok = r#"[{"op":"scale","target":"desk-1","factor":1.2}]"#;
+    let server = Server::start(vec![Reply::content(bad), Reply::content(ok)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let plan = p.plan(&bedroom(), "make the desk bigger").unwrap();
+    assert_eq!(plan.ops, vec![EditOp::Scale { target: "desk-1".into(), factor: 1.2 }]);
+    assert!(server.requests()[1].followups().contains("scale factor"), "{}", server.requests()[1].followups());
+}
+
+#[test]
+fn slow_answer_times_out_and_falls_back() {
+    let server = Server::start(vec![Reply::content(GOOD).slow(Duration::from_secs(5))]);
+    let p = planner(&server.url(), Duration::from_millis(300));
+    let t = Instant::now();
+    let plan = p.plan(&bedroom(), "move the bed 30 cm to the left").expect("fallback plan");
+    assert!(t.elapsed() < Duration::from_secs(4), "took {:?}", t.elapsed());
+    assert_eq!(plan.ops, good_ops(), "the rules planner reads this command the same way");
+    assert!(plan.notes[0].contains("did not answer") && plan.notes[0].contains("offline"), "{:?}", plan.notes);
+    assert_eq!(server.requests().len(), 1, "a timeout is not retried");
+}
+
+#[test]
+fn http_500_is_retried_then_succeeds() {
+    let server = Server::start(vec![Reply::status(500, "{\"error\":\"overloaded\"}"), Reply::content(GOOD)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let plan = p.plan(&bedroom(), "move the bed 30 cm to the left").expect("plan");
+    assert_eq!(plan.ops, good_ops());
+    assert_eq!(server.requests().len(), 2);
+}
+
+#[test]
+fn http_500_three_times_falls_back_and_never_echoes_the_key() {
+    // A server that echoes the key back in its error must not get it into the notes.
+    let echo = format!("{{\"error\":\"bad key {KEY}\"}}");
+    let server = Server::start(vec![Reply::status(500, &echo), Reply::status(503, &echo), Reply::status(500, &echo)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let plan = p.plan(&bedroom(), "rotate the stool 45 degrees").expect("fallback plan");
+    assert_eq!(plan.ops, vec![EditOp::Rotate { target: "stool-1".into(), angle: 45.0 }]);
+    assert!(plan.notes[0].contains("HTTP 500") && plan.notes[0].contains("offline"), "{:?}", plan.notes);
+    assert_eq!(server.requests().len(), 3);
+    for n in &plan.notes {
+        assert_no_key(n);
+    }
+}
+
+#[test]
+fn unauthorized_falls_back_at_once() {
+    let server = Server::start(vec![Reply::status(401, "{\"error\":\"invalid api key\"}")]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let plan = p.plan(&bedroom(), "remove the stool").expect("fallback plan");
+    assert_eq!(plan.ops, vec![EditOp::Remove { target: "stool-1".into() }]);
+    assert!(plan.notes[0].contains("401"), "{:?}", plan.notes);
+    assert_eq!(server.requests().len(), 1);
+}
+
+#[test]
+fn server_rejecting_response_format_is_asked_without_it() {
+    let server = Server::start(vec![
+        Reply::status(400, "{\"error\":\"response_format is not supported\"}"),
+        Reply::content(GOOD),
+        Reply::content(GOOD),
+    ]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    assert_eq!(p.plan(&bedroom(), "move the bed 30 cm left").unwrap().ops, good_ops());
+    assert_eq!(p.plan(&bedroom(), "move the bed 30 cm left").unwrap().ops, good_ops());
+    let reqs = server.requests();
+    assert_eq!(reqs.len(), 3);
+    assert!(reqs[0].json().get("response_format").is_some());
+    assert!(reqs[1].json().get("response_format").is_none());
+    assert!(reqs[2].json().get("response_format").is_none(), "remembered for later requests");
+}
+
+#[test]
+fn connection_refused_falls_back() {
+    // A port that was just free: bind, read the port, close.
+    let port = TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+    let p = planner(&format!("http://127.0.0.1:{port}"), Duration::from_secs(5));
+    let t = Instant::now();
+    let plan = p.plan(&bedroom(), "move the bed 30 cm to the left").expect("fallback plan");
+    assert!(t.elapsed() < Duration::from_secs(4));
+    assert_eq!(plan.ops, good_ops());
+    assert!(plan.notes[0].contains("could not reach") && plan.notes[0].contains("offline"), "{:?}", plan.notes);
+}
+
+#[test]
+fn model_can_report_ambiguity() {
+    let amb = r#"{"ambiguous":{"mention":"the nightstand","candidates":["nightstand-1","nightstand-2"]}}"#;
+    let server = Server::start(vec![Reply::content(amb)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    match p.plan(&bedroom(), "remove the nightstand") {
+        Err(PlanError::Ambiguous { candidates, .. }) => assert_eq!(candidates, ["nightstand-1", "nightstand-2"]),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn fallback_keeps_rules_errors() {
+    let port = TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+    let p = planner(&format!("http://127.0.0.1:{port}"), Duration::from_secs(5));
+    let e = p.plan(&bedroom(), "remove the nightstand").unwrap_err();
+    assert_eq!(e.kind(), "ambiguous");
+    assert_no_key(&e.to_string());
+}
+
+#[test]
+fn key_is_redacted_everywhere() {
+    let settings = LlmSettings::new("http://127.0.0.1:9", "m").with_key(KEY);
+    assert_no_key(&format!("{settings:?}"));
+    let p = LlmPlanner::new(settings).unwrap();
+    assert_no_key(&format!("{p:?}"));
+    assert!(format!("{p:?}").contains("<redacted>"));
+}
+
+#[test]
+fn llm_plans_always_validate() {
+    // Whatever the canned model says, an Ok plan validates against the scene.
+    let answers = [
+        r#"[{"op":"add","category":"nightstand","description":"a nightstand","relation":"left of","reference":"double_bed-1"}]"#,
+        r#"[{"op":"add","category":"dining_table","description":"x","relation":"left of","reference":"double_bed-1"}]"#,
+        r#"[{"op":"translate","target":"double_bed-1","direction":"up","distance":1}]"#,
+        r#"{"ops": "move it"}"#,
+        "null",
+    ];
+    let server = Server::start(answers.iter().map(|a| Reply::content(a)).collect());
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let scene = bedroom();
+    let plan = p.plan(&scene, "add a nightstand left of the bed").unwrap();
+    assert!(check_ops(&scene, &plan.ops).is_ok());
+    let plan = p.plan(&scene, "add a nightstand left of the bed").unwrap();
+    assert!(check_ops(&scene, &plan.ops).is_ok());
+    assert!(plan.notes[0].contains("offline"), "{:?}", plan.notes);
+}
+
+/// Runs only with a real server: `EDITROOM_LLM_URL=http://127.0.0.1:8080 cargo test --test
+/// planner_llm real_local_model -- --nocapture` (see the README section on local models).
+#[test]
+fn real_local_model() {
+    let Some(settings) = LlmSettings::from_env() else {
+        println!(
+            "skipped: set EDITROOM_LLM_URL (and optionally EDITROOM_LLM_MODEL, EDITROOM_LLM_KEY) to run against a real model server"
+        );
+        return;
+    };
+    let p = LlmPlanner::new(settings).expect("planner");
+    let scene = bedroom();
+    for cmd in [
+        "move the bed 30 cm to the left",
+        "rotate the chair 90 degrees",
+        "remove the stool",
+        "add a lamp above the desk",
+    ] {
+        let t = Instant::now();
+        match p.plan(&scene, cmd) {
+            Ok(plan) => {
+                assert!(check_ops(&scene, &plan.ops).is_ok());
+                println!(
+                    "{cmd:?} → {} in {:?}; notes {:?}",
+                    serde_json::to_string(&plan.ops).unwrap(),
+                    t.elapsed(),
+                    plan.notes
+                );
+            }
+            Err(e) => println!("{cmd:?} → error {e} in {:?}", t.elapsed()),
+        }
+    }
+}
