@@ -1,0 +1,625 @@
+//! Target layout diffusion (DESIGN §7): Gaussian DDPM over each target object's 8-d box
+//! (position 3, size 3, cos/sin yaw, scaled to [−1, 1] by dataset bounds), ε-prediction,
+//! conditioned on the target graph (classes, codes, edges), the source scene (context nodes
+//! with clean boxes) and the command. Sampling by DDPM (100 respaced steps) or DDIM, in
+//! `Regenerate` mode (every box sampled) or `Preserve` mode (boxes of untouched objects held at
+//! their source values at every step, and exactly at the end — inpainting).
+
+use candle_core::{DType, Device, Module, Result, Tensor};
+use candle_nn::VarBuilder;
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use super::condition::{Condition, ConditionEncoder, EncodedCondition};
+use super::config::EditorConfig;
+use super::graph_diffusion::{block_edges, off_diagonal, role_ids, slot_encoding, GraphTensors};
+use super::graph_transformer::{BlockInputs, GraphTransformer, GraphTransformerDims};
+use super::layers::{batch_broadcast, layer_norm, randn_vec, Embed, Lin, TimestepEmbedding};
+use super::schedule::{DdimSampler, DdpmSampler, GaussianSampler, GaussianSchedule};
+use super::{StepReport, StepState};
+use crate::scene::{Object, RoomType};
+
+pub const BOX_DIM: usize = 8;
+
+/// Maps raw boxes `[x, y, z, w, h, d, cos yaw, sin yaw]` (metres, full extents) to [−1, 1] per
+/// component from dataset bounds (cos / sin are already in range and pass through).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BoxNormalizer {
+    pub pos_min: [f32; 3],
+    pub pos_max: [f32; 3],
+    pub size_min: [f32; 3],
+    pub size_max: [f32; 3],
+}
+
+impl BoxNormalizer {
+    pub fn from_bounds(pos_min: [f32; 3], pos_max: [f32; 3], size_min: [f32; 3], size_max: [f32; 3]) -> BoxNormalizer {
+        BoxNormalizer { pos_min, pos_max, size_min, size_max }
+    }
+
+    /// Bounds of the published 3D-FRONT splits (`shared/data/room_statistics.json`; sizes there
+    /// are half extents, doubled here). Prefer `fit` on the actual training set.
+    pub fn for_room(room: RoomType) -> BoxNormalizer {
+        let dbl = |h: [f32; 3]| [2.0 * h[0], 2.0 * h[1], 2.0 * h[2]];
+        match room {
+            RoomType::Bedroom => BoxNormalizer::from_bounds(
+                [-2.762_500_5, 0.045, -2.752_75],
+                [2.778_442, 3.624_839_6, 2.818_542_8],
+                dbl([0.039_982_88, 0.020_000_02, 0.012_772]),
+                dbl([2.8682, 1.770_065, 1.698_315]),
+            ),
+            RoomType::LivingRoom | RoomType::DiningRoom => BoxNormalizer::from_bounds(
+                [-5.6729, 0.0375, -5.7164],
+                [5.0967, 3.3577, 5.4049],
+                dbl([0.03999, 0.02, 0.03284]),
+                dbl([2.38027, 1.770_065, 1.322_429]),
+            ),
+        }
+    }
+
+    /// The tightest bounds around a set of raw boxes.
+    pub fn fit<'a>(boxes: impl IntoIterator<Item = &'a [f32; BOX_DIM]>) -> BoxNormalizer {
+        let mut n = BoxNormalizer { pos_min: [f32::MAX; 3], pos_max: [f32::MIN; 3], size_min: [f32::MAX; 3], size_max: [f32::MIN; 3] };
+        for b in boxes {
+            for i in 0..3 {
+                n.pos_min[i] = n.pos_min[i].min(b[i]);
+                n.pos_max[i] = n.pos_max[i].max(b[i]);
+                n.size_min[i] = n.size_min[i].min(b[3 + i]);
+                n.size_max[i] = n.size_max[i].max(b[3 + i]);
+            }
+        }
+        n
+    }
+
+    /// `[position, size, cos yaw, sin yaw]` of an object (yaw in degrees in the scene).
+    pub fn raw_box(obj: &Object) -> [f32; BOX_DIM] {
+        let r = obj.yaw.to_radians();
+        let (p, s) = (obj.position, obj.size);
+        [p[0], p[1], p[2], s[0], s[1], s[2], r.cos(), r.sin()]
+    }
+
+    fn scale(v: f32, lo: f32, hi: f32) -> f32 {
+        let span = (hi - lo).max(1e-6);
+        2.0 * (v - lo) / span - 1.0
+    }
+
+    fn unscale(v: f32, lo: f32, hi: f32) -> f32 {
+        let span = (hi - lo).max(1e-6);
+        (v + 1.0) / 2.0 * span + lo
+    }
+
+    pub fn normalize(&self, raw: &[f32; BOX_DIM]) -> [f32; BOX_DIM] {
+        let mut o = [0f32; BOX_DIM];
+        for i in 0..3 {
+            o[i] = Self::scale(raw[i], self.pos_min[i], self.pos_max[i]);
+            o[3 + i] = Self::scale(raw[3 + i], self.size_min[i], self.size_max[i]);
+        }
+        o[6] = raw[6];
+        o[7] = raw[7];
+        o
+    }
+
+    /// Back to metres; (cos, sin) renormalised to a unit vector.
+    pub fn denormalize(&self, n: &[f32; BOX_DIM]) -> [f32; BOX_DIM] {
+        let mut o = [0f32; BOX_DIM];
+        for i in 0..3 {
+            o[i] = Self::unscale(n[i], self.pos_min[i], self.pos_max[i]);
+            o[3 + i] = Self::unscale(n[3 + i], self.size_min[i], self.size_max[i]).max(1e-3);
+        }
+        let len = (n[6] * n[6] + n[7] * n[7]).sqrt();
+        (o[6], o[7]) = if len > 1e-6 { (n[6] / len, n[7] / len) } else { (1.0, 0.0) };
+        o
+    }
+
+    /// Yaw in degrees of a (raw or normalised) box.
+    pub fn yaw_degrees(b: &[f32; BOX_DIM]) -> f32 {
+        b[7].atan2(b[6]).to_degrees()
+    }
+}
+
+/// What is saved beside the layout model's weights: its config and the box bounds it was
+/// trained with (`checkpoint::save(dir, "bedroom/layout", &varmap, &meta, dtype)`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LayoutMeta {
+    pub config: EditorConfig,
+    pub normalizer: BoxNormalizer,
+}
+
+/// What a layout training step needs. Boxes are normalised; target classes/codes/edges come from
+/// the target graph (no mask tokens); padded slots have the empty class.
+#[derive(Debug, Clone)]
+pub struct LayoutBatch {
+    pub target: GraphTensors,
+    /// `[B, N, 8]` f32.
+    pub target_boxes: Tensor,
+    pub source: GraphTensors,
+    pub source_boxes: Tensor,
+    pub cond: Condition,
+}
+
+/// The random parts of one layout training step (seeded, CPU): timesteps in `0..T`, ε, and the
+/// CFG drops (`layout_cfg_drop_prob` each; a dropped source keeps its graph, loses its boxes).
+#[derive(Debug, Clone)]
+pub struct LayoutNoise {
+    pub t: Vec<usize>,
+    /// `[B, N, 8]`.
+    pub eps: Vec<f32>,
+    pub text_keep: Vec<f32>,
+    pub source_keep: Vec<f32>,
+}
+
+impl LayoutNoise {
+    pub fn draw(rng: &mut dyn rand::RngCore, cfg: &EditorConfig, batch: usize, n: usize) -> LayoutNoise {
+        let t: Vec<usize> = (0..batch).map(|_| rng.random_range(0..cfg.layout_train_steps)).collect();
+        Self::draw_at(rng, cfg, n, &t)
+    }
+
+    pub fn draw_at(rng: &mut dyn rand::RngCore, cfg: &EditorConfig, n: usize, t: &[usize]) -> LayoutNoise {
+        let b = t.len();
+        let eps = randn_vec(rng, b * n * BOX_DIM);
+        let p = cfg.layout_cfg_drop_prob;
+        let text_keep = (0..b).map(|_| if rng.random::<f32>() < p { 0.0 } else { 1.0 }).collect();
+        let source_keep = (0..b).map(|_| if rng.random::<f32>() < p { 0.0 } else { 1.0 }).collect();
+        LayoutNoise { t: t.to_vec(), eps, text_keep, source_keep }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct LayoutLoss {
+    /// Σ over the 8 box components of the squared ε error, averaged over real target boxes.
+    pub total: Tensor,
+    pub pos: f32,
+    pub size: f32,
+    pub angle: f32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LayoutSamplerKind {
+    Ddpm,
+    Ddim,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct LayoutSampleOptions {
+    pub sampler: LayoutSamplerKind,
+    pub steps: usize,
+    /// CFG scale: `ε = ε_u + s (ε_c − ε_u)` (1 = conditional only).
+    pub guidance: f32,
+}
+
+impl LayoutSampleOptions {
+    pub fn from_config(cfg: &EditorConfig) -> LayoutSampleOptions {
+        let sampler = if cfg.layout_ddim { LayoutSamplerKind::Ddim } else { LayoutSamplerKind::Ddpm };
+        LayoutSampleOptions { sampler, steps: cfg.layout_sample_steps, guidance: cfg.layout_guidance }
+    }
+}
+
+/// Which boxes the sampler generates.
+#[derive(Debug, Clone, Copy)]
+pub enum LayoutMode<'a> {
+    /// Sample every real target box.
+    Regenerate,
+    /// `[B][N]`: slots the op does not touch (real objects present in both source and target at
+    /// the same slot). Their boxes are held at the source box, noised to the current timestep,
+    /// at every step, and set to it exactly at the end: they come out bit-identical.
+    Preserve(&'a [Vec<bool>]),
+}
+
+/// The target-layout denoiser.
+#[derive(Debug, Clone)]
+pub struct LayoutDiffusion {
+    cfg: EditorConfig,
+    cond: ConditionEncoder,
+    class_emb: Embed,
+    code_emb: Embed,
+    node_in: Lin,
+    role: Embed,
+    edge_emb: Embed,
+    time: TimestepEmbedding,
+    trunk: GraphTransformer,
+    head: Lin,
+    schedule: GaussianSchedule,
+}
+
+impl LayoutDiffusion {
+    pub fn new(vb: VarBuilder, cfg: &EditorConfig) -> Result<LayoutDiffusion> {
+        cfg.validate().map_err(candle_core::Error::Msg)?;
+        let (w, e, k) = (cfg.width, cfg.edge_width, cfg.code_len);
+        let dims = GraphTransformerDims {
+            width: w,
+            edge_width: e,
+            heads: cfg.heads,
+            layers: cfg.layers,
+            ff_mult: cfg.ff_mult,
+            edge_ff_mult: cfg.edge_ff_mult,
+            t_dim: cfg.t_dim,
+            ctx_dim: cfg.text_width,
+            last_updates_edges: false,
+        };
+        Ok(LayoutDiffusion {
+            cfg: cfg.clone(),
+            cond: ConditionEncoder::new(cfg, vb.pp("cond"))?,
+            class_emb: Embed::new(cfg.num_classes + 1, w, vb.pp("class_emb"))?,
+            code_emb: Embed::new(cfg.codebook_size + 1, cfg.code_dim, vb.pp("code_emb"))?,
+            node_in: Lin::new(w + k * cfg.code_dim + BOX_DIM, w, true, vb.pp("node_in"))?,
+            role: Embed::new(2, w, vb.pp("role"))?,
+            edge_emb: Embed::new(cfg.num_relations + 1, e, vb.pp("edge_emb"))?,
+            time: TimestepEmbedding::new(cfg.t_dim, vb.pp("time"))?,
+            trunk: GraphTransformer::new(&dims, vb.pp("trunk"))?,
+            head: Lin::new(w, BOX_DIM, true, vb.pp("head"))?,
+            schedule: GaussianSchedule::linear(cfg.layout_train_steps, 1e-4, 0.02),
+        })
+    }
+
+    pub fn config(&self) -> &EditorConfig {
+        &self.cfg
+    }
+
+    pub fn schedule(&self) -> &GaussianSchedule {
+        &self.schedule
+    }
+
+    pub fn encode_condition(&self, cond: &Condition) -> Result<EncodedCondition> {
+        self.cond.encode(cond)
+    }
+
+    /// Predicted noise `[B, N, 8]` (zero on padded target slots) for noisy target boxes at
+    /// timesteps `t` (`0..T`, one per example).
+    #[allow(clippy::too_many_arguments)]
+    pub fn forward(
+        &self,
+        noisy_boxes: &Tensor,
+        t: &[usize],
+        target: &GraphTensors,
+        source: &GraphTensors,
+        source_boxes: &Tensor,
+        enc: &EncodedCondition,
+        text_keep: &Tensor,
+        source_keep: &Tensor,
+    ) -> Result<Tensor> {
+        let cfg = &self.cfg;
+        let (b, n) = target.classes.dims2()?;
+        let dev = target.classes.device().clone();
+        let k = cfg.code_len;
+        let enc = enc.with_keep(text_keep)?;
+        // Dropping the source (CFG) zeroes its boxes, as the reference; its graph stays.
+        let src_boxes = source_boxes.broadcast_mul(&batch_broadcast(source_keep, 3)?)?;
+
+        let classes = Tensor::cat(&[&target.classes, &source.classes], 1)?;
+        let codes = Tensor::cat(&[&target.codes, &source.codes], 1)?;
+        let boxes = Tensor::cat(&[noisy_boxes, &src_boxes], 1)?;
+        let code_feat = self.code_emb.forward(&codes)?.reshape((b, 2 * n, k * cfg.code_dim))?;
+        let x = self.node_in.forward(&Tensor::cat(&[&self.class_emb.forward(&classes)?, &code_feat, &boxes], 2)?)?;
+        let mut x = x
+            .broadcast_add(&slot_encoding(n, cfg.width, &dev)?)?
+            .add(&self.role.forward(&role_ids(b, n, &dev)?)?)?;
+        if let (Some(ft), Some(fs)) = (&enc.flags_target, &enc.flags_source) {
+            x = (x + Tensor::cat(&[ft, fs], 1)?)?;
+        }
+        let edges = block_edges(&target.edges, &source.edges, cfg.edge_empty())?;
+        let e = self.edge_emb.forward(&edges)?.broadcast_mul(&off_diagonal(2 * n, &dev)?)?;
+        let tgt_mask = target.classes.ne(cfg.node_empty())?.to_dtype(DType::F32)?;
+        let src_mask = source.classes.ne(cfg.node_empty())?.to_dtype(DType::F32)?;
+        let node_mask = Tensor::cat(&[&tgt_mask, &src_mask], 1)?;
+        let tf: Vec<f32> = t.iter().map(|&t| t as f32).collect();
+        let mut t_emb = self.time.forward(&tf, &dev)?;
+        if let Some(op) = &enc.op_t {
+            t_emb = (t_emb + op)?;
+        }
+        let io = BlockInputs { t_emb: &t_emb, ctx: &enc.ctx, ctx_mask: &enc.ctx_mask, node_mask: &node_mask };
+        let (x, _) = self.trunk.forward(&x, &e, &io)?;
+        let eps = self.head.forward(&layer_norm(&x.narrow(1, 0, n)?)?)?;
+        eps.broadcast_mul(&tgt_mask.unsqueeze(2)?)
+    }
+
+    /// ε-prediction loss on the real target boxes.
+    pub fn loss(&self, batch: &LayoutBatch, noise: &LayoutNoise) -> Result<LayoutLoss> {
+        let dev = batch.target_boxes.device();
+        let (b, n, _) = batch.target_boxes.dims3()?;
+        let eps = Tensor::from_slice(&noise.eps, (b, n, BOX_DIM), dev)?;
+        let noisy = self.schedule.q_sample(&batch.target_boxes, &eps, &noise.t)?;
+        let enc = self.encode_condition(&batch.cond)?;
+        let tk = Tensor::from_slice(&noise.text_keep, b, dev)?;
+        let sk = Tensor::from_slice(&noise.source_keep, b, dev)?;
+        let pred = self.forward(&noisy, &noise.t, &batch.target, &batch.source, &batch.source_boxes, &enc, &tk, &sk)?;
+        let mask = batch.target.classes.ne(self.cfg.node_empty())?.to_dtype(DType::F32)?.unsqueeze(2)?;
+        let count = f64::from(mask.sum_all()?.to_scalar::<f32>()?.max(1.0));
+        let sq = (pred - eps)?.sqr()?.broadcast_mul(&mask)?;
+        let part = |a: usize, l: usize| -> Result<f32> { (sq.narrow(2, a, l)?.sum_all()? / count)?.to_scalar::<f32>() };
+        Ok(LayoutLoss { pos: part(0, 3)?, size: part(3, 3)?, angle: part(6, 2)?, total: (sq.sum_all()? / count)? })
+    }
+
+    /// Guided noise `ε = ε_u + s (ε_c − ε_u)`, `ε_u` without text (+ op) and with the source boxes
+    /// zeroed (the reference's unconditional branch); `s = 1` runs only the conditional pass.
+    #[allow(clippy::too_many_arguments)]
+    pub fn guided_eps(
+        &self,
+        noisy_boxes: &Tensor,
+        t: &[usize],
+        target: &GraphTensors,
+        source: &GraphTensors,
+        source_boxes: &Tensor,
+        enc: &EncodedCondition,
+        scale: f32,
+    ) -> Result<Tensor> {
+        let b = target.batch();
+        let dev = noisy_boxes.device();
+        if scale == 1.0 {
+            let one = Tensor::ones(b, DType::F32, dev)?;
+            return self.forward(noisy_boxes, t, target, source, source_boxes, enc, &one, &one);
+        }
+        let keep: Vec<f32> = (0..2 * b).map(|i| if i < b { 0.0 } else { 1.0 }).collect();
+        let keep = Tensor::from_vec(keep, 2 * b, dev)?;
+        let tt: Vec<usize> = t.iter().chain(t.iter()).copied().collect();
+        let both = self.forward(
+            &Tensor::cat(&[noisy_boxes, noisy_boxes], 0)?,
+            &tt,
+            &target.repeat(2)?,
+            &source.repeat(2)?,
+            &Tensor::cat(&[source_boxes, source_boxes], 0)?,
+            &enc.repeat(2)?,
+            &keep,
+            &keep,
+        )?;
+        let (u, c) = (both.narrow(0, 0, b)?, both.narrow(0, b, b)?);
+        &u + ((c - &u)? * scale as f64)?
+    }
+
+    /// Samples normalised target boxes `[B, N, 8]` (zero on padded slots), calling `report` after
+    /// every step with the current boxes and the current clean estimate x̂_0 (normalised; see
+    /// `BoxNormalizer::denormalize`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample(
+        &self,
+        target: &GraphTensors,
+        source: &GraphTensors,
+        source_boxes: &Tensor,
+        cond: &Condition,
+        mode: LayoutMode,
+        opts: &LayoutSampleOptions,
+        rng: &mut dyn rand::RngCore,
+        report: &mut dyn FnMut(StepReport),
+    ) -> Result<Tensor> {
+        let (b, n) = target.classes.dims2()?;
+        let dev = target.classes.device().clone();
+        let sampler: Box<dyn GaussianSampler> = match opts.sampler {
+            LayoutSamplerKind::Ddpm => Box::new(DdpmSampler::new(self.schedule.clone(), opts.steps)),
+            LayoutSamplerKind::Ddim => Box::new(DdimSampler::new(self.schedule.clone(), opts.steps)),
+        };
+        let enc = self.encode_condition(cond)?;
+        let mask = target.classes.ne(self.cfg.node_empty())?.to_dtype(DType::F32)?.unsqueeze(2)?;
+        let shape = (b, n, BOX_DIM);
+        let preserve = match mode {
+            LayoutMode::Regenerate => None,
+            LayoutMode::Preserve(p) => {
+                if p.len() != b || p.iter().any(|r| r.len() != n) {
+                    candle_core::bail!("preserve mask must be [{b}][{n}]");
+                }
+                let v: Vec<u8> = p.iter().flat_map(|r| r.iter().flat_map(|&x| [u8::from(x); BOX_DIM])).collect();
+                Some(Tensor::from_vec(v, shape, &dev)?)
+            }
+        };
+        let hold = |x: &Tensor, value: &Tensor| -> Result<Tensor> {
+            match &preserve {
+                Some(p) => p.where_cond(value, x),
+                None => Ok(x.clone()),
+            }
+        };
+        let randn = |rng: &mut dyn rand::RngCore| Tensor::from_vec(randn_vec(rng, b * n * BOX_DIM), shape, &dev);
+        let mut x = randn(rng)?.broadcast_mul(&mask)?;
+        let total = sampler.timesteps().len();
+        for k in 0..total {
+            let t = sampler.timesteps()[k];
+            if preserve.is_some() {
+                let noised = self.schedule.q_sample(source_boxes, &randn(rng)?, &vec![t; b])?;
+                x = hold(&x, &noised)?;
+            }
+            let eps = self.guided_eps(&x, &vec![t; b], target, source, source_boxes, &enc, opts.guidance)?;
+            let noise = if sampler.needs_noise(k) { Some(randn(rng)?) } else { None };
+            let x0 = self.schedule.predict_x0(&x, &eps, t, true)?;
+            x = sampler.step(k, &eps, &x, noise.as_ref())?.broadcast_mul(&mask)?;
+            let to_rows = |v: &Tensor| -> Result<Vec<Vec<[f32; BOX_DIM]>>> {
+                let v = hold(&v.broadcast_mul(&mask)?, source_boxes)?.flatten_all()?.to_vec1::<f32>()?;
+                Ok(v.chunks(n * BOX_DIM).map(|r| r.chunks(BOX_DIM).map(|c| c.try_into().unwrap()).collect()).collect())
+            };
+            report(StepReport { step: k + 1, total, state: StepState::Layout { boxes: to_rows(&x)?, predicted: to_rows(&x0)? } });
+        }
+        hold(&x, source_boxes)
+    }
+}
+
+/// A `[B, N, 8]` tensor from normalised boxes per slot (`None` = padded slot, zeros).
+pub fn boxes_tensor(rows: &[Vec<Option<[f32; BOX_DIM]>>], dev: &Device) -> Result<Tensor> {
+    let b = rows.len();
+    let n = rows.first().map_or(0, |r| r.len());
+    let v: Vec<f32> = rows.iter().flat_map(|r| r.iter().flat_map(|x| x.unwrap_or([0.0; BOX_DIM]))).collect();
+    Tensor::from_vec(v, (b, n, BOX_DIM), dev)
+}
+
+#[cfg(test)]
+#[allow(clippy::needless_range_loop)]
+mod tests {
+    use super::*;
+    use crate::model::graph_diffusion::tests::{assert_all_params_have_gradients, random_graph, tiny_cfg, toy_condition};
+    use crate::model::graph_diffusion::SlotGraph;
+    use candle_nn::{Optimizer, VarMap};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn toy_layout(cfg: &EditorConfig, b: usize, seed: u64, dev: &Device) -> LayoutBatch {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let n = cfg.max_nodes;
+        let src: Vec<SlotGraph> = (0..b).map(|_| random_graph(&mut rng, cfg, n, n - 1)).collect();
+        let boxes = |rng: &mut ChaCha8Rng, g: &SlotGraph| -> Vec<Option<[f32; 8]>> {
+            (0..n)
+                .map(|i| {
+                    (g.classes[i] != cfg.node_empty()).then(|| {
+                        let mut b = [0f32; 8];
+                        for v in b.iter_mut().take(6) {
+                            *v = rng.random_range(-0.9..0.9);
+                        }
+                        let a: f32 = rng.random_range(0.0..std::f32::consts::TAU);
+                        (b[6], b[7]) = (a.cos(), a.sin());
+                        b
+                    })
+                })
+                .collect()
+        };
+        let sb: Vec<_> = src.iter().map(|g| boxes(&mut rng, g)).collect();
+        let mut tb = sb.clone();
+        for r in &mut tb {
+            if let Some(b0) = r[0].as_mut() {
+                b0[0] = (b0[0] + 0.3).min(1.0);
+            }
+        }
+        LayoutBatch {
+            target: GraphTensors::from_slots(&src, dev).unwrap(),
+            target_boxes: boxes_tensor(&tb, dev).unwrap(),
+            source: GraphTensors::from_slots(&src, dev).unwrap(),
+            source_boxes: boxes_tensor(&sb, dev).unwrap(),
+            cond: toy_condition(cfg, b, n, dev),
+        }
+    }
+
+    fn model(cfg: &EditorConfig) -> (VarMap, LayoutDiffusion) {
+        let vm = VarMap::new();
+        let m = LayoutDiffusion::new(VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu), cfg).unwrap();
+        (vm, m)
+    }
+
+    #[test]
+    fn normalizer_round_trips() {
+        let n = BoxNormalizer::for_room(RoomType::Bedroom);
+        let raw = [0.5f32, 0.55, -0.75, 1.9, 1.1, 2.15, 0.0, 1.0];
+        let z = n.normalize(&raw);
+        assert!(z.iter().all(|v| (-1.0..=1.0).contains(v)));
+        let back = n.denormalize(&z);
+        for i in 0..8 {
+            assert!((back[i] - raw[i]).abs() < 1e-5);
+        }
+        assert!((BoxNormalizer::yaw_degrees(&raw) - 90.0).abs() < 1e-4);
+        let f = BoxNormalizer::fit([&raw, &[0.0; 8]]);
+        assert_eq!(f.normalize(&raw)[0], 1.0);
+    }
+
+    #[test]
+    fn forward_shapes_and_padding() {
+        let dev = Device::Cpu;
+        let cfg = tiny_cfg();
+        let (_vm, m) = model(&cfg);
+        let batch = toy_layout(&cfg, 2, 1, &dev);
+        let enc = m.encode_condition(&batch.cond).unwrap();
+        let one = Tensor::ones(2, DType::F32, &dev).unwrap();
+        let x = Tensor::randn(0f32, 1.0, (2, 4, 8), &dev).unwrap();
+        let a = m.forward(&x, &[10, 500], &batch.target, &batch.source, &batch.source_boxes, &enc, &one, &one).unwrap();
+        assert_eq!(a.dims(), &[2, 4, 8]);
+        let av = a.to_vec3::<f32>().unwrap();
+        assert!(av[0][3].iter().all(|&v| v == 0.0), "padded target slot predicts zero");
+        // Change the padded slot 3's noisy box and source box: real outputs identical.
+        let mut xv = x.to_vec3::<f32>().unwrap();
+        let mut sv = batch.source_boxes.to_vec3::<f32>().unwrap();
+        for bi in 0..2 {
+            xv[bi][3] = vec![3.0; 8];
+            sv[bi][3] = vec![-2.0; 8];
+        }
+        let x2 = Tensor::new(xv, &dev).unwrap();
+        let s2 = Tensor::new(sv, &dev).unwrap();
+        let b2 = m.forward(&x2, &[10, 500], &batch.target, &batch.source, &s2, &enc, &one, &one).unwrap();
+        assert_eq!(av, b2.to_vec3::<f32>().unwrap());
+        let c = m.forward(&x, &[11, 500], &batch.target, &batch.source, &batch.source_boxes, &enc, &one, &one).unwrap();
+        assert_ne!(av, c.to_vec3::<f32>().unwrap());
+    }
+
+    #[test]
+    fn every_parameter_gets_a_gradient_and_loss_falls() {
+        let dev = Device::Cpu;
+        let cfg = tiny_cfg();
+        let (vm, m) = model(&cfg);
+        let batch = toy_layout(&cfg, 3, 2, &dev);
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let mut noise = LayoutNoise::draw_at(&mut rng, &cfg, 4, &[100, 400, 900]);
+        noise.text_keep = vec![1.0; 3];
+        noise.source_keep = vec![1.0; 3];
+        let l = m.loss(&batch, &noise).unwrap();
+        assert!(l.pos > 0.0 && l.size > 0.0 && l.angle > 0.0);
+        assert_all_params_have_gradients(&vm, &l.total);
+
+        let mut opt = candle_nn::AdamW::new(vm.all_vars(), candle_nn::ParamsAdamW { lr: 3e-3, weight_decay: 0.0, ..Default::default() }).unwrap();
+        let mut losses = Vec::new();
+        for _ in 0..30 {
+            let l = m.loss(&batch, &noise).unwrap();
+            losses.push(l.total.to_scalar::<f32>().unwrap());
+            opt.backward_step(&l.total).unwrap();
+        }
+        assert!(*losses.last().unwrap() < 0.5 * losses[0], "loss did not fall: {losses:?}");
+    }
+
+    #[test]
+    fn guidance_scale_reduces_to_single_passes() {
+        let dev = Device::Cpu;
+        let cfg = tiny_cfg();
+        let (_vm, m) = model(&cfg);
+        let batch = toy_layout(&cfg, 2, 3, &dev);
+        let enc = m.encode_condition(&batch.cond).unwrap();
+        let x = Tensor::randn(0f32, 1.0, (2, 4, 8), &dev).unwrap();
+        let t = [300, 300];
+        let single = |k: f32| {
+            let keep = Tensor::new(&[k, k], &dev).unwrap();
+            m.forward(&x, &t, &batch.target, &batch.source, &batch.source_boxes, &enc, &keep, &keep).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap()
+        };
+        let guided = |s: f32| {
+            m.guided_eps(&x, &t, &batch.target, &batch.source, &batch.source_boxes, &enc, s).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap()
+        };
+        let close = |a: &[f32], b: &[f32]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-5);
+        assert!(close(&guided(0.0), &single(0.0)));
+        assert!(close(&guided(1.0), &single(1.0)));
+        assert!(!close(&single(0.0), &single(1.0)));
+        let (g, u, c) = (guided(1.2), single(0.0), single(1.0));
+        for i in 0..g.len() {
+            assert!((g[i] - (u[i] + 1.2 * (c[i] - u[i]))).abs() < 1e-4);
+        }
+    }
+
+    #[test]
+    fn preserve_mode_keeps_untouched_boxes_bit_identical() {
+        let dev = Device::Cpu;
+        let cfg = tiny_cfg();
+        let (_vm, m) = model(&cfg);
+        let batch = toy_layout(&cfg, 2, 5, &dev);
+        let preserve = vec![vec![false, true, true, false], vec![true, false, true, false]];
+        for sampler in [LayoutSamplerKind::Ddpm, LayoutSamplerKind::Ddim] {
+            let opts = LayoutSampleOptions { sampler, steps: 8, guidance: 1.2 };
+            let mut rng = ChaCha8Rng::seed_from_u64(7);
+            let mut reports = Vec::new();
+            let out = m
+                .sample(&batch.target, &batch.source, &batch.source_boxes, &batch.cond, LayoutMode::Preserve(&preserve), &opts, &mut rng, &mut |r| {
+                    reports.push(r)
+                })
+                .unwrap();
+            assert_eq!(reports.len(), 8);
+            let o = out.to_vec3::<f32>().unwrap();
+            let s = batch.source_boxes.to_vec3::<f32>().unwrap();
+            for bi in 0..2 {
+                for i in 0..4 {
+                    if preserve[bi][i] {
+                        let (a, b): (Vec<u32>, Vec<u32>) =
+                            (o[bi][i].iter().map(|v| v.to_bits()).collect(), s[bi][i].iter().map(|v| v.to_bits()).collect());
+                        assert_eq!(a, b, "slot {bi}/{i} not bit-identical");
+                    }
+                }
+                assert_ne!(o[bi][if bi == 0 { 0 } else { 1 }], s[bi][if bi == 0 { 0 } else { 1 }], "edited slot is sampled");
+                assert!(o[bi][3].iter().all(|&v| v == 0.0), "padded slot is zero");
+            }
+            let StepState::Layout { boxes, predicted } = &reports[3].state else { panic!("layout report") };
+            assert_eq!(boxes[0][1].to_vec(), s[0][1]);
+            assert_eq!(predicted.len(), 2);
+            // Regenerate mode samples everything.
+            let mut rng = ChaCha8Rng::seed_from_u64(7);
+            let r = m
+                .sample(&batch.target, &batch.source, &batch.source_boxes, &batch.cond, LayoutMode::Regenerate, &opts, &mut rng, &mut |_| {})
+                .unwrap()
+                .to_vec3::<f32>()
+                .unwrap();
+            assert_ne!(r[0][1], s[0][1]);
+        }
+    }
+}
