@@ -8,3 +8,9 @@ pub mod scene;
 pub mod ops;
 pub mod report;
 pub mod model;
+pub mod data;
+pub mod planner;
+pub mod catalog;
+pub mod render;
+#[cfg(feature = "gui")]
+pub mod app;

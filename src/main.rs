@@ -94,6 +94,13 @@ enum Bench {
         msaa: u32,
         #[arg(long)]
         bundled_only: bool,
+        /// shaded, flat or boxes.
+        #[arg(long, default_value = "shaded")]
+        style: editroom::render::Style,
+        #[arg(long)]
+        no_shadows: bool,
+        #[arg(long)]
+        no_grid: bool,
     },
 }
 
@@ -153,10 +160,11 @@ fn main() -> ExitCode {
         #[cfg(feature = "gui")]
         Some(Command::Open { file }) => editroom::app::run_file(&file),
         #[cfg(feature = "gui")]
-        Some(Command::Bench { what: Bench::Render { scene, width, height, frames, msaa, bundled_only } }) => {
+        Some(Command::Bench { what: Bench::Render { scene, width, height, frames, msaa, bundled_only, style, no_shadows, no_grid } }) => {
+            let options = editroom::render::RenderOptions { style, shadows: !no_shadows, grid: !no_grid, ..Default::default() };
             let scene = scene.unwrap_or_else(|| editroom::catalog::paths::assets_dir().join("scenes/living_room.room.json"));
             let catalog = if bundled_only { editroom::catalog::Catalog::bundled() } else { editroom::catalog::Catalog::standard() };
-            editroom::render::offscreen::bench_scene_file(&scene, width, height, frames, msaa, &catalog).map(|r| println!("{r}"))
+            editroom::render::offscreen::bench_scene_file(&scene, width, height, frames, msaa, options, &catalog).map(|r| println!("{r}"))
         }
     };
     match result {

@@ -1,0 +1,137 @@
+//! The catalog browser: filter by text and category, thumbnails, and "add" into the room (at the
+//! free spot nearest the camera's target). Also imports OBJ/glTF models.
+
+use std::collections::HashMap;
+
+use super::edit::Edit;
+use super::state::AppState;
+use crate::catalog::{CatalogItem, Sidecar};
+use crate::scene::Category;
+
+#[derive(Default)]
+pub struct CatalogPanel {
+    thumbs: HashMap<String, Option<egui::TextureHandle>>,
+    import_category: Option<Category>,
+}
+
+const THUMB: f32 = 44.0;
+
+impl CatalogPanel {
+    fn thumb(&mut self, ctx: &egui::Context, state: &AppState, item: &CatalogItem) -> Option<egui::TextureHandle> {
+        if let Some(t) = self.thumbs.get(&item.id) {
+            return t.clone();
+        }
+        let t = state.catalog.icon(&item.id).map(|img| {
+            let ci = egui::ColorImage::from_rgba_unmultiplied([img.width as usize, img.height as usize], &img.rgba);
+            ctx.load_texture(format!("thumb:{}", item.id), ci, egui::TextureOptions::LINEAR)
+        });
+        self.thumbs.insert(item.id.clone(), t.clone());
+        t
+    }
+
+    pub fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState) {
+        ui.heading("Catalog");
+        let room = state.scene.room.room_type;
+        ui.horizontal(|ui| {
+            ui.add(egui::TextEdit::singleline(&mut state.catalog_filter.text).hint_text("search").desired_width(110.0));
+            let label = state.catalog_filter.category.map(|c| c.label()).unwrap_or_else(|| "all".into());
+            egui::ComboBox::new("cat-filter", "kind").selected_text(label).width(100.0).show_ui(ui, |ui| {
+                ui.selectable_value(&mut state.catalog_filter.category, None, "all");
+                for &c in room.categories() {
+                    ui.selectable_value(&mut state.catalog_filter.category, Some(c), c.label());
+                }
+            });
+        });
+        ui.checkbox(&mut state.catalog_filter.with_mesh_only, "models only (hide the 3,417 descriptions)");
+
+        let needle = state.catalog_filter.text.to_lowercase();
+        let filter = state.catalog_filter.clone();
+        let catalog = state.catalog.clone();
+        let items: Vec<&CatalogItem> = catalog
+            .items()
+            .iter()
+            .filter(|i| room.allows(i.category))
+            .filter(|i| filter.category.is_none_or(|c| i.category == c))
+            .filter(|i| !filter.with_mesh_only || i.has_own_mesh())
+            .filter(|i| needle.is_empty() || i.name.to_lowercase().contains(&needle) || i.description.to_lowercase().contains(&needle) || i.category.name().contains(&needle))
+            .collect();
+        ui.label(egui::RichText::new(format!("{} items", items.len())).small().weak());
+        let row_h = THUMB + 6.0;
+        let mut add: Option<Edit> = None;
+        egui::ScrollArea::vertical().max_height(ui.available_height() - 90.0).auto_shrink([false, false]).show_rows(ui, row_h, items.len(), |ui, range| {
+            for item in &items[range] {
+                ui.horizontal(|ui| {
+                    ui.set_height(THUMB);
+                    match self.thumb(ui.ctx(), state, item) {
+                        Some(t) => {
+                            ui.add(egui::Image::new(&t).fit_to_exact_size(egui::vec2(THUMB, THUMB)));
+                        }
+                        None => {
+                            let (r, _) = ui.allocate_exact_size(egui::vec2(THUMB, THUMB), egui::Sense::hover());
+                            let c = crate::render::category_color(item.category);
+                            ui.painter().rect_filled(r.shrink(6.0), 4.0, egui::Color32::from_rgb((c[0] * 255.0) as u8, (c[1] * 255.0) as u8, (c[2] * 255.0) as u8));
+                        }
+                    }
+                    ui.vertical(|ui| {
+                        let r = ui.label(egui::RichText::new(&item.name).strong());
+                        r.on_hover_text(format!("{}\n{}", item.description, item.attribution()));
+                        ui.label(egui::RichText::new(format!("{} · {:.2}×{:.2}×{:.2} m", item.category.label(), item.size[0], item.size[1], item.size[2])).small().weak());
+                    });
+                    ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                        if ui.button("Add").on_hover_text("add to the room").clicked() {
+                            let t = state.camera.target;
+                            add = Some(Edit::Add { category: item.category, description: item.description.clone(), size: item.size, asset: Some(item.id.clone()), near: [t[0], t[2]] });
+                        }
+                    });
+                });
+            }
+        });
+        if let Some(e) = add {
+            let _ = state.execute(e);
+        }
+
+        ui.separator();
+        ui.horizontal(|ui| {
+            let label = self.import_category.map(|c| c.label()).unwrap_or_else(|| "category…".into());
+            egui::ComboBox::new("import-cat", "as").selected_text(label).width(100.0).show_ui(ui, |ui| {
+                for &c in room.categories() {
+                    ui.selectable_value(&mut self.import_category, Some(c), c.label());
+                }
+            });
+            let can = self.import_category.is_some();
+            if ui.add_enabled(can, egui::Button::new("Import model…")).on_disabled_hover_text("choose its category first").clicked() {
+                self.import(state);
+            }
+        });
+        // Attribution of the sources in use (CC-BY libraries must be credited).
+        let libs: Vec<String> = state.catalog.libraries().iter().map(|l| format!("{} — {}", l.name, l.license)).collect();
+        if !libs.is_empty() {
+            egui::CollapsingHeader::new(egui::RichText::new(format!("{} furniture libraries (credits)", libs.len())).small()).show(ui, |ui| {
+                ui.label(egui::RichText::new("Bundled starter set: Blend Swap CC-0 models (see assets/catalog/CREDITS.md)").small());
+                for l in libs {
+                    ui.label(egui::RichText::new(l).small());
+                }
+            });
+        }
+    }
+
+    fn import(&mut self, state: &mut AppState) {
+        let Some(category) = self.import_category else { return };
+        let Some(path) = rfd::FileDialog::new().add_filter("3D model", &["obj", "gltf", "glb"]).pick_file() else {
+            state.status = "no file chosen (if no dialog appeared: install xdg-desktop-portal or zenity)".into();
+            return;
+        };
+        let Some(cat) = std::sync::Arc::get_mut(&mut state.catalog) else {
+            state.status = "the catalog is busy; try again".into();
+            return;
+        };
+        match cat.import_model(&path, category, &Sidecar::default()) {
+            Ok(id) => {
+                state.status = format!("imported {} as {id}", path.display());
+                state.catalog_filter.text.clear();
+                state.catalog_filter.category = Some(category);
+            }
+            Err(e) => state.status = format!("import failed: {e}"),
+        }
+    }
+}

@@ -1,0 +1,133 @@
+//! The inspector: category, description, position, size and yaw of the selection, editable.
+//! Dragging a number previews; releasing (or typing a value) records one undo step.
+
+use super::edit::Edit;
+use super::state::AppState;
+
+#[derive(Default)]
+pub struct Inspector {
+    /// The description being typed, for which object.
+    desc: Option<(String, String)>,
+}
+
+impl Inspector {
+    pub fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState) {
+        ui.heading("Inspector");
+        let Some(o) = state.selected().cloned() else {
+            ui.label("Click an object to select it.");
+            ui.add_space(6.0);
+            ui.label(egui::RichText::new("Drag: move · Shift+drag: rotate · Ctrl+drag: scale\nDel: delete · Ctrl+D: duplicate · Ctrl+Z / Ctrl+Shift+Z\nT / F / I: top, front, iso view").small().weak());
+            return;
+        };
+        ui.label(egui::RichText::new(&o.id).strong().monospace());
+
+        // Category.
+        let mut category = o.category;
+        egui::ComboBox::from_label("category").selected_text(o.category.label()).show_ui(ui, |ui| {
+            for &c in state.scene.room.room_type.categories() {
+                ui.selectable_value(&mut category, c, c.label());
+            }
+        });
+        if category != o.category {
+            let _ = state.execute(Edit::Recategorize { id: o.id.clone(), category });
+            return;
+        }
+
+        // Description.
+        ui.label("description");
+        let buf = match &mut self.desc {
+            Some((id, text)) if *id == o.id => text,
+            _ => {
+                self.desc = Some((o.id.clone(), o.description.clone()));
+                &mut self.desc.as_mut().expect("just set").1
+            }
+        };
+        let r = ui.add(egui::TextEdit::multiline(buf).desired_rows(3).desired_width(f32::INFINITY));
+        if r.lost_focus() && *buf != o.description {
+            let d = buf.clone();
+            let _ = state.execute(Edit::Describe { id: o.id.clone(), description: d });
+        }
+
+        // Box.
+        let (mut pos, mut size, mut yaw) = (o.position, o.size, o.yaw);
+        let mut dragging = false;
+        let mut released = false;
+        let mut changed = false;
+        egui::Grid::new("box").num_columns(4).spacing([6.0, 4.0]).show(ui, |ui| {
+            let mut row = |ui: &mut egui::Ui, name: &str, v: &mut [f32; 3], min: f32| {
+                ui.label(name);
+                for x in v.iter_mut() {
+                    let r = ui.add(egui::DragValue::new(x).speed(0.01).range(min..=50.0).max_decimals(3).suffix(" m"));
+                    changed |= r.changed();
+                    dragging |= r.dragged();
+                    released |= r.drag_stopped();
+                }
+                ui.end_row();
+            };
+            row(ui, "position", &mut pos, -50.0);
+            row(ui, "size", &mut size, 0.01);
+            ui.label("yaw");
+            let r = ui.add(egui::DragValue::new(&mut yaw).speed(1.0).range(-360.0..=360.0).max_decimals(1).suffix("°"));
+            changed |= r.changed();
+            dragging |= r.dragged();
+            released |= r.drag_stopped();
+            ui.end_row();
+        });
+        if changed {
+            if dragging && !released {
+                let mut s = state.history.current().clone();
+                if let Some(x) = s.get_mut(&o.id) {
+                    x.position = pos;
+                    x.size = size;
+                    x.yaw = yaw;
+                }
+                state.preview(s);
+            } else {
+                let _ = state.execute(Edit::Place { id: o.id.clone(), position: pos, size, yaw });
+            }
+        } else if released {
+            state.commit_preview(&format!("edit {}", o.id));
+        }
+        if ui.small_button("put on the floor").clicked() {
+            let mut p = o.position;
+            p[1] = o.size[1] / 2.0;
+            let _ = state.execute(Edit::Place { id: o.id.clone(), position: p, size: o.size, yaw: o.yaw });
+        }
+
+        ui.horizontal(|ui| {
+            if ui.button("Duplicate").clicked() {
+                let _ = state.execute(Edit::Duplicate { id: o.id.clone() });
+            }
+            if ui.button("Delete").clicked() {
+                let _ = state.execute(Edit::Delete { id: o.id.clone() });
+            }
+        });
+
+        // What it renders with, and its problems.
+        ui.separator();
+        let r = state.catalog.resolve_object(&o);
+        match r.item.as_deref().and_then(|i| state.catalog.get(i)) {
+            Some(item) => {
+                ui.label(egui::RichText::new(format!("mesh: {}", item.name)).small());
+                ui.label(egui::RichText::new(item.attribution()).small().weak());
+            }
+            None => {
+                ui.label(egui::RichText::new(format!("mesh: procedural {} stand-in", o.category.label())).small());
+            }
+        }
+        let mut problems = Vec::new();
+        for (a, b) in &state.issues.collisions {
+            if *a == o.id {
+                problems.push(format!("overlaps {b}"));
+            } else if *b == o.id {
+                problems.push(format!("overlaps {a}"));
+            }
+        }
+        if state.issues.outside.contains(&o.id) {
+            problems.push("leaves the room".into());
+        }
+        for p in problems {
+            ui.colored_label(egui::Color32::from_rgb(230, 80, 60), p);
+        }
+    }
+}

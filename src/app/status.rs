@@ -1,0 +1,163 @@
+//! The status bar, the problems list, and the machine-readable status file
+//! (`EDITROOM_STATUS_FILE`) that window tests read: selection, counts, and the window pixel
+//! where each object can be clicked.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use super::state::AppState;
+use super::viewport::Viewport;
+
+pub fn status_bar(ui: &mut egui::Ui, state: &AppState, frame_ms: f32, triangles: usize) {
+    ui.horizontal(|ui| {
+        ui.label(&state.status);
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            ui.label(egui::RichText::new(format!("ui {:.1} ms · {} triangles", frame_ms, triangles)).small().weak());
+            ui.separator();
+            let n = state.issues.collisions.len() + state.issues.outside.len();
+            if n > 0 {
+                ui.colored_label(egui::Color32::from_rgb(230, 80, 60), format!("{n} problem(s)"));
+            } else {
+                ui.label(egui::RichText::new("no collisions").small().weak());
+            }
+            ui.separator();
+            ui.label(format!("{} objects", state.scene.objects.len()));
+            if let Some(s) = &state.selection {
+                ui.separator();
+                ui.label(egui::RichText::new(format!("selected: {s}")).monospace());
+            }
+        });
+    });
+}
+
+/// Lists collisions and objects outside the room; clicking one selects it.
+pub fn problems(ui: &mut egui::Ui, state: &mut AppState) {
+    let n = state.issues.collisions.len() + state.issues.outside.len();
+    egui::CollapsingHeader::new(format!("Problems ({n})")).default_open(true).show(ui, |ui| {
+        if n == 0 {
+            ui.label(egui::RichText::new("No overlaps; everything is inside the room.").small().weak());
+        }
+        let mut pick = None;
+        for (a, b) in &state.issues.collisions {
+            if ui.link(format!("{a} overlaps {b}")).clicked() {
+                pick = Some(a.clone());
+            }
+        }
+        for o in &state.issues.outside {
+            if ui.link(format!("{o} leaves the room")).clicked() {
+                pick = Some(o.clone());
+            }
+        }
+        if let Some(p) = pick {
+            state.select(Some(p));
+        }
+    });
+}
+
+#[derive(Serialize, PartialEq, Clone, Debug)]
+pub struct StatusReport {
+    pub ready: bool,
+    pub frame: u64,
+    pub file: Option<String>,
+    pub title: String,
+    pub dirty: bool,
+    pub selected: Option<String>,
+    pub objects: usize,
+    pub object_ids: Vec<String>,
+    pub undo_steps: usize,
+    pub collisions: Vec<(String, String)>,
+    pub outside: Vec<String>,
+    pub status: String,
+    pub pixels_per_point: f32,
+    /// Viewport rectangle in window pixels: x, y, width, height.
+    pub viewport: [f32; 4],
+    /// For each object, a window pixel `"x y"` where a click selects it (checked by picking).
+    pub targets: BTreeMap<String, String>,
+}
+
+/// Writes the status file when `EDITROOM_STATUS_FILE` is set and something changed.
+#[derive(Default)]
+pub struct StatusFile {
+    path: Option<PathBuf>,
+    last: Option<StatusReport>,
+    targets_key: Option<String>,
+    targets: BTreeMap<String, [f32; 2]>,
+}
+
+impl StatusFile {
+    pub fn from_env() -> StatusFile {
+        StatusFile { path: std::env::var_os("EDITROOM_STATUS_FILE").map(PathBuf::from), ..Default::default() }
+    }
+
+    pub fn enabled(&self) -> bool {
+        self.path.is_some()
+    }
+
+    pub fn update(&mut self, state: &AppState, viewport: &Viewport, frame: u64) {
+        let Some(path) = self.path.clone() else { return };
+        let Some(rect) = viewport.rect else { return };
+        let ppp = viewport.pixels_per_point;
+        // Targets depend on the scene, camera and viewport only: recompute when those change.
+        let key = format!("{:?}{:?}{:?}", state.camera, rect, state.scene.objects.iter().map(|o| (&o.id, o.position, o.size, o.yaw)).collect::<Vec<_>>());
+        if self.targets_key.as_deref() != Some(&key) {
+            self.targets = click_targets(state, viewport);
+            self.targets_key = Some(key);
+        }
+        let mut report = StatusReport {
+            ready: true,
+            frame: 0,
+            file: state.path.as_ref().map(|p| p.display().to_string()),
+            title: state.title(),
+            dirty: state.dirty(),
+            selected: state.selection.clone(),
+            objects: state.scene.objects.len(),
+            object_ids: state.scene.objects.iter().map(|o| o.id.clone()).collect(),
+            undo_steps: state.history.len() - 1,
+            collisions: state.issues.collisions.clone(),
+            outside: state.issues.outside.clone(),
+            status: state.status.clone(),
+            pixels_per_point: ppp,
+            viewport: [rect.min.x * ppp, rect.min.y * ppp, rect.width() * ppp, rect.height() * ppp],
+            targets: self.targets.iter().map(|(k, v)| (k.clone(), format!("{} {}", v[0].round() as i64, v[1].round() as i64))).collect(),
+        };
+        if self.last.as_ref() == Some(&report) {
+            return;
+        }
+        self.last = Some(report.clone());
+        report.frame = frame;
+        if let Ok(json) = serde_json::to_string_pretty(&report) {
+            let _ = crate::atomic_file::write_atomic(&path, json.as_bytes());
+        }
+    }
+}
+
+/// For each object, a window pixel inside its projection where picking returns it: the
+/// projected centre if that works, else points of its top face and box.
+pub fn click_targets(state: &AppState, viewport: &Viewport) -> BTreeMap<String, [f32; 2]> {
+    let mut out = BTreeMap::new();
+    let Some(rect) = viewport.rect else { return out };
+    let ppp = viewport.pixels_per_point;
+    for (i, o) in state.scene.objects.iter().enumerate() {
+        let m = crate::render::pick::object_matrix(o);
+        let mut candidates = vec![glam::Vec3::ZERO, glam::Vec3::new(0.0, 0.45, 0.0), glam::Vec3::new(0.0, 0.2, 0.0)];
+        for y in [0.45f32, 0.0, -0.2] {
+            for (x, z) in [(0.25, 0.25), (-0.25, 0.25), (0.25, -0.25), (-0.25, -0.25), (0.0, 0.4), (0.0, -0.4), (0.4, 0.0), (-0.4, 0.0)] {
+                candidates.push(glam::Vec3::new(x, y, z));
+            }
+        }
+        for c in candidates {
+            let p = m.transform_point3(c);
+            let Some(s) = viewport.to_screen(&state.camera, p.to_array()) else { continue };
+            if !rect.shrink(2.0).contains(s) {
+                continue;
+            }
+            if viewport.pick_at(state, s).is_some_and(|h| h.index == i) {
+                out.insert(o.id.clone(), [s.x * ppp, s.y * ppp]);
+                break;
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Real-window test: start the app under Xvfb on lavapipe (Vulkan), click objects with xdotool
+# at the window pixels the app reports, and check the selection through its status file.
+# Then Delete removes the selection and Ctrl+Z brings it back.
+#
+#   tests/xvfb_select.sh [path/to/editroom]      (default: target/debug/editroom)
+#
+# Needs (installed by .ci/run, not here): xvfb xdotool mesa-vulkan-drivers libvulkan1.
+# Every wait is bounded; exits non-zero on failure.
+set -euo pipefail
+
+BIN=${1:-${CARGO_TARGET_DIR:-target}/debug/editroom}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+SCENE="$ROOT/assets/scenes/bedroom.room.json"
+[ -x "$BIN" ] || { echo "xvfb_select: no executable at $BIN" >&2; exit 2; }
+for tool in xvfb-run xdotool; do
+  command -v "$tool" >/dev/null || { echo "xvfb_select: $tool is not installed" >&2; exit 2; }
+done
+
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+export EDITROOM_STATUS_FILE="$WORK/status.json"
+export EDITROOM_CONFIG_DIR="$WORK/config"
+export EDITROOM_FURNITURE_DIR="$WORK/no-user-furniture"
+export WGPU_BACKEND=vulkan
+# A private runtime dir: quiets "XDG_RUNTIME_DIR is invalid" from the Wayland probe.
+export XDG_RUNTIME_DIR="$WORK/xdg"
+mkdir -p -m 700 "$XDG_RUNTIME_DIR"
+export BIN SCENE WORK
+
+xvfb-run -a -s "-screen 0 1280x800x24" bash -euo pipefail -c '
+  log() { echo "xvfb_select: $*" >&2; }
+  "$BIN" open "$SCENE" >"$WORK/app.log" 2>&1 &
+  APP=$!
+  cleanup() { kill "$APP" 2>/dev/null || true; wait "$APP" 2>/dev/null || true; }
+  trap cleanup EXIT
+
+  # wait_for SECONDS PATTERN: until the status file contains PATTERN.
+  wait_for() {
+    local deadline=$((SECONDS + $1))
+    while [ $SECONDS -lt $deadline ]; do
+      if ! kill -0 "$APP" 2>/dev/null; then log "the app exited"; cat "$WORK/app.log" >&2; exit 1; fi
+      if [ -f "$EDITROOM_STATUS_FILE" ] && grep -q -- "$2" "$EDITROOM_STATUS_FILE"; then return 0; fi
+      sleep 0.2
+    done
+    log "timed out waiting for $2"; cat "$EDITROOM_STATUS_FILE" >&2 || true; tail -20 "$WORK/app.log" >&2; exit 1
+  }
+  target_of() { grep -o "\"$1\": \"[0-9-]* [0-9-]*\"" "$EDITROOM_STATUS_FILE" | head -1 | sed -E "s/.*: \"([0-9-]+) ([0-9-]+)\"/\1 \2/"; }
+
+  wait_for 180 "\"double_bed-1\": \""
+  WID=""
+  for _ in $(seq 1 100); do
+    WID=$(xdotool search --onlyvisible --name "EditRoom" 2>/dev/null | head -1 || true)
+    [ -n "$WID" ] && break
+    sleep 0.2
+  done
+  [ -n "$WID" ] || { log "no EditRoom window"; exit 1; }
+  log "window $WID"
+  xdotool windowfocus "$WID" 2>/dev/null || true
+
+  click_and_check() {
+    read -r X Y < <(target_of "$1")
+    [ -n "${X:-}" ] || { log "no click target for $1"; exit 1; }
+    log "click $1 at $X,$Y"
+    xdotool mousemove --window "$WID" "$X" "$Y"
+    sleep 0.3
+    xdotool click 1
+    wait_for 30 "\"selected\": \"$1\""
+    log "selected $1"
+  }
+  click_and_check double_bed-1
+  click_and_check wardrobe-1
+
+  N=$(grep -o "\"objects\": [0-9]*" "$EDITROOM_STATUS_FILE" | grep -o "[0-9]*$")
+  xdotool key Delete
+  wait_for 30 "\"objects\": $((N - 1)),"
+  log "Delete removed wardrobe-1"
+  xdotool key ctrl+z
+  wait_for 30 "\"objects\": $N,"
+  log "Ctrl+Z restored it"
+  log "PASS"
+'
