@@ -44,13 +44,15 @@ pub enum Startup {
 impl EditRoomApp {
     /// Builds the app; installs the renderer when the context runs on wgpu.
     pub fn new(cc: &eframe::CreationContext<'_>, startup: Startup, catalog: Arc<Catalog>) -> EditRoomApp {
+        let mut software = false;
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             // 4× MSAA on a GPU; none on a software rasterizer, where it costs more than the rest.
-            let software = rs.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu;
+            software = rs.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu;
             let msaa = std::env::var("EDITROOM_MSAA").ok().and_then(|v| v.parse().ok()).unwrap_or(if software { 1 } else { 4 });
             ViewportResources::install(rs, msaa);
         }
         let mut state = AppState::new(AppState::demo_scene(), None, "bedroom (demo)".into(), catalog);
+        state.software_renderer = software;
         if let Startup::File(p) = &startup
             && let Err(e) = state.open(p)
         {

@@ -79,6 +79,8 @@ pub struct AppState {
     pub allow_close: bool,
     /// Set when the app should close (after confirmation).
     pub quit_requested: bool,
+    /// The 3D view runs on a software rasterizer: render at half resolution while dragging.
+    pub software_renderer: bool,
 }
 
 impl AppState {
@@ -103,6 +105,7 @@ impl AppState {
             confirm: None,
             allow_close: false,
             quit_requested: false,
+            software_renderer: false,
         }
     }
 

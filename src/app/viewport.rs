@@ -188,7 +188,10 @@ impl Viewport {
             ghosts: Vec::new(),
             options: state.render,
         };
-        let size = [(rect.width() * self.pixels_per_point).round().max(1.0) as u32, (rect.height() * self.pixels_per_point).round().max(1.0) as u32];
+        // On a software rasterizer, drags render at half resolution (4× fewer pixels) and the
+        // full picture returns when the drag ends.
+        let scale = if state.software_renderer && self.drag.is_some() { 0.5 } else { 1.0 } * self.pixels_per_point;
+        let size = [(rect.width() * scale).round().max(1.0) as u32, (rect.height() * scale).round().max(1.0) as u32];
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, SceneCallback { input, catalog: state.catalog.clone(), size }));
 
         // Handles of the selection.
