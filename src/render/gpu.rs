@@ -141,6 +141,9 @@ pub struct Renderer {
     lines: DynBuffer,
     overlay_lines: DynBuffer,
     target: Option<Target>,
+    /// What the shadow map holds (a hash of room, placements and meshes): it does not depend
+    /// on the camera, so orbiting re-uses it.
+    shadow_key: Option<u64>,
     pub stats: FrameStats,
 }
 
@@ -378,6 +381,7 @@ impl Renderer {
             cube,
             ground,
             target: None,
+            shadow_key: None,
             stats: FrameStats::default(),
         }
     }
@@ -670,8 +674,25 @@ impl Renderer {
         let off = |slot: usize| (slot as u64 * self.obj_stride) as u32;
         let mut stats = FrameStats { objects: scene.objects.len(), ..Default::default() };
 
-        // Shadow pass (skipped entirely when shadows are off: nothing samples the map then).
-        if shadows {
+        // Shadow pass: skipped when shadows are off (nothing samples the map), and when the map
+        // already holds this room and these placements.
+        let shadow_key = {
+            use std::hash::{Hash, Hasher};
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            for o in &scene.objects {
+                for v in o.position.iter().chain(&o.size).chain(std::iter::once(&o.yaw)) {
+                    v.to_bits().hash(&mut h);
+                }
+            }
+            object_meshes.hash(&mut h);
+            for p in &poly {
+                p[0].to_bits().hash(&mut h);
+                p[1].to_bits().hash(&mut h);
+            }
+            h.finish()
+        };
+        if shadows && self.shadow_key != Some(shadow_key) {
+            self.shadow_key = Some(shadow_key);
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow"),
                 color_attachments: &[],
@@ -809,6 +830,11 @@ impl Renderer {
         }
         drop(pass);
         self.stats = stats;
+    }
+
+    /// Forces the next frame to redraw the shadow map (benchmarks of a changing scene).
+    pub fn invalidate_shadows(&mut self) {
+        self.shadow_key = None;
     }
 
     /// Drops cached GPU meshes (after the catalog changed).

@@ -123,20 +123,23 @@ pub struct BenchReport {
     pub min_ms: f64,
     pub triangles: usize,
     pub draw_calls: usize,
+    /// Mean of frames that also redraw the shadow map (what an edit costs).
+    pub full_mean_ms: f64,
 }
 
 impl std::fmt::Display for BenchReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{}x{} on {}: {} frames, mean {:.2} ms, median {:.2} ms, p95 {:.2} ms, min {:.2} ms ({:.1} fps); {} triangles, {} draw calls",
-            self.width, self.height, self.device, self.frames, self.mean_ms, self.median_ms, self.p95_ms, self.min_ms, 1000.0 / self.mean_ms, self.triangles, self.draw_calls
+            "{}x{} on {}: {} orbit frames, mean {:.2} ms, median {:.2} ms, p95 {:.2} ms, min {:.2} ms ({:.1} fps); with the shadow map redrawn (an edit) mean {:.2} ms; {} triangles, {} draw calls",
+            self.width, self.height, self.device, self.frames, self.mean_ms, self.median_ms, self.p95_ms, self.min_ms, 1000.0 / self.mean_ms, self.full_mean_ms, self.triangles, self.draw_calls
         )
     }
 }
 
 /// Renders `frames` frames (after `warmup`), each submitted and waited for, orbiting the camera
-/// a little so nothing is cached between frames; reports the frame times.
+/// a little each frame (the camera-independent shadow map is re-used, as when the user orbits);
+/// then a quarter as many frames that redraw the shadow map too (as after an edit).
 pub fn bench(off: &mut Offscreen, input: &FrameInput, catalog: &Catalog, width: u32, height: u32, warmup: usize, frames: usize) -> Result<BenchReport, OffscreenError> {
     let mut input = input.clone();
     for _ in 0..warmup {
@@ -148,6 +151,14 @@ pub fn bench(off: &mut Offscreen, input: &FrameInput, catalog: &Catalog, width: 
         let t = Instant::now();
         off.draw(&input, catalog, width, height)?;
         times.push(t.elapsed().as_secs_f64() * 1000.0);
+    }
+    let mut full = Vec::new();
+    for _ in 0..(frames / 4).max(1) {
+        input.camera.orbit(2.0, 0.0);
+        off.renderer.invalidate_shadows();
+        let t = Instant::now();
+        off.draw(&input, catalog, width, height)?;
+        full.push(t.elapsed().as_secs_f64() * 1000.0);
     }
     let mut sorted = times.clone();
     sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
@@ -163,6 +174,7 @@ pub fn bench(off: &mut Offscreen, input: &FrameInput, catalog: &Catalog, width: 
         min_ms: sorted[0],
         triangles: off.renderer.stats.triangles,
         draw_calls: off.renderer.stats.draw_calls,
+        full_mean_ms: full.iter().sum::<f64>() / full.len() as f64,
     })
 }
 
