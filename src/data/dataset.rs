@@ -173,6 +173,8 @@ pub fn generate(
         let scene = generate_room(opts.room_type, db, &mut scene_rng(opts.seed, i))?;
         let stem = scene_stem(i);
         let path = out_dir.join(format!("{stem}.room.json"));
+        // A new file in a folder emptied by `prepare_dir`; the manifest, written atomically
+        // last, is what marks the dataset complete.
         std::fs::write(&path, crate::scene::to_json_string(&scene)).map_err(|e| DataError::io(&path, e))?;
         objects += scene.objects.len();
         for p in edit_pairs(&scene, &stem, per_scene, db, &mut pair_rng(opts.seed, i)) {

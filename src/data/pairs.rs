@@ -23,7 +23,7 @@ use super::room_gen::size_window;
 use crate::ops::{self, Direction, EditOp, OpKind, Placement};
 use crate::scene::collision::{collisions, out_of_room};
 use crate::scene::graph::relation;
-use crate::scene::{Category, FORMAT, RoomType, Scene, VERSION};
+use crate::scene::{Category, RoomType, Scene};
 
 /// Pairs per scene when the options leave it open: one edit of each kind (removal twice, since
 /// its reverse is the add), both directions.
@@ -55,16 +55,6 @@ pub struct EditPair {
     pub target: Scene,
 }
 
-/// A scene in its file form (`format`, `version`, `room`, `objects`), as `scene::io` writes it.
-pub fn scene_value(scene: &Scene) -> Value {
-    let mut root = Map::new();
-    root.insert("format".into(), Value::from(FORMAT));
-    root.insert("version".into(), Value::from(VERSION));
-    root.insert("room".into(), serde_json::to_value(&scene.room).expect("room serialises"));
-    root.insert("objects".into(), serde_json::to_value(&scene.objects).expect("objects serialise"));
-    Value::Object(root)
-}
-
 impl EditPair {
     /// The JSON object of one `pairs.jsonl` line.
     pub fn to_json(&self) -> Value {
@@ -76,8 +66,8 @@ impl EditPair {
         m.insert("op".into(), serde_json::to_value(&self.op).expect("serialises"));
         m.insert("command".into(), Value::from(self.command.clone()));
         m.insert("edited".into(), self.edited.clone().map_or(Value::Null, Value::from));
-        m.insert("source".into(), scene_value(&self.source));
-        m.insert("target".into(), scene_value(&self.target));
+        m.insert("source".into(), crate::scene::io::to_value(&self.source));
+        m.insert("target".into(), crate::scene::io::to_value(&self.target));
         Value::Object(m)
     }
 

@@ -93,7 +93,8 @@ pub fn validate(scene: &Scene) -> Result<(), SceneError> {
     from_value(&to_value(scene)).map(|_| ())
 }
 
-fn to_value(scene: &Scene) -> Value {
+/// The scene in its file form (`format`, `version`, `room`, `objects`) as a JSON value.
+pub fn to_value(scene: &Scene) -> Value {
     let mut root = Map::new();
     root.insert("format".into(), Value::from(FORMAT));
     root.insert("version".into(), Value::from(VERSION));
