@@ -9,6 +9,8 @@ pub mod ops;
 pub mod report;
 pub mod model;
 pub mod data;
+pub mod eval;
+pub mod train;
 pub mod planner;
 pub mod catalog;
 pub mod render;

@@ -44,6 +44,129 @@ enum Command {
         #[arg(long, default_value = "rules")]
         planner: String,
     },
+    /// Compute the object features: all-MiniLM-L6-v2 embeddings of every known furniture
+    /// description (furniture database, bundled catalog, bundled scenes), for assets/features.
+    Features {
+        /// MiniLM folder (model.safetensors, tokenizer.json, config.json); default
+        /// $EDITROOM_MINILM_DIR, else ~/.local/share/editroom/minilm.
+        #[arg(long)]
+        minilm: Option<PathBuf>,
+        /// Output folder; default the assets folder's features/ (assets/features in the source tree).
+        #[arg(long)]
+        out_dir: Option<PathBuf>,
+    },
+    /// Evaluate editors on a held-out test split: per op kind and overall, IOU, S-IOU, symmetric,
+    /// edited- and untouched-object IOU, collision and out-of-room rates (OUT/eval.md, eval.json).
+    Eval {
+        /// bedroom, living_room or dining_room.
+        #[arg(long)]
+        room: scene::RoomType,
+        /// Number of edit pairs (the first N of the split; all six op kinds).
+        #[arg(long, default_value_t = 300)]
+        pairs: usize,
+        /// Seed of the held-out split (never used for training data).
+        #[arg(long, default_value_t = editroom::eval::DEFAULT_TEST_SEED)]
+        seed: u64,
+        /// preserve or regenerate (for the model editor).
+        #[arg(long, default_value = "preserve")]
+        mode: editroom::eval::EditMode,
+        /// Comma-separated editors: identity, exact, model.
+        #[arg(long, value_delimiter = ',', default_value = "identity,exact,model")]
+        editors: Vec<String>,
+        /// Folder for test-data/, eval.md and eval.json.
+        #[arg(long)]
+        out: PathBuf,
+        /// Models folder for the model editor (default: the bundled assets/models).
+        #[arg(long)]
+        models: Option<PathBuf>,
+        /// Candidates per edit for the model editor.
+        #[arg(long, default_value_t = 4)]
+        candidates: usize,
+    },
+    /// Edit a scene with the diffusion models: plan the command (or read op JSON), run each op
+    /// through the target-graph and target-layout diffusion, write the edited scene.
+    Edit {
+        #[arg(long)]
+        scene: PathBuf,
+        /// A command in words (planned with --planner).
+        #[arg(long, conflicts_with = "ops", required_unless_present = "ops")]
+        command: Option<String>,
+        /// A file with the op JSON (an array, DESIGN §4), used as it is.
+        #[arg(long)]
+        ops: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// preserve (hold what the op does not touch) or regenerate (the paper).
+        #[arg(long, default_value = "preserve")]
+        mode: editroom::model::editor::EditMode,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Denoising steps for both models (default: the models' own, 25).
+        #[arg(long)]
+        steps: Option<usize>,
+        /// DDPM for the layout instead of DDIM.
+        #[arg(long)]
+        ddpm: bool,
+        /// Candidates sampled per op; the first without collisions is kept.
+        #[arg(long, default_value_t = 4)]
+        candidates: usize,
+        /// Write every denoising step's scene here.
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// rules or llm.
+        #[arg(long, default_value = "rules")]
+        planner: String,
+        /// Models folder (default: the bundled assets/models).
+        #[arg(long)]
+        models: Option<PathBuf>,
+    },
+    /// Train a model: the VQ-VAE (shared by all rooms), or a room type's graph or layout
+    /// diffusion. Resumes from OUT when it holds a checkpoint; a loss log goes to OUT/NAME.log.csv.
+    Train {
+        /// vqvae, graph or layout.
+        stage: editroom::train::Stage,
+        /// bedroom, living_room or dining_room (ignored for vqvae).
+        #[arg(long, default_value = "bedroom")]
+        room: scene::RoomType,
+        /// Dataset folder (default data/ROOM-train; generated when missing).
+        #[arg(long)]
+        data: Option<PathBuf>,
+        /// Scenes to generate when the dataset is missing.
+        #[arg(long, default_value_t = 2000)]
+        scenes: usize,
+        #[arg(long, default_value_t = 1)]
+        data_seed: u64,
+        /// Checkpoint folder (default checkpoints/ROOM, or checkpoints/ for vqvae).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also write an f16 copy here at every checkpoint (e.g. assets/models/bedroom).
+        #[arg(long)]
+        ship: Option<PathBuf>,
+        /// Folder holding the VQ-VAE whose codes the diffusion models learn.
+        #[arg(long)]
+        vqvae: Option<PathBuf>,
+        #[arg(long, default_value_t = 6000)]
+        steps: usize,
+        #[arg(long, default_value_t = 32)]
+        batch: usize,
+        #[arg(long, default_value_t = 5e-4)]
+        lr: f64,
+        #[arg(long, default_value_t = 200)]
+        warmup: usize,
+        #[arg(long, default_value_t = 7)]
+        seed: u64,
+        #[arg(long, default_value_t = 200)]
+        checkpoint_every: usize,
+        /// tiny, shipped or reference.
+        #[arg(long, default_value = "shipped")]
+        size: editroom::train::ModelSize,
+        /// Train without the explicit op features (the ablation).
+        #[arg(long)]
+        no_op_conditioning: bool,
+        /// Stop after a checkpoint once this many minutes have passed.
+        #[arg(long)]
+        max_minutes: Option<f64>,
+    },
     /// Render a scene to a PNG without a window (wgpu; works headless on lavapipe).
     #[cfg(feature = "gui")]
     Render {
@@ -71,17 +194,30 @@ enum Command {
     #[cfg(feature = "gui")]
     Open { file: PathBuf },
     /// Benchmarks.
-    #[cfg(feature = "gui")]
     Bench {
         #[command(subcommand)]
         what: Bench,
     },
 }
 
-#[cfg(feature = "gui")]
 #[derive(Subcommand)]
 enum Bench {
+    /// Wall time per denoising step and per single-op edit (plan + both diffusions) for each
+    /// room type's shipped models on its demo room, and the FLOPs per step.
+    Edit {
+        /// Timed edits per room (after one warm-up).
+        #[arg(long, default_value_t = 10)]
+        runs: usize,
+        #[arg(long, default_value_t = 4)]
+        candidates: usize,
+        /// Only this room type.
+        #[arg(long)]
+        room: Option<scene::RoomType>,
+        #[arg(long)]
+        models: Option<PathBuf>,
+    },
     /// Frame time of the offscreen renderer (default: the living-room demo at 1280x800).
+    #[cfg(feature = "gui")]
     Render {
         scene: Option<PathBuf>,
         #[arg(long, default_value_t = 1280)]
@@ -152,6 +288,60 @@ fn main() -> ExitCode {
             data_generate(room, scenes, seed, pairs_per_scene, &out)
         }
         Some(Command::Data(DataCommand::Stats { dir })) => data_stats(&dir),
+        Some(Command::Eval { room, pairs, seed, mode, editors, out, models, candidates }) => {
+            let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
+            eval(editroom::eval::EvalArgs { room, pairs, seed, mode, editors, out, models, candidates })
+        }
+        Some(Command::Edit { scene, command, ops, out, mode, seed, steps, ddpm, candidates, trace, planner, models }) => {
+            let opts = editroom::model::editor::EditOptions { mode, seed, graph_steps: steps, layout_steps: steps, ddpm, candidates };
+            let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
+            edit(&scene, command.as_deref(), ops.as_deref(), &out, &opts, trace.as_deref(), &planner, &models)
+        }
+        Some(Command::Train {
+            stage,
+            room,
+            data,
+            scenes,
+            data_seed,
+            out,
+            ship,
+            vqvae,
+            steps,
+            batch,
+            lr,
+            warmup,
+            seed,
+            checkpoint_every,
+            size,
+            no_op_conditioning,
+            max_minutes,
+        }) => {
+            let models = editroom::model::bundle::models_dir();
+            let default_out = match stage {
+                editroom::train::Stage::Vqvae => PathBuf::from("checkpoints"),
+                _ => PathBuf::from("checkpoints").join(room.name()),
+            };
+            train(editroom::train::TrainOptions {
+                stage,
+                room,
+                data: data.unwrap_or_else(|| PathBuf::from(format!("data/{}-train", room.name()))),
+                data_scenes: scenes,
+                data_seed,
+                out: out.unwrap_or(default_out),
+                ship,
+                vqvae: vqvae.unwrap_or(models),
+                steps,
+                batch,
+                lr,
+                warmup,
+                seed,
+                checkpoint_every: checkpoint_every.max(1),
+                size,
+                op_conditioning: !no_op_conditioning,
+                max_minutes,
+            })
+        }
+        Some(Command::Features { minilm, out_dir }) => features(minilm.as_deref(), out_dir),
         #[cfg(feature = "gui")]
         Some(Command::Render { scene, out, width, height, view, style, msaa, bundled_only }) => {
             let catalog = if bundled_only { editroom::catalog::Catalog::bundled() } else { editroom::catalog::Catalog::standard() };
@@ -159,6 +349,7 @@ fn main() -> ExitCode {
         }
         #[cfg(feature = "gui")]
         Some(Command::Open { file }) => editroom::app::run_file(&file),
+        Some(Command::Bench { what: Bench::Edit { runs, candidates, room, models } }) => bench_edit(runs, candidates, room, models),
         #[cfg(feature = "gui")]
         Some(Command::Bench { what: Bench::Render { scene, width, height, frames, msaa, bundled_only, style, no_shadows, no_grid } }) => {
             let options = editroom::render::RenderOptions { style, shadows: !no_shadows, grid: !no_grid, ..Default::default() };
@@ -220,7 +411,143 @@ fn data_generate(
     Ok(())
 }
 
+#[allow(clippy::too_many_arguments)]
+fn edit(
+    scene_path: &std::path::Path,
+    command: Option<&str>,
+    ops_file: Option<&std::path::Path>,
+    out: &std::path::Path,
+    opts: &editroom::model::editor::EditOptions,
+    trace: Option<&std::path::Path>,
+    planner: &str,
+    models: &std::path::Path,
+) -> anyhow::Result<()> {
+    let s = scene::load(scene_path)?;
+    let ops = match (command, ops_file) {
+        (Some(c), _) => {
+            let p = editroom::planner::from_name(planner, None)?;
+            let plan = p.plan(&s, c)?;
+            for n in &plan.notes {
+                eprintln!("note: {n}");
+            }
+            plan.ops
+        }
+        (None, Some(f)) => {
+            let text = std::fs::read_to_string(f).map_err(|e| anyhow::anyhow!("{}: {e}", f.display()))?;
+            editroom::ops::parse_ops(&text).map_err(|e| anyhow::anyhow!("{}: {e}", f.display()))?
+        }
+        (None, None) => anyhow::bail!("give --command or --ops"),
+    };
+    eprintln!("{}", serde_json::to_string(&ops)?);
+    let mut m = editroom::model::bundle::Models::load(models)?;
+    let bar = indicatif::ProgressBar::new(0).with_style(
+        indicatif::ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} steps {elapsed_precise}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    let outcomes = m.edit_all(&s, &ops, opts, &mut |p| {
+        bar.set_prefix(format!("op {}/{} {}", p.op + 1, p.ops, p.step.stage));
+        bar.set_length(p.step.report.total as u64);
+        bar.set_position(p.step.report.step as u64);
+    })?;
+    bar.finish_and_clear();
+    for (i, o) in outcomes.iter().enumerate() {
+        for n in &o.notes {
+            eprintln!("op {}: {n}", i + 1);
+        }
+    }
+    let last = &outcomes.last().ok_or_else(|| anyhow::anyhow!("no ops"))?.scene;
+    scene::save(out, last)?;
+    if let Some(dir) = trace {
+        let n = editroom::model::bundle::write_trace(dir, &outcomes)?;
+        eprintln!("trace: {n} scenes in {}", dir.display());
+    }
+    println!("{}", report::SceneSummary::of(last).render(&out.display().to_string()));
+    Ok(())
+}
+
+fn bench_edit(runs: usize, candidates: usize, room: Option<scene::RoomType>, models: Option<PathBuf>) -> anyhow::Result<()> {
+    use editroom::model::bench;
+    editroom::model::tune_allocator();
+    let mut m = editroom::model::bundle::Models::load(&models.unwrap_or_else(editroom::model::bundle::models_dir))?;
+    let opts = editroom::model::editor::EditOptions { candidates, ..Default::default() };
+    let mut rows = Vec::new();
+    for r in scene::RoomType::ALL.into_iter().filter(|r| room.is_none_or(|x| x == *r)) {
+        let path = editroom::catalog::paths::assets_dir().join(format!("scenes/{}.room.json", r.name()));
+        let s = scene::load(&path)?;
+        eprintln!("benchmarking {r} ({} objects, {runs} runs)…", s.objects.len());
+        rows.push(bench::bench_room(&mut m, r, &s, &opts, runs)?);
+    }
+    print!("{}", bench::render_table(&rows, candidates));
+    Ok(())
+}
+
+fn train(opts: editroom::train::TrainOptions) -> anyhow::Result<()> {
+    let bar = indicatif::ProgressBar::new(opts.steps as u64).with_style(
+        indicatif::ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg} {elapsed_precise} eta {eta}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(format!("train {} {}", opts.stage.name(), opts.room));
+    let summary = editroom::train::train(&opts, &mut |l| {
+        bar.set_position(l.step as u64);
+        let parts: Vec<String> = l.parts.iter().map(|(n, v)| format!("{n} {v:.3}")).collect();
+        bar.set_message(format!("loss {:.4} ({}) lr {:.1e}", l.loss, parts.join(", "), l.lr));
+    })?;
+    bar.finish();
+    println!(
+        "{} {}: step {} of {}, last loss {:.4}, {:.0} s trained in all; checkpoint {}",
+        opts.stage.name(),
+        opts.room,
+        summary.state.step,
+        opts.steps,
+        summary.state.last_loss,
+        summary.state.wall_s,
+        summary.checkpoint.display()
+    );
+    Ok(())
+}
+
 fn data_stats(dir: &std::path::Path) -> anyhow::Result<()> {
     print!("{}", editroom::data::stats::DatasetStats::from_dir(dir)?.render_text());
+    Ok(())
+}
+
+fn features(minilm: Option<&std::path::Path>, out_dir: Option<PathBuf>) -> anyhow::Result<()> {
+    let assets = editroom::catalog::paths::assets_dir();
+    let out = out_dir.unwrap_or_else(|| assets.join("features"));
+    let bar = indicatif::ProgressBar::new(0).with_style(
+        indicatif::ProgressStyle::with_template("embedding [{bar:40}] {pos}/{len} descriptions {elapsed_precise} eta {eta}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    let summary = editroom::model::features::build(minilm, &assets, &out, &mut |done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    })?;
+    bar.finish_and_clear();
+    print!("{summary}");
+    Ok(())
+}
+
+fn eval(args: editroom::eval::EvalArgs) -> anyhow::Result<()> {
+    let bar = indicatif::ProgressBar::new(0).with_style(
+        indicatif::ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    let mut stage = String::new();
+    let report = editroom::eval::run(&args, &mut |s, done, total| {
+        if s != stage {
+            stage = s.to_string();
+            bar.reset();
+            bar.set_length(total as u64);
+            bar.set_prefix(format!("{s} {}", args.room));
+        }
+        bar.set_position(done as u64);
+    })
+    .map_err(anyhow::Error::msg)?;
+    bar.finish_and_clear();
+    print!("{}", report.to_markdown());
     Ok(())
 }

@@ -200,6 +200,21 @@ impl EditorConfig {
         self.num_relations as u32 + 1
     }
 
+    /// The graph transformer's sizes (`last_updates_edges`: see `GraphTransformerDims`).
+    pub fn trunk_dims(&self, last_updates_edges: bool) -> super::graph_transformer::GraphTransformerDims {
+        super::graph_transformer::GraphTransformerDims {
+            width: self.width,
+            edge_width: self.edge_width,
+            heads: self.heads,
+            layers: self.layers,
+            ff_mult: self.ff_mult,
+            edge_ff_mult: self.edge_ff_mult,
+            t_dim: self.t_dim,
+            ctx_dim: self.text_width,
+            last_updates_edges,
+        }
+    }
+
     /// Width of the op vector (see `condition::op_vector`).
     pub fn op_dim(&self) -> usize {
         super::condition::op_dim(self.num_classes, self.num_relations)

@@ -14,7 +14,7 @@ use rand::Rng;
 
 use super::condition::{Condition, ConditionEncoder, EncodedCondition};
 use super::config::EditorConfig;
-use super::graph_transformer::{BlockInputs, GraphTransformer, GraphTransformerDims};
+use super::graph_transformer::{BlockInputs, GraphTransformer};
 use super::layers::{layer_norm, log_softmax, masked_cross_entropy, softmax, Embed, Lin, TimestepEmbedding};
 use super::schedule::AbsorbingSchedule;
 use super::{StepReport, StepState};
@@ -368,17 +368,7 @@ impl GraphDiffusion {
     pub fn new(vb: VarBuilder, cfg: &EditorConfig) -> Result<GraphDiffusion> {
         cfg.validate().map_err(candle_core::Error::Msg)?;
         let (w, e, k) = (cfg.width, cfg.edge_width, cfg.code_len);
-        let dims = GraphTransformerDims {
-            width: w,
-            edge_width: e,
-            heads: cfg.heads,
-            layers: cfg.layers,
-            ff_mult: cfg.ff_mult,
-            edge_ff_mult: cfg.edge_ff_mult,
-            t_dim: cfg.t_dim,
-            ctx_dim: cfg.text_width,
-            last_updates_edges: true,
-        };
+        let dims = cfg.trunk_dims(true);
         Ok(GraphDiffusion {
             cfg: cfg.clone(),
             cond: ConditionEncoder::new(cfg, vb.pp("cond"))?,

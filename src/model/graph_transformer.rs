@@ -23,6 +23,31 @@ pub struct GraphTransformerDims {
     pub last_updates_edges: bool,
 }
 
+impl GraphTransformerDims {
+    /// Multiply-adds × 2 of one forward pass of the trunk over `nodes` nodes (target + source
+    /// context) and `text_len` command tokens: the matrix products and the per-channel edge
+    /// attention, leaving out norms and activations (a few percent).
+    pub fn flops(&self, nodes: usize, text_len: usize) -> f64 {
+        let (m, w, e, t, c) = (nodes as f64, self.width as f64, self.edge_width as f64, text_len as f64, self.ctx_dim as f64);
+        let (h, he) = (self.ff_mult as f64, self.edge_ff_mult as f64);
+        let mut total = 0.0;
+        for layer in 0..self.layers {
+            let edges = layer + 1 < self.layers || self.last_updates_edges;
+            let mut f = 2.0 * 4.0 * m * w * w; // q, k, v, out
+            f += 2.0 * m * m * e * 2.0 * w; // edge modulation
+            f += 10.0 * m * m * w; // element-wise scores, modulation, softmax, weighted sum
+            f += 2.0 * (2.0 * m * w * w + 2.0 * t * c * w) + 4.0 * m * t * w; // cross-attention
+            f += 2.0 * m * w * w * 3.0 * h; // GEGLU on nodes
+            if edges {
+                f += 2.0 * m * m * w * e; // new edge features
+                f += 2.0 * m * m * e * e * 3.0 * he; // GEGLU on edges
+            }
+            total += f;
+        }
+        total
+    }
+}
+
 /// Graph self-attention with edge features.
 ///
 /// For nodes `i, j` and every channel `c`: `s_ij = q_i ⊙ k_j / √d_head`, modulated by the edge

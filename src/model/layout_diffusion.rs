@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::condition::{Condition, ConditionEncoder, EncodedCondition};
 use super::config::EditorConfig;
 use super::graph_diffusion::{block_edges, off_diagonal, role_ids, slot_encoding, GraphTensors};
-use super::graph_transformer::{BlockInputs, GraphTransformer, GraphTransformerDims};
+use super::graph_transformer::{BlockInputs, GraphTransformer};
 use super::layers::{batch_broadcast, layer_norm, randn_vec, Embed, Lin, TimestepEmbedding};
 use super::schedule::{DdimSampler, DdpmSampler, GaussianSampler, GaussianSchedule};
 use super::{StepReport, StepState};
@@ -202,6 +202,10 @@ pub enum LayoutMode<'a> {
     /// the same slot). Their boxes are held at the source box, noised to the current timestep,
     /// at every step, and set to it exactly at the end: they come out bit-identical.
     Preserve(&'a [Vec<bool>]),
+    /// `[B][N]` per box dimension (position 3, size 3, cos/sin yaw): the same holding, one
+    /// dimension at a time, so an op can regenerate only what it changes (a translate only the
+    /// position, a rotate only the yaw).
+    PreserveDims(&'a [Vec<[bool; BOX_DIM]>]),
 }
 
 /// The target-layout denoiser.
@@ -224,17 +228,7 @@ impl LayoutDiffusion {
     pub fn new(vb: VarBuilder, cfg: &EditorConfig) -> Result<LayoutDiffusion> {
         cfg.validate().map_err(candle_core::Error::Msg)?;
         let (w, e, k) = (cfg.width, cfg.edge_width, cfg.code_len);
-        let dims = GraphTransformerDims {
-            width: w,
-            edge_width: e,
-            heads: cfg.heads,
-            layers: cfg.layers,
-            ff_mult: cfg.ff_mult,
-            edge_ff_mult: cfg.edge_ff_mult,
-            t_dim: cfg.t_dim,
-            ctx_dim: cfg.text_width,
-            last_updates_edges: false,
-        };
+        let dims = cfg.trunk_dims(false);
         Ok(LayoutDiffusion {
             cfg: cfg.clone(),
             cond: ConditionEncoder::new(cfg, vb.pp("cond"))?,
@@ -395,6 +389,13 @@ impl LayoutDiffusion {
                     candle_core::bail!("preserve mask must be [{b}][{n}]");
                 }
                 let v: Vec<u8> = p.iter().flat_map(|r| r.iter().flat_map(|&x| [u8::from(x); BOX_DIM])).collect();
+                Some(Tensor::from_vec(v, shape, &dev)?)
+            }
+            LayoutMode::PreserveDims(p) => {
+                if p.len() != b || p.iter().any(|r| r.len() != n) {
+                    candle_core::bail!("preserve mask must be [{b}][{n}]");
+                }
+                let v: Vec<u8> = p.iter().flat_map(|r| r.iter().flat_map(|d| d.map(u8::from))).collect();
                 Some(Tensor::from_vec(v, shape, &dev)?)
             }
         };

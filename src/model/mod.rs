@@ -12,19 +12,29 @@
 //!   the composite versions);
 //! * [`schedule`]: DDPM / DDIM samplers and the absorbing schedule;
 //! * [`checkpoint`]: safetensors + JSON save/load; [`config`]: the sizes.
+//! * [`features`]: the precomputed all-MiniLM-L6-v2 features of every known description
+//!   (embedded from `assets/features/`, written by `editroom features`); [`minilm`]: the optional
+//!   run-time MiniLM encoder (S-IOU in evaluation, `editroom features`).
 //!
 //! Both diffusion models take the source scene as context nodes (`2N` nodes, `2N × 2N` edges,
 //! cross-block edges empty) with target slot `i` aligned to source slot `i`.
 
+pub mod bench;
+pub mod bundle;
 pub mod checkpoint;
 pub mod command_encoder;
 pub mod condition;
 pub mod config;
+pub mod editor;
+pub mod encode;
+pub mod features;
 pub mod fused;
 pub mod graph_diffusion;
 pub mod graph_transformer;
 pub mod layers;
 pub mod layout_diffusion;
+pub mod object_codes;
+pub mod minilm;
 pub mod schedule;
 pub mod vqvae;
 

@@ -4,7 +4,7 @@
 mod apply;
 mod template;
 
-pub use apply::{apply, apply_all, Placement, ApplyResult};
+pub use apply::{apply, apply_all, wrap_degrees, ApplyResult, Placement};
 pub use template::{mention, template};
 
 use serde::{Deserialize, Serialize};

@@ -1,0 +1,149 @@
+//! The shipped models (`assets/models`): one VQ-VAE for every room type, and per room type a
+//! graph and a layout diffusion model, each as `name.safetensors` (f16) + `name.json`.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use candle_core::{Device, Result};
+
+use super::checkpoint;
+use super::config::{EditorConfig, VqVaeConfig};
+use super::editor::RoomEditor;
+use super::features::DescriptionFeatures;
+use super::graph_diffusion::GraphDiffusion;
+use super::layout_diffusion::{LayoutDiffusion, LayoutMeta};
+use super::object_codes::{KnownObject, ObjectCodes};
+use super::vqvae::VqVae;
+use crate::data::furniture::FurnitureDb;
+use crate::scene::RoomType;
+
+/// The shipped models folder (`assets/models`, found like the rest of the assets).
+pub fn models_dir() -> PathBuf {
+    crate::catalog::paths::assets_dir().join("models")
+}
+
+/// The feature table in `dir` (`descriptions.safetensors` + `.json`), read at run time (the
+/// training CLI uses this, so a run never depends on what was compiled in).
+pub fn features_from(dir: &Path) -> Result<DescriptionFeatures> {
+    let read = |name: &str| std::fs::read(dir.join(name)).map_err(|e| candle_core::Error::Msg(format!("{}: {e}", dir.join(name).display())));
+    let json = String::from_utf8(read("descriptions.json")?).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+    DescriptionFeatures::parse(&read("descriptions.safetensors")?, &json).map_err(|e| candle_core::Error::Msg(e.to_string()))
+}
+
+/// Every unique furniture description with its category, real size and MiniLM feature.
+pub fn known_objects(feats: &DescriptionFeatures) -> Result<Vec<KnownObject>> {
+    let db = FurnitureDb::embedded().map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+    let mut seen = std::collections::HashSet::new();
+    let mut out = Vec::new();
+    let mut missing = 0usize;
+    for c in db.categories() {
+        for item in db.get(c) {
+            if !seen.insert((c, item.description.clone())) {
+                continue;
+            }
+            match feats.get(&item.description) {
+                Some(f) => out.push(KnownObject { description: item.description.clone(), category: c, size: item.size_m, feature: f.to_vec() }),
+                None => missing += 1,
+            }
+        }
+    }
+    if out.is_empty() {
+        candle_core::bail!("no furniture description has a feature ({missing} missing): run `editroom features`");
+    }
+    Ok(out)
+}
+
+pub fn load_vqvae(dir: &Path) -> Result<VqVae> {
+    let (vq, _cfg): (VqVae, VqVaeConfig) = checkpoint::load(dir, "vqvae", &Device::Cpu, |vb, c| VqVae::new(vb, c))?;
+    Ok(vq)
+}
+
+/// The object codes under the VQ-VAE saved in `dir`, over a feature table.
+pub fn object_codes_from(dir: &Path, feats: &DescriptionFeatures) -> Result<ObjectCodes> {
+    ObjectCodes::new(load_vqvae(dir)?, known_objects(feats)?)
+}
+
+/// The editor of `room` from `dir/{room}/{graph,layout}.*`.
+pub fn load_room_editor(dir: &Path, room: RoomType, codes: Arc<ObjectCodes>) -> Result<RoomEditor> {
+    let dev = Device::Cpu;
+    let sub = dir.join(room.name());
+    let (graph, _): (GraphDiffusion, EditorConfig) = checkpoint::load(&sub, "graph", &dev, |vb, c| GraphDiffusion::new(vb, c))?;
+    let (layout, meta): (LayoutDiffusion, LayoutMeta) = checkpoint::load(&sub, "layout", &dev, |vb, m: &LayoutMeta| LayoutDiffusion::new(vb, &m.config))?;
+    RoomEditor::new(graph, layout, meta, codes)
+}
+
+/// The shipped models of a folder: the object codes at once, each room's editor on first use.
+pub struct Models {
+    dir: PathBuf,
+    codes: Arc<ObjectCodes>,
+    editors: std::collections::HashMap<RoomType, RoomEditor>,
+}
+
+/// One op of a multi-op edit finished (or reports a denoising step).
+#[derive(Debug, Clone)]
+pub struct OpProgress {
+    /// 0-based op index and the number of ops.
+    pub op: usize,
+    pub ops: usize,
+    pub step: super::editor::EditProgress,
+}
+
+impl Models {
+    pub fn load(dir: &Path) -> Result<Models> {
+        let codes = object_codes_from(dir, DescriptionFeatures::embedded()).map_err(|e| candle_core::Error::Msg(format!("loading the VQ-VAE from {}: {e}", dir.display())))?;
+        Ok(Models { dir: dir.to_path_buf(), codes: Arc::new(codes), editors: Default::default() })
+    }
+
+    pub fn codes(&self) -> &ObjectCodes {
+        &self.codes
+    }
+
+    /// The editor of a room type, loaded on first use.
+    pub fn editor(&mut self, room: RoomType) -> Result<&RoomEditor> {
+        if !self.editors.contains_key(&room) {
+            let e = load_room_editor(&self.dir, room, self.codes.clone())
+                .map_err(|e| candle_core::Error::Msg(format!("loading the {} models from {}: {e}", room.name(), self.dir.display())))?;
+            self.editors.insert(room, e);
+        }
+        Ok(&self.editors[&room])
+    }
+
+    /// Runs `ops` one after another through the editor, each on the previous result (op `i`
+    /// uses seed `opts.seed + i`). Returns every op's outcome; the last holds the final scene.
+    pub fn edit_all(
+        &mut self,
+        scene: &crate::scene::Scene,
+        ops: &[crate::ops::EditOp],
+        opts: &super::editor::EditOptions,
+        progress: &mut dyn FnMut(OpProgress),
+    ) -> Result<Vec<super::editor::EditOutcome>> {
+        let editor = self.editor(scene.room.room_type)?;
+        let mut current = scene.clone();
+        let mut out = Vec::with_capacity(ops.len());
+        for (i, op) in ops.iter().enumerate() {
+            let o = super::editor::EditOptions { seed: opts.seed.wrapping_add(i as u64), ..opts.clone() };
+            let r = editor
+                .edit(&current, op, &o, &mut |step| progress(OpProgress { op: i, ops: ops.len(), step }))
+                .map_err(|e| candle_core::Error::Msg(format!("op {} ({}): {e}", i + 1, op.kind().name())))?;
+            current = r.scene.clone();
+            out.push(r);
+        }
+        Ok(out)
+    }
+}
+
+/// Writes an edit's trace: `dir/op{N}-{stage}-{step}.room.json`, one scene per denoising step
+/// (unvalidated: noisy steps may hold odd boxes). Returns the number of files.
+pub fn write_trace(dir: &Path, outcomes: &[super::editor::EditOutcome]) -> std::io::Result<usize> {
+    std::fs::create_dir_all(dir)?;
+    let mut n = 0;
+    for (i, o) in outcomes.iter().enumerate() {
+        for t in &o.trace {
+            let path = dir.join(format!("op{}-{}-{:03}.room.json", i + 1, t.stage, t.step));
+            let text = serde_json::to_string_pretty(&crate::scene::io::to_value(&t.scene)).map_err(std::io::Error::other)?;
+            crate::atomic_file::write_atomic(&path, text.as_bytes())?;
+            n += 1;
+        }
+    }
+    Ok(n)
+}

@@ -1,0 +1,79 @@
+//! `editroom eval` end to end through the binary: the two reference editors on a bedroom split.
+
+use std::process::Command;
+
+fn editroom(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_editroom")).args(args).output().unwrap()
+}
+
+fn row<'a>(report: &'a serde_json::Value, editor: &str, kind: &str) -> &'a serde_json::Value {
+    let e = report["editors"].as_array().unwrap().iter().find(|e| e["editor"] == editor).unwrap();
+    e["rows"].as_array().unwrap().iter().find(|r| r["kind"] == kind).unwrap_or_else(|| panic!("{editor} has no {kind} row"))
+}
+
+fn num(v: &serde_json::Value, key: &str) -> f64 {
+    v[key].as_f64().unwrap_or_else(|| panic!("{key} missing in {v}"))
+}
+
+#[test]
+fn references_on_a_bedroom_split() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("eval");
+    let o = editroom(&["eval", "--room", "bedroom", "--pairs", "60", "--editors", "identity,exact", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    assert!(stdout.contains("| **overall** | exact |") && stdout.contains("| translate | identity |"), "{stdout}");
+    assert_eq!(std::fs::read_to_string(out.join("eval.md")).unwrap(), stdout);
+    assert!(out.join("test-data/pairs.jsonl").exists() && out.join("test-data/dataset.json").exists());
+
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("eval.json")).unwrap()).unwrap();
+    assert_eq!(report["pairs"], 60);
+    let kinds = ["translate", "rotate", "scale", "replace", "add", "remove"];
+    let mut total = 0;
+    for kind in kinds {
+        let ex = row(&report, "exact", kind);
+        total += ex["count"].as_u64().unwrap();
+        assert!(ex["count"].as_u64().unwrap() >= 5, "{kind}: {ex}");
+        assert_eq!(ex["failed"], 0);
+        assert!(num(ex, "edited_iou") > 0.99, "exact {kind}: {ex}");
+        assert_eq!(num(ex, "untouched_iou"), 1.0, "exact {kind}: {ex}");
+        assert!(num(ex, "iou") > 0.99 && num(ex, "symmetric_iou") > 0.99, "exact {kind}: {ex}");
+        assert_eq!(num(ex, "collision_rate"), 0.0, "exact {kind}: {ex}");
+        assert_eq!(num(ex, "out_of_room_rate"), 0.0, "exact {kind}: {ex}");
+        // No MiniLM here: S-IOU is absent, and the markdown says so.
+        assert!(ex["s_iou"].is_null());
+
+        let id = row(&report, "identity", kind);
+        assert_eq!(num(id, "untouched_iou"), 1.0, "identity {kind}: {id}");
+        assert_eq!(num(id, "collision_rate"), 0.0);
+        eprintln!(
+            "identity {kind:9} n {:2}  paper IOU {:.3}  symmetric {:.3}  edited {:.3}",
+            id["count"],
+            num(id, "iou"),
+            num(id, "symmetric_iou"),
+            num(id, "edited_iou")
+        );
+    }
+    assert_eq!(total, 60);
+    assert!(num(row(&report, "identity", "translate"), "edited_iou") < 0.9);
+    assert_eq!(num(row(&report, "identity", "remove"), "edited_iou"), 0.0);
+    assert_eq!(num(row(&report, "identity", "add"), "edited_iou"), 0.0);
+    // "Do nothing" keeps every object of a remove pair's target in place, so the paper IOU is 1.
+    assert_eq!(num(row(&report, "identity", "remove"), "iou"), 1.0);
+    assert!(num(row(&report, "identity", "remove"), "symmetric_iou") < 1.0);
+    assert!(stdout.contains("S-IOU not computed"), "{stdout}");
+}
+
+#[test]
+fn bad_arguments_are_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("eval");
+    let o = editroom(&["eval", "--room", "bedroom", "--pairs", "4", "--editors", "identity,oracle", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("unknown editor \"oracle\"") && err.trim_end().lines().count() == 1, "{err}");
+    let o = editroom(&["eval", "--room", "bedroom", "--mode", "fast", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = editroom(&["eval", "--room", "bedroom", "--pairs", "0", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+}
