@@ -100,7 +100,25 @@ pub fn to_value(scene: &Scene) -> Value {
     root.insert("version".into(), Value::from(VERSION));
     root.insert("room".into(), serde_json::to_value(&scene.room).expect("room serialises"));
     root.insert("objects".into(), serde_json::to_value(&scene.objects).expect("objects serialise"));
-    Value::Object(root)
+    let mut v = Value::Object(root);
+    shortest_f32(&mut v);
+    v
+}
+
+/// Rewrites every float as the shortest decimal that reads back as the same f32 (`to_value`
+/// widens f32 to f64, which would save 0.55 as 0.550000011920929).
+fn shortest_f32(v: &mut Value) {
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            let f = n.as_f64().unwrap_or_default() as f32;
+            if let Some(m) = f.to_string().parse::<f64>().ok().and_then(serde_json::Number::from_f64) {
+                *n = m;
+            }
+        }
+        Value::Array(a) => a.iter_mut().for_each(shortest_f32),
+        Value::Object(m) => m.values_mut().for_each(shortest_f32),
+        _ => {}
+    }
 }
 
 /// The scene as pretty JSON text, with format and version.
@@ -260,4 +278,18 @@ fn kind(v: &Value) -> &'static str {
 fn short(v: &Value) -> String {
     let s = v.to_string();
     if s.chars().count() > 40 { format!("{}…", s.chars().take(40).collect::<String>()) } else { s }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floats_are_written_as_their_shortest_f32_form_and_read_back_exactly() {
+        let text = include_str!("../../assets/scenes/bedroom.room.json");
+        let scene = from_json_str(text).unwrap();
+        let out = to_json_string(&scene);
+        assert!(out.contains("0.55") && !out.contains("0.5500000"), "{out}");
+        assert_eq!(from_json_str(&out).unwrap(), scene);
+    }
 }
