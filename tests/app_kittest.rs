@@ -146,3 +146,26 @@ fn add_from_catalog_and_unsaved_changes_ask_before_opening() {
     assert!(!h.state().state.dirty());
     assert!(h.state().state.title().starts_with("living_room.room.json — EditRoom"), "{}", h.state().state.title());
 }
+
+#[test]
+fn a_model_imported_while_frames_are_drawn_shows_up_in_the_catalog_browser() {
+    use egui_kittest::kittest::Queryable;
+    // The viewport's paint callbacks hold the catalog during each frame; the import must still
+    // go through (it copies a shared catalog) and the browser list the new item.
+    let dir = tempfile::tempdir().unwrap();
+    let obj = dir.path().join("test_crate.obj");
+    std::fs::write(&obj, "v 0 0 0\nv 40 0 0\nv 40 30 0\nv 0 30 0\nv 0 0 20\nv 40 0 20\nf 1 2 3 4\nf 1 5 6 2\n").unwrap();
+    let mut h = harness();
+    let id = editroom::app::catalog_panel::import_file(&mut h.state_mut().state, &obj, editroom::scene::Category::Cabinet);
+    assert_eq!(id.as_deref(), Some("import/test_crate"), "{}", h.state().state.status);
+    h.state_mut().state.catalog_filter.text = "test crate".into();
+    h.run_steps(3);
+    assert!(h.query_by_label("test crate").is_some(), "the browser lists the imported model");
+    // Adding it puts it in the room with its own mesh.
+    let n = h.state().state.scene.objects.len();
+    h.get_all_by_label("Add").next().expect("its row").click();
+    h.run_steps(3);
+    assert_eq!(h.state().state.scene.objects.len(), n + 1);
+    let added = h.state().state.selection.clone().expect("the new object is selected");
+    assert_eq!(h.state().state.scene.get(&added).unwrap().asset.as_deref(), Some("import/test_crate"));
+}

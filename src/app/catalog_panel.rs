@@ -2,6 +2,7 @@
 //! free spot nearest the camera's target). Also imports OBJ/glTF models.
 
 use std::collections::HashMap;
+use std::path::Path;
 
 use super::edit::Edit;
 use super::state::AppState;
@@ -121,17 +122,58 @@ impl CatalogPanel {
             state.status = "no file chosen (if no dialog appeared: install xdg-desktop-portal or zenity)".into();
             return;
         };
-        let Some(cat) = std::sync::Arc::get_mut(&mut state.catalog) else {
-            state.status = "the catalog is busy; try again".into();
-            return;
-        };
-        match cat.import_model(&path, category, &Sidecar::default()) {
-            Ok(id) => {
-                state.status = format!("imported {} as {id}", path.display());
-                state.catalog_filter.text.clear();
-                state.catalog_filter.category = Some(category);
-            }
-            Err(e) => state.status = format!("import failed: {e}"),
+        import_file(state, &path, category);
+    }
+}
+
+/// Imports a model file into the app's catalog as an item of `category`, with the result in
+/// the status line; returns the new item's id. The catalog is shared with the frame being
+/// drawn (and this panel's item list), so a shared one is copied first (`Arc::make_mut`; the
+/// copy shares the loaded meshes) and the old one goes when the last frame using it is done.
+pub fn import_file(state: &mut AppState, path: &Path, category: Category) -> Option<String> {
+    match std::sync::Arc::make_mut(&mut state.catalog).import_model(path, category, &Sidecar::default()) {
+        Ok(id) => {
+            state.status = format!("imported {} as {id}", path.display());
+            state.catalog_filter.text.clear();
+            state.catalog_filter.category = Some(category);
+            Some(id)
         }
+        Err(e) => {
+            state.status = format!("import failed: {e}");
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::catalog::Catalog;
+
+    #[test]
+    fn importing_while_the_catalog_is_shared_copies_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let obj = dir.path().join("crate_box.obj");
+        std::fs::write(&obj, "v 0 0 0\nv 40 0 0\nv 40 30 0\nv 0 30 0\nv 0 0 20\nv 40 0 20\nf 1 2 3 4\nf 1 5 6 2\n").unwrap();
+        let mut state = AppState::new(AppState::demo_scene(), None, "test".into(), Arc::new(Catalog::bundled()));
+        // The frame being drawn holds the catalog.
+        let held = state.catalog.clone();
+        let id = import_file(&mut state, &obj, Category::Cabinet).expect(&state.status);
+        assert_eq!(id, "import/crate_box");
+        assert!(state.status.starts_with("imported"), "{}", state.status);
+        let item = state.catalog.get(&id).expect("the imported item");
+        assert_eq!(item.category, Category::Cabinet);
+        assert!((item.size[0] - 0.4).abs() < 1e-4, "centimetres become metres: {:?}", item.size);
+        assert!(state.catalog.mesh_of(&id).is_ok());
+        assert_eq!(state.catalog.len(), held.len() + 1);
+        assert!(held.get(&id).is_none(), "the frame's copy is left alone");
+        // Unshared, the catalog is changed in place.
+        drop(held);
+        let before = Arc::as_ptr(&state.catalog);
+        assert!(import_file(&mut state, &dir.path().join("missing.obj"), Category::Cabinet).is_none());
+        assert!(state.status.starts_with("import failed"), "{}", state.status);
+        assert_eq!(Arc::as_ptr(&state.catalog), before);
     }
 }

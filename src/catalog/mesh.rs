@@ -175,25 +175,77 @@ impl Mesh {
         ext
     }
 
-    /// Replaces missing (zero) normals by area-weighted vertex normals.
+    /// Replaces missing (zero) normals, as Sweet Home 3D does for OBJ files without `vn`: the
+    /// triangles around a vertex are smoothed together (area-weighted) only where their faces
+    /// meet at under 44°, so a box keeps its hard edges and a cylinder stays round. A vertex
+    /// whose corners fall on different sides of a crease is split (one copy per distinct
+    /// normal), up to `Limits::default().max_vertices` vertices in all.
     pub fn fill_missing_normals(&mut self) {
-        if self.vertices.iter().all(|v| v.normal != [0.0; 3]) {
+        let missing: Vec<bool> = self.vertices.iter().map(|v| v.normal == [0.0; 3]).collect();
+        if !missing.contains(&true) {
             return;
         }
-        let mut acc = vec![[0f32; 3]; self.vertices.len()];
-        for t in self.indices.chunks_exact(3) {
-            let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
-            let n = cross(sub(self.vertices[b].position, self.vertices[a].position), sub(self.vertices[c].position, self.vertices[a].position));
-            for &i in &[a, b, c] {
-                for k in 0..3 {
-                    acc[i][k] += n[k];
+        let crease_cos = 44f32.to_radians().cos();
+        let max_vertices = Limits::default().max_vertices.max(self.vertices.len());
+        let pos = |m: &Mesh, i: u32| m.vertices[i as usize].position;
+        // Area-weighted face normals and, per vertex, the triangles that use it.
+        // A sliver (area tiny against its edges, as at a UV sphere's poles) counts as zero: its
+        // rounding-noise direction must not pick sides.
+        let faces: Vec<[f32; 3]> = self
+            .indices
+            .chunks_exact(3)
+            .map(|t| {
+                let (e1, e2) = (sub(pos(self, t[1]), pos(self, t[0])), sub(pos(self, t[2]), pos(self, t[0])));
+                let n = cross(e1, e2);
+                if dot(n, n) <= 1e-12 * dot(e1, e1) * dot(e2, e2) { [0.0; 3] } else { n }
+            })
+            .collect();
+        let mut start = vec![0u32; self.vertices.len() + 1];
+        for &i in &self.indices {
+            start[i as usize + 1] += 1;
+        }
+        for k in 1..start.len() {
+            start[k] += start[k - 1];
+        }
+        let mut fill = start.clone();
+        let mut around = vec![0u32; self.indices.len()];
+        for (c, &i) in self.indices.iter().enumerate() {
+            around[fill[i as usize] as usize] = (c / 3) as u32;
+            fill[i as usize] += 1;
+        }
+        // The normals given to each original vertex so far, with the vertex that carries each.
+        let mut given: Vec<Vec<([f32; 3], u32)>> = vec![Vec::new(); self.vertices.len()];
+        for c in 0..self.indices.len() {
+            let v = self.indices[c] as usize;
+            if !missing[v] {
+                continue;
+            }
+            // A degenerate triangle has no direction of its own: it takes the plain average.
+            let own = unit(faces[c / 3]);
+            let mut n = [0f32; 3];
+            for &t in &around[start[v] as usize..start[v + 1] as usize] {
+                let f = faces[t as usize];
+                if own.is_none_or(|own| unit(f).is_some_and(|u| dot(u, own) >= crease_cos)) {
+                    n = add(n, f);
                 }
             }
-        }
-        for (v, n) in self.vertices.iter_mut().zip(acc) {
-            if v.normal == [0.0; 3] {
-                v.normal = normalize(n);
-            }
+            let n = unit(n).or(own).unwrap_or([0.0, 1.0, 0.0]);
+            let target = match given[v].iter().find(|(g, _)| dot(*g, n) > 0.9995) {
+                Some(&(_, at)) => at,
+                None if given[v].is_empty() => {
+                    self.vertices[v].normal = n;
+                    given[v].push((n, v as u32));
+                    v as u32
+                }
+                None if self.vertices.len() < max_vertices => {
+                    let at = self.vertices.len() as u32;
+                    self.vertices.push(Vertex { normal: n, ..self.vertices[v] });
+                    given[v].push((n, at));
+                    at
+                }
+                None => given[v][0].1,
+            };
+            self.indices[c] = target;
         }
     }
 
@@ -285,6 +337,20 @@ impl Mesh {
 
 pub(crate) fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn add(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// `v` scaled to length 1, or `None` for a (near) zero or non-finite vector.
+fn unit(v: [f32; 3]) -> Option<[f32; 3]> {
+    let l = dot(v, v).sqrt();
+    (l > 1e-20 && l.is_finite()).then(|| [v[0] / l, v[1] / l, v[2] / l])
+}
+
+fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 pub(crate) fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
@@ -462,6 +528,50 @@ mod tests {
         }
         assert_eq!(mesh.triangle_count(), 12);
         mesh.check(&Limits::default(), "box").unwrap();
+    }
+
+    #[test]
+    fn missing_normals_keep_hard_edges_and_smooth_curves() {
+        // A cube whose 8 corners are shared by its 12 triangles and have no normals (an OBJ
+        // without `vn`): every face must come out flat, not shaded across the corners.
+        let mut b = MeshBuilder::new();
+        let m = b.material(Material::default());
+        for i in 0..8u32 {
+            let p = [(i & 1) as f32 - 0.5, ((i >> 1) & 1) as f32 - 0.5, ((i >> 2) & 1) as f32 - 0.5];
+            b.vertex(Vertex { position: p, normal: [0.0; 3], uv: [0.0; 2] });
+        }
+        for [a, bb, c, d] in [[0u32, 4, 6, 2], [1, 3, 7, 5], [0, 1, 5, 4], [2, 6, 7, 3], [0, 2, 3, 1], [4, 5, 7, 6]] {
+            b.triangle(m, a, bb, c);
+            b.triangle(m, a, c, d);
+        }
+        let mut cube = b.build();
+        cube.fill_missing_normals();
+        cube.check(&Limits::default(), "cube").unwrap();
+        assert_eq!(cube.vertices.len(), 24, "each corner split into one vertex per face");
+        for t in cube.indices.chunks_exact(3) {
+            let p = |i: u32| cube.vertices[i as usize].position;
+            let face = normalize(cross(sub(p(t[1]), p(t[0])), sub(p(t[2]), p(t[0]))));
+            for &i in t {
+                assert!(dot(cube.vertices[i as usize].normal, face) > 0.9999, "corner normal {:?} vs face {face:?}", cube.vertices[i as usize].normal);
+            }
+        }
+        // A finely tessellated sphere stays smooth: no vertex is split.
+        let mut b = MeshBuilder::new();
+        let m = b.material(Material::default());
+        b.ellipsoid(m, [0.0; 3], [0.5; 3], 16, 32);
+        let mut sphere = b.build();
+        let n = sphere.vertices.len();
+        for v in &mut sphere.vertices {
+            v.normal = [0.0; 3];
+        }
+        sphere.fill_missing_normals();
+        assert!(sphere.vertices.len() <= n + 64, "{n} → {}", sphere.vertices.len());
+        // (Pole vertices touch only zero-area triangles; their normal does not matter.)
+        for v in sphere.vertices.iter().filter(|v| v.position[1].abs() < 0.49) {
+            if let Some(radial) = unit(v.position) {
+                assert!(dot(v.normal, radial) > 0.95, "{:?} at {:?}", v.normal, v.position);
+            }
+        }
     }
 
     #[test]

@@ -171,6 +171,27 @@ impl Default for Catalog {
     }
 }
 
+/// A copy that shares the loaded meshes, icons and libraries (`Arc`s): how the app changes a
+/// catalog the frame being drawn still holds (`Arc::make_mut`).
+impl Clone for Catalog {
+    fn clone(&self) -> Catalog {
+        fn copy<K: Clone, V: Clone>(m: &Mutex<HashMap<K, V>>) -> Mutex<HashMap<K, V>> {
+            Mutex::new(m.lock().unwrap_or_else(|p| p.into_inner()).clone())
+        }
+        Catalog {
+            items: self.items.clone(),
+            by_id: self.by_id.clone(),
+            libraries: self.libraries.clone(),
+            limits: self.limits,
+            meshes: copy(&self.meshes),
+            failed: copy(&self.failed),
+            icons: copy(&self.icons),
+            resolved: copy(&self.resolved),
+            warnings: self.warnings.clone(),
+        }
+    }
+}
+
 impl std::fmt::Debug for Catalog {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Catalog").field("items", &self.items.len()).field("libraries", &self.libraries.len()).finish()

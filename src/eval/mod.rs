@@ -116,7 +116,7 @@ impl ModelEditor {
 
 impl Editor for ModelEditor {
     fn name(&self) -> String {
-        format!("model ({})", self.opts.mode)
+        "model".into()
     }
 
     fn edit(&mut self, pair: &EditPair) -> Result<Scene, String> {

@@ -194,7 +194,11 @@ fn ref_phrase_at(items: &[Item], j: usize, depth: usize) -> Option<(Phrase, usiz
     let Some(Item::Np(np)) = items.get(j) else { return None };
     let mut p = Phrase { np: np.clone(), posts: Vec::new() };
     let mut k = j + 1;
-    while depth < MAX_NESTING {
+    if depth >= MAX_NESTING {
+        // Too deep: the bare noun phrase, without relation phrases after it.
+        return Some((p, k - j));
+    }
+    loop {
         match items.get(k) {
             Some(Item::Pos(v, _)) => {
                 p.posts.push(Post::Pos(*v));
