@@ -40,8 +40,8 @@ fn references_on_a_bedroom_split() {
         assert!(num(ex, "iou") > 0.99 && num(ex, "symmetric_iou") > 0.99, "exact {kind}: {ex}");
         assert_eq!(num(ex, "collision_rate"), 0.0, "exact {kind}: {ex}");
         assert_eq!(num(ex, "out_of_room_rate"), 0.0, "exact {kind}: {ex}");
-        // No MiniLM here: S-IOU is absent, and the markdown says so.
-        assert!(ex["s_iou"].is_null());
+        // Every test-split description is in the bundled MiniLM table, so S-IOU is always there.
+        assert!(num(ex, "s_iou") > 0.99, "exact {kind}: {ex}");
 
         let id = row(&report, "identity", kind);
         assert_eq!(num(id, "untouched_iou"), 1.0, "identity {kind}: {id}");
@@ -61,7 +61,13 @@ fn references_on_a_bedroom_split() {
     // "Do nothing" keeps every object of a remove pair's target in place, so the paper IOU is 1.
     assert_eq!(num(row(&report, "identity", "remove"), "iou"), 1.0);
     assert!(num(row(&report, "identity", "remove"), "symmetric_iou") < 1.0);
-    assert!(stdout.contains("S-IOU not computed"), "{stdout}");
+    // S-IOU from the MiniLM features: exact keeps descriptions, so S-IOU equals IOU; a replace
+    // by identity keeps the old description, so its S-IOU falls below its IOU.
+    assert!(stdout.contains("S-IOU: MiniLM embeddings"), "{stdout}");
+    let ex = row(&report, "exact", "overall");
+    assert!((num(ex, "s_iou") - num(ex, "iou")).abs() < 1e-3, "{ex}");
+    let id = row(&report, "identity", "replace");
+    assert!(num(id, "s_iou") < num(id, "iou"), "{id}");
 }
 
 #[test]

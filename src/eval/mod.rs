@@ -137,10 +137,33 @@ pub fn build_editor(name: &str, opts: &EditorOptions) -> Result<Box<dyn Editor>,
     }
 }
 
-/// The description similarity for S-IOU (cosine of MiniLM sentence embeddings), or why there is
-/// none. The MiniLM encoder is optional; without it S-IOU is reported as absent.
-pub fn description_similarity() -> Result<BoxedSimilarity, String> {
-    Err("S-IOU not computed: the MiniLM sentence encoder is not installed".into())
+/// The description similarity for S-IOU: the cosine of the two descriptions' all-MiniLM-L6-v2
+/// embeddings. Known descriptions (every furniture and catalog description) come from the
+/// bundled feature table, which MiniLM computed; others need the MiniLM encoder installed
+/// (`EDITROOM_MINILM_DIR`), else that pair's similarity is absent. Returns the similarity and a
+/// note saying which was used.
+pub fn description_similarity() -> (BoxedSimilarity, String) {
+    use crate::model::features::{cosine, DescriptionFeatures};
+    use std::cell::RefCell;
+    use std::collections::HashMap;
+    let table = DescriptionFeatures::embedded();
+    let encoder = crate::model::minilm::MiniLm::load_installed().ok().flatten();
+    let note = match &encoder {
+        Some(m) => format!("S-IOU: MiniLM embeddings (bundled table of {} descriptions; others encoded by the MiniLM in {})", table.len(), m.dir().display()),
+        None => format!(
+            "S-IOU: MiniLM embeddings from the bundled table of {} descriptions; the MiniLM encoder is not installed, so pairs with other descriptions have no S-IOU",
+            table.len()
+        ),
+    };
+    let cache: RefCell<HashMap<String, Option<Vec<f32>>>> = RefCell::new(HashMap::new());
+    let feature = move |text: &str| -> Option<Vec<f32>> {
+        if let Some(f) = table.get(text) {
+            return Some(f.to_vec());
+        }
+        let enc = encoder.as_ref()?;
+        cache.borrow_mut().entry(text.to_string()).or_insert_with(|| enc.embed_one(text).ok()).clone()
+    };
+    (Box::new(move |a: &str, b: &str| Some(cosine(&feature(a)?, &feature(b)?))), note)
 }
 
 /// Runs every editor on every pair and aggregates the measures per op kind and overall. An
@@ -242,10 +265,8 @@ pub fn run(args: &EvalArgs, progress: &mut dyn FnMut(&str, usize, usize)) -> Res
     let data = args.out.join(TEST_DATA_DIR);
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let pairs = generate_test_split(args.room, args.pairs, args.seed, &data, &mut |d, t| progress("generating", d, t))?;
-    let (similarity, note) = match description_similarity() {
-        Ok(f) => (Some(f), None),
-        Err(why) => (None, Some(why)),
-    };
+    let (similarity, note) = description_similarity();
+    let (similarity, note) = (Some(similarity), Some(note));
     let mut refs: Vec<&mut dyn Editor> = editors.iter_mut().map(|e| -> &mut dyn Editor { &mut **e }).collect();
     let mut report = evaluate(&pairs, &mut refs, similarity.as_deref(), &mut |d, t| progress("evaluating", d, t));
     report.settings.insert("room".into(), args.room.to_string());
