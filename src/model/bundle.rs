@@ -147,3 +147,52 @@ pub fn write_trace(dir: &Path, outcomes: &[super::editor::EditOutcome]) -> std::
     }
     Ok(n)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashSet;
+
+    /// The shipped VQ-VAE keeps descriptions apart: many distinct code tuples, and codes →
+    /// retrieval (with the true size) finds the very description far above chance.
+    #[test]
+    fn shipped_vqvae_codes_separate_and_retrieve_descriptions() {
+        let codes = object_codes_from(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models"), DescriptionFeatures::embedded()).unwrap();
+        let known = codes.known();
+        let tuples: HashSet<Vec<u32>> = known
+            .iter()
+            .map(|k| {
+                let o = crate::scene::Object {
+                    id: String::new(),
+                    category: k.category,
+                    description: k.description.clone(),
+                    asset: None,
+                    position: [0.0; 3],
+                    size: k.size,
+                    yaw: 0.0,
+                };
+                codes.codes(&o)
+            })
+            .collect();
+        let (mut hits, mut chance) = (0usize, 0f64);
+        for k in known.iter().step_by(7) {
+            let o = crate::scene::Object {
+                id: String::new(),
+                category: k.category,
+                description: k.description.clone(),
+                asset: None,
+                position: [0.0; 3],
+                size: k.size,
+                yaw: 0.0,
+            };
+            let got = codes.retrieve(k.category, &codes.codes(&o), k.size).unwrap();
+            hits += usize::from(got.description == k.description);
+            chance += 1.0 / known.iter().filter(|x| x.category == k.category).count() as f64;
+        }
+        let n = known.len().div_ceil(7) as f64;
+        let (rate, chance) = (hits as f64 / n, chance / n);
+        eprintln!("{} descriptions → {} distinct code tuples; retrieval {rate:.3} vs chance {chance:.3}", known.len(), tuples.len());
+        assert!(tuples.len() > known.len() / 4, "{} tuples", tuples.len());
+        assert!(rate > 10.0 * chance && rate > 0.3, "retrieval {rate} vs chance {chance}");
+    }
+}

@@ -293,6 +293,35 @@ fn step_loss(t: &Trainee, rng: &mut ChaCha8Rng, batch: usize, dev: &Device) -> R
     }
 }
 
+/// Codebook entries no feature of `data` maps to get a random encoder output of the data
+/// (dead-code restart: without it the codebook collapses onto a few entries, since the unit
+/// MiniLM features encode to latents far from the randomly initialised codebook). Returns how
+/// many entries were restarted.
+fn restart_dead_codes(vq: &VqVae, data: &Tensor, vm: &VarMap, rng: &mut ChaCha8Rng) -> Result<usize> {
+    let cfg = vq.config();
+    let z = vq.encode(data)?.detach();
+    let rows = z.dim(0)? * cfg.num_codes;
+    let zf = z.reshape((rows, cfg.code_dim))?;
+    let idx = vq.quantize(&z)?.flatten_all()?.to_vec1::<u32>()?;
+    let mut used = vec![false; cfg.codebook_size];
+    for &i in &idx {
+        used[i as usize] = true;
+    }
+    let dead: Vec<usize> = (0..cfg.codebook_size).filter(|&i| !used[i]).collect();
+    if dead.is_empty() {
+        return Ok(0);
+    }
+    let var = vm.data().lock().expect("varmap lock").get("codebook.weight").cloned().context("the VQ-VAE has no codebook.weight")?;
+    let mut table = var.as_tensor().to_vec2::<f32>()?;
+    let zrows = zf.to_vec2::<f32>()?;
+    for &d in &dead {
+        table[d] = zrows[rng.random_range(0..rows)].clone();
+    }
+    let flat: Vec<f32> = table.into_iter().flatten().collect();
+    var.set(&Tensor::from_vec(flat, (cfg.codebook_size, cfg.code_dim), data.device())?)?;
+    Ok(dead.len())
+}
+
 fn save_checkpoint(opts: &TrainOptions, vm: &VarMap, meta: &serde_json::Value, opt: &Adam, state: &TrainState) -> Result<()> {
     let name = opts.stage.name();
     checkpoint::save(&opts.out, name, vm, meta, DType::F32)?;
@@ -353,6 +382,15 @@ pub fn train(opts: &TrainOptions, on_log: &mut dyn FnMut(&StepLog)) -> Result<Tr
             bail!("{name} loss became {value} at step {step}: stopping (last checkpoint is kept)");
         }
         let grad_norm = opt.step(&loss.backward()?, lr)?;
+        if let Trainee::Vq(vq, data) = &trainee
+            && step % 50 == 0
+            && step + 50 < opts.steps
+        {
+            let n = restart_dead_codes(vq, data, &vm, &mut rng)?;
+            if n > 0 && step % 500 == 0 {
+                eprintln!("vqvae step {step}: restarted {n} unused codebook entries");
+            }
+        }
         state.step += 1;
         state.wall_s = wall0 + start.elapsed().as_secs_f64();
         window += f64::from(value);
