@@ -138,10 +138,10 @@ impl EditorConfig {
     }
 
     /// The size we ship and train on CPU: width 128, edge 32, 4 heads, 4 blocks, a 2-block
-    /// 128-wide command encoder; sampling defaults to 25 graph steps and DDIM-25 for the layout
+    /// 128-wide command encoder; sampling defaults to 15 graph steps and DDIM-15 for the layout
     /// (the reference's 100 / DDPM-100 stay available through the sample options).
     pub fn shipped(room_type: RoomType) -> EditorConfig {
-        EditorConfig { graph_sample_steps: 25, layout_sample_steps: 25, layout_ddim: true, ..EditorConfig::base(room_type) }
+        EditorConfig { graph_sample_steps: 15, layout_sample_steps: 15, layout_ddim: true, ..EditorConfig::base(room_type) }
     }
 
     /// The reference code's size: width 512, edge 128, 8 heads, 5 blocks (a 4-block 512-wide

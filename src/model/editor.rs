@@ -6,9 +6,9 @@
 //! Two modes. `Regenerate` is the paper's: every target node and box is denoised from noise.
 //! `Preserve` (the app's default) holds what the op does not touch: untouched objects keep
 //! their class, codes, mutual relations and boxes exactly; the edited object keeps the class
-//! the op names, and only the box dimensions the op changes are generated (a translate
-//! generates x/z, a rotate the yaw, a scale the size and height; add and replace the whole
-//! box). Several candidates are sampled in one batch and the first without collision or
+//! the op names, and only the box dimensions the op changes are generated (a translate the
+//! coordinate along its direction, a rotate the yaw, a scale the size and height; add and
+//! replace the whole box). Several candidates are sampled in one batch and the first without collision or
 //! out-of-room parts is kept.
 
 use std::sync::Arc;
@@ -27,7 +27,7 @@ use super::object_codes::ObjectCodes;
 use super::{Condition, StepReport};
 use crate::ops::wrap_degrees;
 use crate::ops::template;
-use crate::ops::{EditOp, OpKind};
+use crate::ops::{Direction, EditOp, OpKind};
 use crate::scene::collision;
 use crate::scene::{Object, Scene};
 
@@ -125,15 +125,18 @@ pub struct RoomEditor {
     codes: Arc<ObjectCodes>,
 }
 
-/// Which box dimensions an op regenerates for its target in preserve mode.
-fn changed_dims(kind: OpKind) -> [bool; BOX_DIM] {
+/// Which box dimensions an op regenerates for its target in preserve mode: a translate the
+/// coordinate along its direction, a rotate the yaw, a scale the size and height, add and
+/// replace everything.
+fn changed_dims(op: &EditOp) -> [bool; BOX_DIM] {
     let mut d = [false; BOX_DIM];
-    let idx: &[usize] = match kind {
-        OpKind::Translate => &[0, 2],
-        OpKind::Rotate => &[6, 7],
-        OpKind::Scale => &[1, 3, 4, 5],
-        OpKind::Add | OpKind::Replace => &[0, 1, 2, 3, 4, 5, 6, 7],
-        OpKind::Remove => &[],
+    let idx: &[usize] = match op {
+        EditOp::Translate { direction: Direction::Left | Direction::Right, .. } => &[0],
+        EditOp::Translate { .. } => &[2],
+        EditOp::Rotate { .. } => &[6, 7],
+        EditOp::Scale { .. } => &[1, 3, 4, 5],
+        EditOp::Add { .. } | EditOp::Replace { .. } => &[0, 1, 2, 3, 4, 5, 6, 7],
+        EditOp::Remove { .. } => &[],
     };
     for &i in idx {
         d[i] = true;
@@ -199,10 +202,8 @@ impl RoomEditor {
         let slots: Vec<usize> = (0..ns).collect();
         let code_fn = |o: &Object| self.codes.codes(o);
         let src_graph = slot_graph(gcfg, scene, &slots, &code_fn).map_err(candle_core::Error::Msg)?;
-        let source = GraphTensors::from_slots(&vec![src_graph.clone(); c], &dev)?;
         let norm = &self.layout_meta.normalizer;
         let src_rows = slot_boxes(n, scene, &slots, norm);
-        let source_boxes = boxes_tensor(&vec![src_rows.clone(); c], &dev)?;
         let text = template(op, scene);
         let opv = op_vector(op, room);
         let (tslot, rslot) = op_target_slots(op, scene, &slots);
@@ -210,79 +211,96 @@ impl RoomEditor {
         let preserve = opts.mode == EditMode::Preserve;
         let keep = untouched_slots(n, scene, &slots, op);
         let mut notes = Vec::new();
+        // One candidate first (the common case: it is valid); if it collides or leaves the
+        // room, the remaining candidates in one batch.
+        let rounds: Vec<usize> = if c == 1 { vec![1] } else { vec![1, c - 1] };
+        // (index over all candidates, index in its round, scene, changed id, problems, its round's reports)
+        type Best = (usize, usize, Scene, Option<String>, usize, Vec<StepReport>, Vec<StepReport>);
+        let mut best: Option<Best> = None;
+        let mut tried = 0;
+        for rc in rounds {
+            let source = GraphTensors::from_slots(&vec![src_graph.clone(); rc], &dev)?;
+            let source_boxes = boxes_tensor(&vec![src_rows.clone(); rc], &dev)?;
 
-        // 1. Target graph.
-        let mut graph_reports: Vec<StepReport> = Vec::new();
-        let gopts = GraphSampleOptions { steps: opts.graph_steps.unwrap_or(gcfg.graph_sample_steps).clamp(1, gcfg.graph_steps), ..GraphSampleOptions::from_config(gcfg) };
-        let gcond = self.condition(&self.graph_tok, gcfg.op_conditioning, &text, &opv, &flags, c)?;
-        let keep_b = vec![keep.clone(); c];
-        let gmode = if preserve { GraphMode::Preserve(&keep_b) } else { GraphMode::Regenerate };
-        let mut graphs = self.graph.sample(&source, &gcond, gmode, &gopts, &mut rng, &mut |r| {
-            progress(EditProgress { stage: "graph", report: r.clone() });
-            graph_reports.push(r);
-        })?;
-        if preserve {
-            let fixed = graphs.iter_mut().map(|g| self.project_op(g, &src_graph, op, tslot)).filter(|&f| f).count();
-            if fixed > 0 {
-                notes.push(format!("graph: the op's class was imposed on {fixed} of {c} candidates"));
-            }
-        }
-
-        // 2. Target layout.
-        let mut layout_reports: Vec<StepReport> = Vec::new();
-        let target = GraphTensors::from_slots(&graphs, &dev)?;
-        let hold: Vec<Vec<[bool; BOX_DIM]>> = graphs
-            .iter()
-            .map(|g| {
-                (0..n)
-                    .map(|s| {
-                        let same_class = s < ns && g.classes[s] == src_graph.classes[s];
-                        if keep[s] && same_class {
-                            [true; BOX_DIM]
-                        } else if Some(s) == tslot && same_class {
-                            changed_dims(op.kind()).map(|ch| !ch)
-                        } else {
-                            [false; BOX_DIM]
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
-        let boxes = if preserve && op.kind() == OpKind::Remove {
-            source_boxes.clone()
-        } else {
-            let lopts = LayoutSampleOptions {
-                steps: opts.layout_steps.unwrap_or(lcfg.layout_sample_steps).clamp(1, lcfg.layout_train_steps),
-                sampler: if opts.ddpm { LayoutSamplerKind::Ddpm } else { LayoutSamplerKind::Ddim },
-                ..LayoutSampleOptions::from_config(lcfg)
+            // 1. Target graph.
+            let mut graph_reports: Vec<StepReport> = Vec::new();
+            let gopts = GraphSampleOptions {
+                steps: opts.graph_steps.unwrap_or(gcfg.graph_sample_steps).clamp(1, gcfg.graph_steps),
+                ..GraphSampleOptions::from_config(gcfg)
             };
-            let lcond = self.condition(&self.layout_tok, lcfg.op_conditioning, &text, &opv, &flags, c)?;
-            let lmode = if preserve { LayoutMode::PreserveDims(&hold) } else { LayoutMode::Regenerate };
-            self.layout.sample(&target, &source, &source_boxes, &lcond, lmode, &lopts, &mut rng, &mut |r| {
-                progress(EditProgress { stage: "layout", report: r.clone() });
-                layout_reports.push(r);
-            })?
-        };
-        let boxes: Vec<f32> = boxes.flatten_all()?.to_vec1::<f32>()?;
-
-        // 3. Scenes, and the first valid candidate.
-        let mut best: Option<(usize, Scene, Option<String>, usize)> = None;
-        for (ci, g) in graphs.iter().enumerate() {
-            let rows: Vec<[f32; BOX_DIM]> = (0..n).map(|s| boxes[(ci * n + s) * BOX_DIM..][..BOX_DIM].try_into().unwrap()).collect();
-            let (out, changed) = self.assemble(scene, op, g, &rows, &hold[ci], norm, tslot);
-            let bad = problems(&out, changed.as_deref());
-            if best.as_ref().is_none_or(|b| bad < b.3) {
-                best = Some((ci, out, changed, bad));
+            let gcond = self.condition(&self.graph_tok, gcfg.op_conditioning, &text, &opv, &flags, rc)?;
+            let keep_b = vec![keep.clone(); rc];
+            let gmode = if preserve { GraphMode::Preserve(&keep_b) } else { GraphMode::Regenerate };
+            let mut graphs = self.graph.sample(&source, &gcond, gmode, &gopts, &mut rng, &mut |r| {
+                progress(EditProgress { stage: "graph", report: r.clone() });
+                graph_reports.push(r);
+            })?;
+            if preserve {
+                let fixed = graphs.iter_mut().map(|g| self.project_op(g, &src_graph, op, tslot)).filter(|&f| f).count();
+                if fixed > 0 {
+                    notes.push(format!("graph: the op's class was imposed on {fixed} of {rc} candidates"));
+                }
             }
-            if bad == 0 {
+
+            // 2. Target layout.
+            let mut layout_reports: Vec<StepReport> = Vec::new();
+            let target = GraphTensors::from_slots(&graphs, &dev)?;
+            let hold: Vec<Vec<[bool; BOX_DIM]>> = graphs
+                .iter()
+                .map(|g| {
+                    (0..n)
+                        .map(|s| {
+                            let same_class = s < ns && g.classes[s] == src_graph.classes[s];
+                            if preserve && keep[s] && same_class {
+                                [true; BOX_DIM]
+                            } else if preserve && Some(s) == tslot && same_class {
+                                changed_dims(op).map(|ch| !ch)
+                            } else {
+                                [false; BOX_DIM]
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let boxes = if preserve && op.kind() == OpKind::Remove {
+                source_boxes.clone()
+            } else {
+                let lopts = LayoutSampleOptions {
+                    steps: opts.layout_steps.unwrap_or(lcfg.layout_sample_steps).clamp(1, lcfg.layout_train_steps),
+                    sampler: if opts.ddpm { LayoutSamplerKind::Ddpm } else { LayoutSamplerKind::Ddim },
+                    ..LayoutSampleOptions::from_config(lcfg)
+                };
+                let lcond = self.condition(&self.layout_tok, lcfg.op_conditioning, &text, &opv, &flags, rc)?;
+                let lmode = if preserve { LayoutMode::PreserveDims(&hold) } else { LayoutMode::Regenerate };
+                self.layout.sample(&target, &source, &source_boxes, &lcond, lmode, &lopts, &mut rng, &mut |r| {
+                    progress(EditProgress { stage: "layout", report: r.clone() });
+                    layout_reports.push(r);
+                })?
+            };
+            let boxes: Vec<f32> = boxes.flatten_all()?.to_vec1::<f32>()?;
+
+            // 3. Scenes; keep the first valid candidate, else the one with the fewest problems.
+            for (ci, g) in graphs.iter().enumerate() {
+                let rows: Vec<[f32; BOX_DIM]> = (0..n).map(|s| boxes[(ci * n + s) * BOX_DIM..][..BOX_DIM].try_into().unwrap()).collect();
+                let (out, changed) = self.assemble(scene, op, g, &rows, &hold[ci], norm, tslot);
+                let bad = problems(&out, changed.as_deref());
+                if best.as_ref().is_none_or(|b| bad < b.4) {
+                    best = Some((tried + ci, ci, out, changed, bad, graph_reports.clone(), layout_reports.clone()));
+                }
+                if bad == 0 {
+                    break;
+                }
+            }
+            tried += rc;
+            if best.as_ref().is_some_and(|b| b.4 == 0) {
                 break;
             }
         }
-        let (ci, out, changed, bad) = best.expect("at least one candidate");
+        let (ci, local, out, changed, bad, graph_reports, layout_reports) = best.expect("at least one candidate");
         if bad > 0 {
-            notes.push(format!("all {c} candidates collide or leave the room; kept the one with the fewest problems ({bad})"));
+            notes.push(format!("all {tried} candidates collide or leave the room; kept the one with the fewest problems ({bad})"));
         }
-        let trace = self.trace(scene, &graph_reports, &layout_reports, ci, &src_rows, norm);
+        let trace = self.trace(scene, &graph_reports, &layout_reports, local, &src_rows, norm);
         Ok(EditOutcome { scene: out, changed, notes, trace, candidate: ci, valid: bad == 0 })
     }
 
@@ -555,11 +573,11 @@ mod tests {
             for o in s.objects.iter().filter(|o| Some(o.id.as_str()) != target) {
                 assert_eq!(out.scene.get(&o.id), Some(o), "{op:?}: {} must come out unchanged", o.id);
             }
-            assert_eq!(steps.0, 6, "{op:?}: a report per graph step");
+            assert!(steps.0 > 0 && steps.0 % 6 == 0, "{op:?}: a report per graph step of each round, got {}", steps.0);
             match &op {
                 EditOp::Translate { target, .. } => {
                     let (a, b) = (s.get(target).unwrap(), out.scene.get(target).unwrap());
-                    assert_eq!((a.size, a.yaw, a.position[1]), (b.size, b.yaw, b.position[1]), "a translate only moves in x/z");
+                    assert_eq!((a.size, a.yaw, a.position[1], a.position[2]), (b.size, b.yaw, b.position[1], b.position[2]), "a left move only changes x");
                 }
                 EditOp::Rotate { target, .. } => {
                     let (a, b) = (s.get(target).unwrap(), out.scene.get(target).unwrap());
