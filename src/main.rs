@@ -263,6 +263,14 @@ enum DataCommand {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // The editor's tensors are small (bedroom: 24 nodes): one thread beats two (519 vs 711 ms
+    // per edit in `bench edit`), so editing commands use one unless RAYON_NUM_THREADS says.
+    if matches!(cli.command, Some(Command::Edit { .. } | Command::Eval { .. } | Command::Bench { what: Bench::Edit { .. } }))
+        && std::env::var_os("RAYON_NUM_THREADS").is_none()
+    {
+        // SAFETY: set at the start of main, before any thread exists.
+        unsafe { std::env::set_var("RAYON_NUM_THREADS", "1") };
+    }
     let result = match cli.command {
         #[cfg(feature = "gui")]
         None => editroom::app::run(editroom::app::Startup::Demo),
@@ -475,6 +483,10 @@ fn bench_edit(runs: usize, candidates: usize, room: Option<scene::RoomType>, mod
     for r in scene::RoomType::ALL.into_iter().filter(|r| room.is_none_or(|x| x == *r)) {
         let path = editroom::catalog::paths::assets_dir().join(format!("scenes/{}.room.json", r.name()));
         let s = scene::load(&path)?;
+        if let Err(e) = m.editor(r) {
+            eprintln!("skipping {r}: {e}");
+            continue;
+        }
         eprintln!("benchmarking {r} ({} objects, {runs} runs)…", s.objects.len());
         rows.push(bench::bench_room(&mut m, r, &s, &opts, runs)?);
     }

@@ -19,7 +19,7 @@ pub struct EditBench {
     pub edit_ms: f64,
     pub graph_steps: usize,
     pub layout_steps: usize,
-    /// Per sampling step, all guidance passes and candidates included.
+    /// Per sampling step of one candidate, all guidance passes included.
     pub graph_gflops: f64,
     pub layout_gflops: f64,
 }
@@ -67,7 +67,8 @@ pub fn bench_room(models: &mut Models, room: RoomType, scene: &Scene, opts: &Edi
     }
     let gcfg = editor.graph_model().config();
     let lcfg = editor.layout_model().config();
-    let c = opts.candidates.max(1) as f64;
+    // Per step of the first round: one candidate (see `RoomEditor::edit`).
+    let c = 1.0;
     let nodes = 2 * gcfg.max_nodes;
     let text = 24; // a typical template command's length in tokens
     // Graph: three guidance passes (unconditional, source only, full); layout: two.
@@ -89,7 +90,7 @@ pub fn bench_room(models: &mut Models, room: RoomType, scene: &Scene, opts: &Edi
 
 pub fn render_table(rows: &[EditBench], candidates: usize) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "single-op edit (rules plan of a translate + both diffusions), {candidates} candidates per batch, medians:");
+    let _ = writeln!(s, "single-op edit (rules plan of a translate + both diffusions; up to {candidates} candidates, one first), medians; GFLOP per step of one candidate:");
     let _ = writeln!(s, "| room | objects | runs | graph step ms | layout step ms | steps (graph/layout) | edit ms | graph GFLOP/step | layout GFLOP/step |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
     for r in rows {
