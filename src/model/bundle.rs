@@ -159,33 +159,19 @@ mod tests {
     fn shipped_vqvae_codes_separate_and_retrieve_descriptions() {
         let codes = object_codes_from(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models"), DescriptionFeatures::embedded()).unwrap();
         let known = codes.known();
-        let tuples: HashSet<Vec<u32>> = known
-            .iter()
-            .map(|k| {
-                let o = crate::scene::Object {
-                    id: String::new(),
-                    category: k.category,
-                    description: k.description.clone(),
-                    asset: None,
-                    position: [0.0; 3],
-                    size: k.size,
-                    yaw: 0.0,
-                };
-                codes.codes(&o)
-            })
-            .collect();
+        let object = |k: &KnownObject| crate::scene::Object {
+            id: String::new(),
+            category: k.category,
+            description: k.description.clone(),
+            asset: None,
+            position: [0.0; 3],
+            size: k.size,
+            yaw: 0.0,
+        };
+        let tuples: HashSet<Vec<u32>> = known.iter().map(|k| codes.codes(&object(k))).collect();
         let (mut hits, mut chance) = (0usize, 0f64);
         for k in known.iter().step_by(7) {
-            let o = crate::scene::Object {
-                id: String::new(),
-                category: k.category,
-                description: k.description.clone(),
-                asset: None,
-                position: [0.0; 3],
-                size: k.size,
-                yaw: 0.0,
-            };
-            let got = codes.retrieve(k.category, &codes.codes(&o), k.size).unwrap();
+            let got = codes.retrieve(k.category, &codes.codes(&object(k)), k.size).unwrap();
             hits += usize::from(got.description == k.description);
             chance += 1.0 / known.iter().filter(|x| x.category == k.category).count() as f64;
         }

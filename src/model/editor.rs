@@ -13,7 +13,7 @@
 
 use std::sync::Arc;
 
-use candle_core::{Device, Result, Tensor};
+use candle_core::{Device, Result};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -25,9 +25,7 @@ use super::graph_diffusion::{GraphDiffusion, GraphMode, GraphSampleOptions, Grap
 use super::layout_diffusion::{boxes_tensor, BoxNormalizer, LayoutDiffusion, LayoutMeta, LayoutMode, LayoutSampleOptions, LayoutSamplerKind, BOX_DIM};
 use super::object_codes::ObjectCodes;
 use super::{Condition, StepReport};
-use crate::ops::wrap_degrees;
-use crate::ops::template;
-use crate::ops::{Direction, EditOp, OpKind};
+use crate::ops::{template, wrap_degrees, Direction, EditOp, OpKind};
 use crate::scene::collision;
 use crate::scene::{Object, Scene};
 
@@ -492,12 +490,6 @@ fn problems(scene: &Scene, changed: Option<&str>) -> usize {
         None => 0,
     };
     outside + hits
-}
-
-/// Boxes as a tensor for tests and benches (re-exported for callers that sample directly).
-pub fn source_boxes_tensor(scene: &Scene, n: usize, norm: &BoxNormalizer) -> Result<Tensor> {
-    let slots: Vec<usize> = (0..scene.objects.len()).collect();
-    boxes_tensor(&[slot_boxes(n, scene, &slots, norm)], &Device::Cpu)
 }
 
 #[cfg(test)]
