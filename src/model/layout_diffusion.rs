@@ -382,23 +382,19 @@ impl LayoutDiffusion {
         let enc = self.encode_condition(cond)?;
         let mask = target.classes.ne(self.cfg.node_empty())?.to_dtype(DType::F32)?.unsqueeze(2)?;
         let shape = (b, n, BOX_DIM);
-        let preserve = match mode {
+        // Per (example, slot, dimension): 1 = held at the source box.
+        let flags: Option<Vec<u8>> = match mode {
             LayoutMode::Regenerate => None,
             LayoutMode::Preserve(p) => {
-                if p.len() != b || p.iter().any(|r| r.len() != n) {
-                    candle_core::bail!("preserve mask must be [{b}][{n}]");
-                }
-                let v: Vec<u8> = p.iter().flat_map(|r| r.iter().flat_map(|&x| [u8::from(x); BOX_DIM])).collect();
-                Some(Tensor::from_vec(v, shape, &dev)?)
+                check_mask(p, b, n)?;
+                Some(p.iter().flat_map(|r| r.iter().flat_map(|&x| [u8::from(x); BOX_DIM])).collect())
             }
             LayoutMode::PreserveDims(p) => {
-                if p.len() != b || p.iter().any(|r| r.len() != n) {
-                    candle_core::bail!("preserve mask must be [{b}][{n}]");
-                }
-                let v: Vec<u8> = p.iter().flat_map(|r| r.iter().flat_map(|d| d.map(u8::from))).collect();
-                Some(Tensor::from_vec(v, shape, &dev)?)
+                check_mask(p, b, n)?;
+                Some(p.iter().flat_map(|r| r.iter().flat_map(|d| d.map(u8::from))).collect())
             }
         };
+        let preserve = flags.map(|v| Tensor::from_vec(v, shape, &dev)).transpose()?;
         let hold = |x: &Tensor, value: &Tensor| -> Result<Tensor> {
             match &preserve {
                 Some(p) => p.where_cond(value, x),
@@ -426,6 +422,14 @@ impl LayoutDiffusion {
         }
         hold(&x, source_boxes)
     }
+}
+
+/// A preserve mask must have one row of `n` slots per example.
+fn check_mask<T>(p: &[Vec<T>], b: usize, n: usize) -> Result<()> {
+    if p.len() != b || p.iter().any(|r| r.len() != n) {
+        candle_core::bail!("preserve mask must be [{b}][{n}]");
+    }
+    Ok(())
 }
 
 /// A `[B, N, 8]` tensor from normalised boxes per slot (`None` = padded slot, zeros).
