@@ -69,11 +69,12 @@ pub fn bench_room(models: &mut Models, room: RoomType, scene: &Scene, opts: &Edi
     let lcfg = editor.layout_model().config();
     // Per step of the first round: one candidate (see `RoomEditor::edit`).
     let c = 1.0;
-    let nodes = 2 * gcfg.max_nodes;
+    // Source and target slots: the scene's objects and one free slot (see `RoomEditor::edit`).
+    let nodes = 2 * (scene.objects.len() + 1).min(gcfg.max_nodes);
     let text = 24; // a typical template command's length in tokens
     // Graph: three guidance passes (unconditional, source only, full); layout: two.
     let graph_gflops = 3.0 * c * gcfg.trunk_dims(true).flops(nodes, text) / 1e9;
-    let layout_gflops = 2.0 * c * lcfg.trunk_dims(false).flops(2 * lcfg.max_nodes, text) / 1e9;
+    let layout_gflops = 2.0 * c * lcfg.trunk_dims(false).flops(nodes, text) / 1e9;
     Ok(EditBench {
         room,
         objects: scene.objects.len(),

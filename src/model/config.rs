@@ -77,6 +77,19 @@ pub struct EditorConfig {
     /// for the graph model (reference 0.2) and the layout model (reference 0.5).
     pub cfg_drop_prob: f32,
     pub layout_cfg_drop_prob: f32,
+    /// Layout boxes are diffused relative to an anchor (`model::encode::slot_anchors`: the source
+    /// box of the same slot, or for an add the reference object's box) instead of in absolute
+    /// room coordinates, so "move 0.5 m" is a small offset from where the object already is.
+    /// `false` in files saved before this existed.
+    #[serde(default)]
+    pub layout_anchored: bool,
+    /// Layout training: loss weight of the op's target slot (the others weigh 1).
+    #[serde(default = "unit_weight")]
+    pub layout_target_weight: f32,
+}
+
+fn unit_weight() -> f32 {
+    1.0
 }
 
 impl EditorConfig {
@@ -114,6 +127,8 @@ impl EditorConfig {
             layout_guidance: 1.2,
             cfg_drop_prob: 0.2,
             layout_cfg_drop_prob: 0.5,
+            layout_anchored: true,
+            layout_target_weight: 4.0,
         }
     }
 

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use super::command_encoder::CommandTokenizer;
 use super::condition::{condition_from_parts, node_flags, op_vector};
-use super::encode::{op_target_slots, slot_boxes, slot_graph, untouched_slots};
+use super::encode::{op_target_slots, slot_anchors, slot_boxes, slot_graph, untouched_slots};
 use super::graph_diffusion::{GraphDiffusion, GraphMode, GraphSampleOptions, GraphTensors, SlotGraph};
 use super::layout_diffusion::{boxes_tensor, BoxNormalizer, LayoutDiffusion, LayoutMeta, LayoutMode, LayoutSampleOptions, LayoutSamplerKind, BOX_DIM};
 use super::object_codes::ObjectCodes;
@@ -189,19 +189,23 @@ impl RoomEditor {
         if room != gcfg.room_type {
             candle_core::bail!("this editor is for {} rooms, the scene is a {}", gcfg.room_type.name(), room.name());
         }
-        let n = gcfg.max_nodes;
+        let max = gcfg.max_nodes;
         let ns = scene.objects.len();
-        if ns > n || (op.kind() == OpKind::Add && ns >= n) {
-            candle_core::bail!("the {} model holds at most {n} objects; the scene has {ns}", room.name());
+        if ns > max || (op.kind() == OpKind::Add && ns >= max) {
+            candle_core::bail!("the {} model holds at most {max} objects; the scene has {ns}", room.name());
         }
+        // One op changes at most one slot, and an add fills slot `ns`: the slots after it would
+        // stay empty, so they are left out (attention and edges cost the square of the slots).
+        let n = (ns + 1).min(max);
         let dev = Device::Cpu;
         let c = opts.candidates.max(1);
         let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
         let slots: Vec<usize> = (0..ns).collect();
         let code_fn = |o: &Object| self.codes.codes(o);
-        let src_graph = slot_graph(gcfg, scene, &slots, &code_fn).map_err(candle_core::Error::Msg)?;
+        let src_graph = slot_graph(gcfg, scene, &slots, &code_fn).map_err(candle_core::Error::Msg)?.truncated(n);
         let norm = &self.layout_meta.normalizer;
         let src_rows = slot_boxes(n, scene, &slots, norm);
+        let anchor_rows = slot_anchors(&src_rows, op, scene, &slots);
         let text = template(op, scene);
         let opv = op_vector(op, room);
         let (tslot, rslot) = op_target_slots(op, scene, &slots);
@@ -219,6 +223,7 @@ impl RoomEditor {
         for rc in rounds {
             let source = GraphTensors::from_slots(&vec![src_graph.clone(); rc], &dev)?;
             let source_boxes = boxes_tensor(&vec![src_rows.clone(); rc], &dev)?;
+            let anchors = boxes_tensor(&vec![anchor_rows.clone(); rc], &dev)?;
 
             // 1. Target graph.
             let mut graph_reports: Vec<StepReport> = Vec::new();
@@ -270,7 +275,7 @@ impl RoomEditor {
                 };
                 let lcond = self.condition(&self.layout_tok, lcfg.op_conditioning, &text, &opv, &flags, rc)?;
                 let lmode = if preserve { LayoutMode::PreserveDims(&hold) } else { LayoutMode::Regenerate };
-                self.layout.sample(&target, &source, &source_boxes, &lcond, lmode, &lopts, &mut rng, &mut |r| {
+                self.layout.sample(&target, &source, &source_boxes, &anchors, &lcond, lmode, &lopts, &mut rng, &mut |r| {
                     progress(EditProgress { stage: "layout", report: r.clone() });
                     layout_reports.push(r);
                 })?

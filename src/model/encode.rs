@@ -42,6 +42,19 @@ pub fn slot_boxes(n: usize, scene: &Scene, slots: &[usize], norm: &BoxNormalizer
     rows
 }
 
+/// What each target slot's box is generated relative to (anchored layouts): the source box in
+/// the same slot; for the slot an add fills, the reference object's box (an added object is
+/// placed relative to it); `None` (zeros) elsewhere.
+pub fn slot_anchors(source_rows: &[Option<[f32; BOX_DIM]>], op: &EditOp, source: &Scene, source_slots: &[usize]) -> Vec<Option<[f32; BOX_DIM]>> {
+    let mut anchors = source_rows.to_vec();
+    if let (EditOp::Add { .. }, (Some(t), Some(r))) = (op, op_target_slots(op, source, source_slots)) {
+        if t < anchors.len() {
+            anchors[t] = source_rows[r];
+        }
+    }
+    anchors
+}
+
 /// Where each target object goes, given the source slots (see the module rules).
 pub fn target_slots(source: &Scene, source_slots: &[usize], target: &Scene, op: &EditOp, n: usize) -> Result<Vec<usize>, String> {
     let slot_of = |id: &str| source.index_of(id).map(|i| source_slots[i]);

@@ -108,6 +108,18 @@ impl SlotGraph {
         g
     }
 
+    /// The first `m` slots (`m ≤ n`): what a batch keeps when the slots after `m` are empty.
+    pub fn truncated(&self, m: usize) -> SlotGraph {
+        let m = m.min(self.n);
+        SlotGraph {
+            n: m,
+            k: self.k,
+            classes: self.classes[..m].to_vec(),
+            codes: self.codes[..m * self.k].to_vec(),
+            edges: (0..m).flat_map(|i| self.edges[i * self.n..i * self.n + m].iter().copied()).collect(),
+        }
+    }
+
     /// Mirrored edges and an empty diagonal.
     pub fn is_consistent(&self, cfg: &EditorConfig) -> bool {
         let rev = reverse_edge_table(cfg.num_relations);

@@ -3,7 +3,9 @@
 //! conditioned on the target graph (classes, codes, edges), the source scene (context nodes
 //! with clean boxes) and the command. Sampling by DDPM (100 respaced steps) or DDIM, in
 //! `Regenerate` mode (every box sampled) or `Preserve` mode (boxes of untouched objects held at
-//! their source values at every step, and exactly at the end — inpainting).
+//! their source values at every step, and exactly at the end — inpainting). Anchored configs
+//! diffuse each box relative to an anchor (its source box, or an add's reference box): the
+//! model then learns offsets, which the op's numbers state directly.
 
 use candle_core::{DType, Device, Module, Result, Tensor};
 use candle_nn::VarBuilder;
@@ -133,6 +135,11 @@ pub struct LayoutBatch {
     pub target_boxes: Tensor,
     pub source: GraphTensors,
     pub source_boxes: Tensor,
+    /// `[B, N, 8]`: the anchor of each target slot (`model::encode::slot_anchors`; zeros where
+    /// none). Used when the config is anchored.
+    pub anchors: Tensor,
+    /// `[B, N]` f32 loss weight per target slot (`layout_target_weight` on the op's target).
+    pub weights: Tensor,
     pub cond: Condition,
 }
 
@@ -216,6 +223,8 @@ pub struct LayoutDiffusion {
     class_emb: Embed,
     code_emb: Embed,
     node_in: Lin,
+    /// Anchored configs: the anchor box, added to the target node embeddings.
+    anchor_in: Option<Lin>,
     role: Embed,
     edge_emb: Embed,
     time: TimestepEmbedding,
@@ -235,6 +244,7 @@ impl LayoutDiffusion {
             class_emb: Embed::new(cfg.num_classes + 1, w, vb.pp("class_emb"))?,
             code_emb: Embed::new(cfg.codebook_size + 1, cfg.code_dim, vb.pp("code_emb"))?,
             node_in: Lin::new(w + k * cfg.code_dim + BOX_DIM, w, true, vb.pp("node_in"))?,
+            anchor_in: if cfg.layout_anchored { Some(Lin::new(BOX_DIM, w, false, vb.pp("anchor_in"))?) } else { None },
             role: Embed::new(2, w, vb.pp("role"))?,
             edge_emb: Embed::new(cfg.num_relations + 1, e, vb.pp("edge_emb"))?,
             time: TimestepEmbedding::new(cfg.t_dim, vb.pp("time"))?,
@@ -256,8 +266,18 @@ impl LayoutDiffusion {
         self.cond.encode(cond)
     }
 
-    /// Predicted noise `[B, N, 8]` (zero on padded target slots) for noisy target boxes at
-    /// timesteps `t` (`0..T`, one per example).
+    /// What the diffused value of each box is relative to: the anchors (masked to real target
+    /// slots) in anchored configs, nothing otherwise.
+    fn offset(&self, anchors: &Tensor, target: &GraphTensors) -> Result<Option<Tensor>> {
+        if !self.cfg.layout_anchored {
+            return Ok(None);
+        }
+        let mask = target.classes.ne(self.cfg.node_empty())?.to_dtype(DType::F32)?.unsqueeze(2)?;
+        Ok(Some(anchors.broadcast_mul(&mask)?))
+    }
+
+    /// Predicted noise `[B, N, 8]` (zero on padded target slots) for noisy target boxes (relative
+    /// to `anchors` when anchored) at timesteps `t` (`0..T`, one per example).
     #[allow(clippy::too_many_arguments)]
     pub fn forward(
         &self,
@@ -266,6 +286,7 @@ impl LayoutDiffusion {
         target: &GraphTensors,
         source: &GraphTensors,
         source_boxes: &Tensor,
+        anchors: &Tensor,
         enc: &EncodedCondition,
         text_keep: &Tensor,
         source_keep: &Tensor,
@@ -289,6 +310,10 @@ impl LayoutDiffusion {
         if let (Some(ft), Some(fs)) = (&enc.flags_target, &enc.flags_source) {
             x = (x + Tensor::cat(&[ft, fs], 1)?)?;
         }
+        if let Some(a) = &self.anchor_in {
+            let a = a.forward(anchors)?;
+            x = (x + Tensor::cat(&[&a, &a.zeros_like()?], 1)?)?;
+        }
         let edges = block_edges(&target.edges, &source.edges, cfg.edge_empty())?;
         let e = self.edge_emb.forward(&edges)?.broadcast_mul(&off_diagonal(2 * n, &dev)?)?;
         let tgt_mask = target.classes.ne(cfg.node_empty())?.to_dtype(DType::F32)?;
@@ -305,17 +330,22 @@ impl LayoutDiffusion {
         eps.broadcast_mul(&tgt_mask.unsqueeze(2)?)
     }
 
-    /// ε-prediction loss on the real target boxes.
+    /// ε-prediction loss on the real target boxes, weighted per slot (`LayoutBatch::weights`).
     pub fn loss(&self, batch: &LayoutBatch, noise: &LayoutNoise) -> Result<LayoutLoss> {
         let dev = batch.target_boxes.device();
         let (b, n, _) = batch.target_boxes.dims3()?;
         let eps = Tensor::from_slice(&noise.eps, (b, n, BOX_DIM), dev)?;
-        let noisy = self.schedule.q_sample(&batch.target_boxes, &eps, &noise.t)?;
+        let x0 = match self.offset(&batch.anchors, &batch.target)? {
+            Some(a) => (&batch.target_boxes - a)?,
+            None => batch.target_boxes.clone(),
+        };
+        let noisy = self.schedule.q_sample(&x0, &eps, &noise.t)?;
         let enc = self.encode_condition(&batch.cond)?;
         let tk = Tensor::from_slice(&noise.text_keep, b, dev)?;
         let sk = Tensor::from_slice(&noise.source_keep, b, dev)?;
-        let pred = self.forward(&noisy, &noise.t, &batch.target, &batch.source, &batch.source_boxes, &enc, &tk, &sk)?;
-        let mask = batch.target.classes.ne(self.cfg.node_empty())?.to_dtype(DType::F32)?.unsqueeze(2)?;
+        let pred = self.forward(&noisy, &noise.t, &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &tk, &sk)?;
+        let real = batch.target.classes.ne(self.cfg.node_empty())?.to_dtype(DType::F32)?;
+        let mask = (real * &batch.weights)?.unsqueeze(2)?;
         let count = f64::from(mask.sum_all()?.to_scalar::<f32>()?.max(1.0));
         let sq = (pred - eps)?.sqr()?.broadcast_mul(&mask)?;
         let part = |a: usize, l: usize| -> Result<f32> { (sq.narrow(2, a, l)?.sum_all()? / count)?.to_scalar::<f32>() };
@@ -332,6 +362,7 @@ impl LayoutDiffusion {
         target: &GraphTensors,
         source: &GraphTensors,
         source_boxes: &Tensor,
+        anchors: &Tensor,
         enc: &EncodedCondition,
         scale: f32,
     ) -> Result<Tensor> {
@@ -339,7 +370,7 @@ impl LayoutDiffusion {
         let dev = noisy_boxes.device();
         if scale == 1.0 {
             let one = Tensor::ones(b, DType::F32, dev)?;
-            return self.forward(noisy_boxes, t, target, source, source_boxes, enc, &one, &one);
+            return self.forward(noisy_boxes, t, target, source, source_boxes, anchors, enc, &one, &one);
         }
         let keep: Vec<f32> = (0..2 * b).map(|i| if i < b { 0.0 } else { 1.0 }).collect();
         let keep = Tensor::from_vec(keep, 2 * b, dev)?;
@@ -350,6 +381,7 @@ impl LayoutDiffusion {
             &target.repeat(2)?,
             &source.repeat(2)?,
             &Tensor::cat(&[source_boxes, source_boxes], 0)?,
+            &Tensor::cat(&[anchors, anchors], 0)?,
             &enc.repeat(2)?,
             &keep,
             &keep,
@@ -358,15 +390,16 @@ impl LayoutDiffusion {
         &u + ((c - &u)? * scale as f64)?
     }
 
-    /// Samples normalised target boxes `[B, N, 8]` (zero on padded slots), calling `report` after
-    /// every step with the current boxes and the current clean estimate x̂_0 (normalised; see
-    /// `BoxNormalizer::denormalize`).
+    /// Samples normalised target boxes `[B, N, 8]` (absolute, zero on padded slots), calling
+    /// `report` after every step with the current boxes and the current clean estimate x̂_0
+    /// (normalised, absolute; see `BoxNormalizer::denormalize`).
     #[allow(clippy::too_many_arguments)]
     pub fn sample(
         &self,
         target: &GraphTensors,
         source: &GraphTensors,
         source_boxes: &Tensor,
+        anchors: &Tensor,
         cond: &Condition,
         mode: LayoutMode,
         opts: &LayoutSampleOptions,
@@ -401,26 +434,40 @@ impl LayoutDiffusion {
                 None => Ok(x.clone()),
             }
         };
+        // Diffused values are relative to the offset; held boxes are the source boxes in that
+        // space, and the output is put back in absolute terms with held values copied exactly.
+        let offset = self.offset(anchors, target)?;
+        let held = match &offset {
+            Some(a) => (source_boxes - a)?,
+            None => source_boxes.clone(),
+        };
+        let absolute = |v: &Tensor| -> Result<Tensor> {
+            let v = match &offset {
+                Some(a) => (v + a)?,
+                None => v.clone(),
+            };
+            hold(&v.broadcast_mul(&mask)?, source_boxes)
+        };
         let randn = |rng: &mut dyn rand::RngCore| Tensor::from_vec(randn_vec(rng, b * n * BOX_DIM), shape, &dev);
         let mut x = randn(rng)?.broadcast_mul(&mask)?;
         let total = sampler.timesteps().len();
         for k in 0..total {
             let t = sampler.timesteps()[k];
             if preserve.is_some() {
-                let noised = self.schedule.q_sample(source_boxes, &randn(rng)?, &vec![t; b])?;
+                let noised = self.schedule.q_sample(&held, &randn(rng)?, &vec![t; b])?;
                 x = hold(&x, &noised)?;
             }
-            let eps = self.guided_eps(&x, &vec![t; b], target, source, source_boxes, &enc, opts.guidance)?;
+            let eps = self.guided_eps(&x, &vec![t; b], target, source, source_boxes, anchors, &enc, opts.guidance)?;
             let noise = if sampler.needs_noise(k) { Some(randn(rng)?) } else { None };
             let x0 = self.schedule.predict_x0(&x, &eps, t, true)?;
             x = sampler.step(k, &eps, &x, noise.as_ref())?.broadcast_mul(&mask)?;
             let to_rows = |v: &Tensor| -> Result<Vec<Vec<[f32; BOX_DIM]>>> {
-                let v = hold(&v.broadcast_mul(&mask)?, source_boxes)?.flatten_all()?.to_vec1::<f32>()?;
+                let v = absolute(v)?.flatten_all()?.to_vec1::<f32>()?;
                 Ok(v.chunks(n * BOX_DIM).map(|r| r.chunks(BOX_DIM).map(|c| c.try_into().unwrap()).collect()).collect())
             };
             report(StepReport { step: k + 1, total, state: StepState::Layout { boxes: to_rows(&x)?, predicted: to_rows(&x0)? } });
         }
-        hold(&x, source_boxes)
+        absolute(&x)
     }
 }
 
@@ -481,6 +528,8 @@ mod tests {
             target_boxes: boxes_tensor(&tb, dev).unwrap(),
             source: GraphTensors::from_slots(&src, dev).unwrap(),
             source_boxes: boxes_tensor(&sb, dev).unwrap(),
+            anchors: boxes_tensor(&sb, dev).unwrap(),
+            weights: Tensor::ones((b, n), DType::F32, dev).unwrap(),
             cond: toy_condition(cfg, b, n, dev),
         }
     }
@@ -515,7 +564,7 @@ mod tests {
         let enc = m.encode_condition(&batch.cond).unwrap();
         let one = Tensor::ones(2, DType::F32, &dev).unwrap();
         let x = Tensor::randn(0f32, 1.0, (2, 4, 8), &dev).unwrap();
-        let a = m.forward(&x, &[10, 500], &batch.target, &batch.source, &batch.source_boxes, &enc, &one, &one).unwrap();
+        let a = m.forward(&x, &[10, 500], &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &one, &one).unwrap();
         assert_eq!(a.dims(), &[2, 4, 8]);
         let av = a.to_vec3::<f32>().unwrap();
         assert!(av[0][3].iter().all(|&v| v == 0.0), "padded target slot predicts zero");
@@ -528,9 +577,9 @@ mod tests {
         }
         let x2 = Tensor::new(xv, &dev).unwrap();
         let s2 = Tensor::new(sv, &dev).unwrap();
-        let b2 = m.forward(&x2, &[10, 500], &batch.target, &batch.source, &s2, &enc, &one, &one).unwrap();
+        let b2 = m.forward(&x2, &[10, 500], &batch.target, &batch.source, &s2, &batch.anchors, &enc, &one, &one).unwrap();
         assert_eq!(av, b2.to_vec3::<f32>().unwrap());
-        let c = m.forward(&x, &[11, 500], &batch.target, &batch.source, &batch.source_boxes, &enc, &one, &one).unwrap();
+        let c = m.forward(&x, &[11, 500], &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &one, &one).unwrap();
         assert_ne!(av, c.to_vec3::<f32>().unwrap());
     }
 
@@ -569,10 +618,10 @@ mod tests {
         let t = [300, 300];
         let single = |k: f32| {
             let keep = Tensor::new(&[k, k], &dev).unwrap();
-            m.forward(&x, &t, &batch.target, &batch.source, &batch.source_boxes, &enc, &keep, &keep).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap()
+            m.forward(&x, &t, &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &keep, &keep).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap()
         };
         let guided = |s: f32| {
-            m.guided_eps(&x, &t, &batch.target, &batch.source, &batch.source_boxes, &enc, s).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap()
+            m.guided_eps(&x, &t, &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, s).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap()
         };
         let close = |a: &[f32], b: &[f32]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-5);
         assert!(close(&guided(0.0), &single(0.0)));
@@ -585,18 +634,57 @@ mod tests {
     }
 
     #[test]
-    fn preserve_mode_keeps_untouched_boxes_bit_identical() {
+    fn anchored_loss_diffuses_offsets_from_the_anchor_with_slot_weights() {
         let dev = Device::Cpu;
         let cfg = tiny_cfg();
+        assert!(cfg.layout_anchored);
         let (_vm, m) = model(&cfg);
-        let batch = toy_layout(&cfg, 2, 5, &dev);
+        let mut batch = toy_layout(&cfg, 2, 6, &dev);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut noise = LayoutNoise::draw_at(&mut rng, &cfg, 4, &[50, 700]);
+        noise.text_keep = vec![1.0; 2];
+        noise.source_keep = vec![1.0; 2];
+        let manual = |batch: &LayoutBatch| -> f32 {
+            let eps = Tensor::from_slice(&noise.eps, (2, 4, 8), &dev).unwrap();
+            let real = batch.target.classes.ne(cfg.node_empty()).unwrap().to_dtype(DType::F32).unwrap();
+            let offset = (&batch.target_boxes - batch.anchors.broadcast_mul(&real.unsqueeze(2).unwrap()).unwrap()).unwrap();
+            let noisy = m.schedule().q_sample(&offset, &eps, &noise.t).unwrap();
+            let enc = m.encode_condition(&batch.cond).unwrap();
+            let one = Tensor::ones(2, DType::F32, &dev).unwrap();
+            let pred = m.forward(&noisy, &noise.t, &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &one, &one).unwrap();
+            let w = (real * &batch.weights).unwrap();
+            let sq = (pred - eps).unwrap().sqr().unwrap().sum(2).unwrap();
+            let total = (sq * &w).unwrap().sum_all().unwrap().to_scalar::<f32>().unwrap();
+            total / w.sum_all().unwrap().to_scalar::<f32>().unwrap()
+        };
+        let l = m.loss(&batch, &noise).unwrap().total.to_scalar::<f32>().unwrap();
+        assert!((l - manual(&batch)).abs() < 1e-5 * l.max(1.0), "{l} vs {}", manual(&batch));
+        batch.weights = Tensor::new(&[[5f32, 1.0, 1.0, 1.0], [1.0, 5.0, 1.0, 1.0]], &dev).unwrap();
+        let lw = m.loss(&batch, &noise).unwrap().total.to_scalar::<f32>().unwrap();
+        assert!((lw - manual(&batch)).abs() < 1e-5 * lw.max(1.0));
+        assert_ne!(l, lw, "slot weights change the loss");
+    }
+
+    #[test]
+    fn preserve_mode_keeps_untouched_boxes_bit_identical() {
+        for anchored in [true, false] {
+            preserve_mode_case(EditorConfig { layout_anchored: anchored, ..tiny_cfg() });
+        }
+    }
+
+    fn preserve_mode_case(cfg: EditorConfig) {
+        let dev = Device::Cpu;
+        let (_vm, m) = model(&cfg);
+        let mut batch = toy_layout(&cfg, 2, 5, &dev);
+        // Anchors that differ from the source boxes: held boxes still come out exact.
+        batch.anchors = (&batch.anchors * 0.7).unwrap();
         let preserve = vec![vec![false, true, true, false], vec![true, false, true, false]];
         for sampler in [LayoutSamplerKind::Ddpm, LayoutSamplerKind::Ddim] {
             let opts = LayoutSampleOptions { sampler, steps: 8, guidance: 1.2 };
             let mut rng = ChaCha8Rng::seed_from_u64(7);
             let mut reports = Vec::new();
             let out = m
-                .sample(&batch.target, &batch.source, &batch.source_boxes, &batch.cond, LayoutMode::Preserve(&preserve), &opts, &mut rng, &mut |r| {
+                .sample(&batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &batch.cond, LayoutMode::Preserve(&preserve), &opts, &mut rng, &mut |r| {
                     reports.push(r)
                 })
                 .unwrap();
@@ -620,7 +708,7 @@ mod tests {
             // Regenerate mode samples everything.
             let mut rng = ChaCha8Rng::seed_from_u64(7);
             let r = m
-                .sample(&batch.target, &batch.source, &batch.source_boxes, &batch.cond, LayoutMode::Regenerate, &opts, &mut rng, &mut |_| {})
+                .sample(&batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &batch.cond, LayoutMode::Regenerate, &opts, &mut rng, &mut |_| {})
                 .unwrap()
                 .to_vec3::<f32>()
                 .unwrap();

@@ -150,7 +150,7 @@ mod tests {
                     g.forward(&st, &t, &st, &enc, &one, &one).unwrap();
                 });
                 let (lmin, lmed) = best_ms(reps, || {
-                    l.forward(&boxes, &t, &st, &st, &boxes, &enc, &one, &one).unwrap();
+                    l.forward(&boxes, &t, &st, &st, &boxes, &boxes, &enc, &one, &one).unwrap();
                 });
                 let c0 = thread_cpu_ms();
                 for _ in 0..reps {
@@ -182,7 +182,7 @@ mod tests {
                 let gs = t0.elapsed().as_secs_f64();
                 let tt = GraphTensors::from_slots(&out, &dev).unwrap();
                 let t0 = Instant::now();
-                l.sample(&tt, &st, &boxes, &cond, LayoutMode::Preserve(&preserve), &lopts, &mut rng, &mut |_| {}).unwrap();
+                l.sample(&tt, &st, &boxes, &boxes, &cond, LayoutMode::Preserve(&preserve), &lopts, &mut rng, &mut |_| {}).unwrap();
                 let ls = t0.elapsed().as_secs_f64();
                 println!("shipped bedroom edit, {name}: graph {gs:.3} s + layout {ls:.3} s = {:.3} s", gs + ls);
             }
@@ -208,7 +208,8 @@ mod tests {
             }
             println!("shipped graph training step, batch {bsz} (forward, backward, AdamW): {:?}", times);
             let boxes = Tensor::randn(0f32, 0.5, (bsz, n, 8), &dev).unwrap();
-            let lb = LayoutBatch { target: st.clone(), target_boxes: boxes.clone(), source: st, source_boxes: boxes, cond };
+            let weights = Tensor::ones((bsz, n), candle_core::DType::F32, &dev).unwrap();
+            let lb = LayoutBatch { target: st.clone(), target_boxes: boxes.clone(), source: st, source_boxes: boxes.clone(), anchors: boxes, weights, cond };
             let mut opt = candle_nn::AdamW::new(lv.all_vars(), candle_nn::ParamsAdamW::default()).unwrap();
             let mut times = Vec::new();
             for _ in 0..3 {

@@ -278,7 +278,7 @@ fn step_loss(t: &Trainee, rng: &mut ChaCha8Rng, batch: usize, dev: &Device) -> R
             let ex = b.examples(rng, batch)?;
             let refs: Vec<&examples::Example> = ex.iter().collect();
             let gb = examples::graph_batch(&refs, &b.cfg, &b.tok, dev)?;
-            let noise = GraphNoise::draw(rng, &b.cfg, batch, b.cfg.max_nodes);
+            let noise = GraphNoise::draw(rng, &b.cfg, batch, gb.target.classes.dim(1)?);
             let l = m.loss(&gb, &noise, &GraphLossWeights::default())?;
             Ok((l.total, vec![("node", l.node), ("code", l.code), ("edge", l.edge)]))
         }
@@ -286,7 +286,7 @@ fn step_loss(t: &Trainee, rng: &mut ChaCha8Rng, batch: usize, dev: &Device) -> R
             let ex = b.examples(rng, batch)?;
             let refs: Vec<&examples::Example> = ex.iter().collect();
             let lb = examples::layout_batch(&refs, &b.cfg, &b.tok, dev)?;
-            let noise = LayoutNoise::draw(rng, &b.cfg, batch, b.cfg.max_nodes);
+            let noise = LayoutNoise::draw(rng, &b.cfg, batch, lb.target.classes.dim(1)?);
             let l = m.loss(&lb, &noise)?;
             Ok((l.total, vec![("pos", l.pos), ("size", l.size), ("angle", l.angle)]))
         }
