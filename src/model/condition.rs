@@ -146,6 +146,8 @@ struct OpEmbed {
     desc: Option<Lin>,
     flags_target: Lin,
     flags_source: Lin,
+    /// `op_at_target`: the op vector → the target node's embedding.
+    at_target: Option<Lin>,
 }
 
 impl ConditionEncoder {
@@ -159,6 +161,7 @@ impl ConditionEncoder {
                 desc: if cfg.op_desc_dim > 0 { Some(Lin::new(cfg.op_desc_dim, cfg.t_dim, false, vb.pp("desc"))?) } else { None },
                 flags_target: Lin::new(2, cfg.width, false, vb.pp("flags_target"))?,
                 flags_source: Lin::new(2, cfg.width, false, vb.pp("flags_source"))?,
+                at_target: if cfg.op_at_target { Some(Lin::new(cfg.op_dim(), cfg.width, false, vb.pp("at_target"))?) } else { None },
             })
         } else {
             None
@@ -178,7 +181,13 @@ impl ConditionEncoder {
                 h = (h + d.forward(x)?)?;
             }
             op_t = Some(m.l2.forward(&h.gelu_erf()?)?);
-            ft = Some(m.flags_target.forward(&o.flags)?);
+            let mut f = m.flags_target.forward(&o.flags)?;
+            if let Some(at) = &m.at_target {
+                // [B, N, 1] "is the target" × [B, 1, W] op embedding.
+                let is_target = o.flags.narrow(2, 0, 1)?;
+                f = (f + is_target.broadcast_mul(&at.forward(&o.vector)?.unsqueeze(1)?)?)?;
+            }
+            ft = Some(f);
             fs = Some(m.flags_source.forward(&o.flags)?);
         }
         Ok(EncodedCondition { ctx, ctx_mask: cond.token_mask.clone(), op_t, flags_target: ft, flags_source: fs })

@@ -60,6 +60,11 @@ pub struct EditorConfig {
     /// add/replace description); 0 = not used.
     #[serde(default)]
     pub op_desc_dim: usize,
+    /// The op vector is also added to the op target's node embedding (not only to the timestep
+    /// embedding), so the node that changes sees the distance, angle or factor directly.
+    /// `false` in files saved before this existed.
+    #[serde(default)]
+    pub op_at_target: bool,
 
     /// Graph diffusion steps (absorbing schedule, 100) and default sampling steps (≤ that).
     pub graph_steps: usize,
@@ -83,12 +88,16 @@ pub struct EditorConfig {
     /// `false` in files saved before this existed.
     #[serde(default)]
     pub layout_anchored: bool,
+    /// Anchored layouts diffuse `(box − anchor) × layout_offset_scale` (normalised units): an
+    /// offset of a few decimetres is then not lost in the unit-variance noise.
+    #[serde(default = "one")]
+    pub layout_offset_scale: f32,
     /// Layout training: loss weight of the op's target slot (the others weigh 1).
-    #[serde(default = "unit_weight")]
+    #[serde(default = "one")]
     pub layout_target_weight: f32,
 }
 
-fn unit_weight() -> f32 {
+fn one() -> f32 {
     1.0
 }
 
@@ -117,6 +126,7 @@ impl EditorConfig {
             max_text_len: 64,
             op_conditioning: true,
             op_desc_dim: 0,
+            op_at_target: true,
             graph_steps: 100,
             graph_sample_steps: 100,
             layout_train_steps: 1000,
@@ -128,6 +138,7 @@ impl EditorConfig {
             cfg_drop_prob: 0.2,
             layout_cfg_drop_prob: 0.5,
             layout_anchored: true,
+            layout_offset_scale: 3.0,
             layout_target_weight: 4.0,
         }
     }

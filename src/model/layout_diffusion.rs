@@ -276,6 +276,23 @@ impl LayoutDiffusion {
         Ok(Some(anchors.broadcast_mul(&mask)?))
     }
 
+    /// Normalised boxes → the diffused values: `(box − anchor) × layout_offset_scale` when
+    /// anchored, the boxes themselves otherwise.
+    fn to_diffused(&self, boxes: &Tensor, offset: Option<&Tensor>) -> Result<Tensor> {
+        match offset {
+            Some(a) => (boxes - a)? * f64::from(self.cfg.layout_offset_scale),
+            None => Ok(boxes.clone()),
+        }
+    }
+
+    /// The inverse of `to_diffused`.
+    fn from_diffused(&self, x: &Tensor, offset: Option<&Tensor>) -> Result<Tensor> {
+        match offset {
+            Some(a) => (x / f64::from(self.cfg.layout_offset_scale))? + a,
+            None => Ok(x.clone()),
+        }
+    }
+
     /// Predicted noise `[B, N, 8]` (zero on padded target slots) for noisy target boxes (relative
     /// to `anchors` when anchored) at timesteps `t` (`0..T`, one per example).
     #[allow(clippy::too_many_arguments)]
@@ -335,10 +352,7 @@ impl LayoutDiffusion {
         let dev = batch.target_boxes.device();
         let (b, n, _) = batch.target_boxes.dims3()?;
         let eps = Tensor::from_slice(&noise.eps, (b, n, BOX_DIM), dev)?;
-        let x0 = match self.offset(&batch.anchors, &batch.target)? {
-            Some(a) => (&batch.target_boxes - a)?,
-            None => batch.target_boxes.clone(),
-        };
+        let x0 = self.to_diffused(&batch.target_boxes, self.offset(&batch.anchors, &batch.target)?.as_ref())?;
         let noisy = self.schedule.q_sample(&x0, &eps, &noise.t)?;
         let enc = self.encode_condition(&batch.cond)?;
         let tk = Tensor::from_slice(&noise.text_keep, b, dev)?;
@@ -437,17 +451,8 @@ impl LayoutDiffusion {
         // Diffused values are relative to the offset; held boxes are the source boxes in that
         // space, and the output is put back in absolute terms with held values copied exactly.
         let offset = self.offset(anchors, target)?;
-        let held = match &offset {
-            Some(a) => (source_boxes - a)?,
-            None => source_boxes.clone(),
-        };
-        let absolute = |v: &Tensor| -> Result<Tensor> {
-            let v = match &offset {
-                Some(a) => (v + a)?,
-                None => v.clone(),
-            };
-            hold(&v.broadcast_mul(&mask)?, source_boxes)
-        };
+        let held = self.to_diffused(source_boxes, offset.as_ref())?;
+        let absolute = |v: &Tensor| -> Result<Tensor> { hold(&self.from_diffused(v, offset.as_ref())?.broadcast_mul(&mask)?, source_boxes) };
         let randn = |rng: &mut dyn rand::RngCore| Tensor::from_vec(randn_vec(rng, b * n * BOX_DIM), shape, &dev);
         let mut x = randn(rng)?.broadcast_mul(&mask)?;
         let total = sampler.timesteps().len();
@@ -648,6 +653,7 @@ mod tests {
             let eps = Tensor::from_slice(&noise.eps, (2, 4, 8), &dev).unwrap();
             let real = batch.target.classes.ne(cfg.node_empty()).unwrap().to_dtype(DType::F32).unwrap();
             let offset = (&batch.target_boxes - batch.anchors.broadcast_mul(&real.unsqueeze(2).unwrap()).unwrap()).unwrap();
+            let offset = (offset * f64::from(cfg.layout_offset_scale)).unwrap();
             let noisy = m.schedule().q_sample(&offset, &eps, &noise.t).unwrap();
             let enc = m.encode_condition(&batch.cond).unwrap();
             let one = Tensor::ones(2, DType::F32, &dev).unwrap();
