@@ -166,6 +166,9 @@ enum Command {
         /// Stop after a checkpoint once this many minutes have passed.
         #[arg(long)]
         max_minutes: Option<f64>,
+        /// Stop after the checkpoint of this step (the schedule still runs to --steps).
+        #[arg(long)]
+        stop_at: Option<usize>,
     },
     /// Render a scene to a PNG without a window (wgpu; works headless on lavapipe).
     #[cfg(feature = "gui")]
@@ -323,6 +326,7 @@ fn main() -> ExitCode {
             size,
             no_op_conditioning,
             max_minutes,
+            stop_at,
         }) => {
             let models = editroom::model::bundle::models_dir();
             let default_out = match stage {
@@ -347,6 +351,7 @@ fn main() -> ExitCode {
                 size,
                 op_conditioning: !no_op_conditioning,
                 max_minutes,
+                stop_at,
             })
         }
         Some(Command::Features { minilm, out_dir }) => features(minilm.as_deref(), out_dir),

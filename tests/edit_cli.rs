@@ -18,13 +18,15 @@ fn read_json(p: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
 }
 
-fn train(stage: &str, steps: &str, data: &Path, ckpt: &Path, ship: &Path) -> std::process::Output {
+fn train(stage: &str, steps: &str, data: &Path, ckpt: &Path, ship: &Path, extra: &[&str]) -> std::process::Output {
     let vq = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/models");
-    editroom(&[
+    let mut args = vec![
         "train", stage, "--room", "bedroom", "--size", "tiny", "--steps", steps, "--batch", "4", "--warmup", "5",
         "--checkpoint-every", "10", "--scenes", "20", "--data", data.to_str().unwrap(), "--out", ckpt.to_str().unwrap(),
         "--ship", ship.to_str().unwrap(), "--vqvae", vq, "--lr", "3e-3",
-    ])
+    ];
+    args.extend_from_slice(extra);
+    editroom(&args)
 }
 
 #[test]
@@ -36,16 +38,24 @@ fn train_resume_then_edit() {
     let ship = models.join("bedroom");
 
     // Graph: 20 steps, then resume to 40; the log continues and the loss falls.
-    ok(&train("graph", "20", &data, &ckpt, &ship));
+    ok(&train("graph", "20", &data, &ckpt, &ship, &[]));
     assert_eq!(read_json(&ckpt.join("graph.state.json"))["step"], 20);
-    let resumed = train("graph", "40", &data, &ckpt, &ship);
+    let resumed = train("graph", "40", &data, &ckpt, &ship, &[]);
     assert!(String::from_utf8_lossy(&resumed.stderr).contains("resuming graph at step 20"), "{}", String::from_utf8_lossy(&resumed.stderr));
     ok(&resumed);
     let log = std::fs::read_to_string(ckpt.join("graph.log.csv")).unwrap();
     let losses: Vec<f64> = log.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
     assert_eq!(losses.len(), 4, "{log}");
     assert!(losses[3] < losses[0], "graph loss should fall: {losses:?}");
-    ok(&train("layout", "20", &data, &ckpt, &ship));
+    // Layout: --stop-at 10 of a 20-step schedule, then the rest; the learning rate at step 10
+    // is the full schedule's (not annealed to the end), so the two runs are one.
+    ok(&train("layout", "20", &data, &ckpt, &ship, &["--stop-at", "10"]));
+    assert_eq!(read_json(&ckpt.join("layout.state.json"))["step"], 10);
+    ok(&train("layout", "20", &data, &ckpt, &ship, &[]));
+    assert_eq!(read_json(&ckpt.join("layout.state.json"))["step"], 20);
+    let log = std::fs::read_to_string(ckpt.join("layout.log.csv")).unwrap();
+    let lr = |step: &str| -> f64 { log.lines().find(|l| l.starts_with(&format!("{step},"))).unwrap().split(',').nth(5).unwrap().parse().unwrap() };
+    assert!(lr("10") > lr("20"), "the schedule runs on past --stop-at: {log}");
     for f in ["graph.safetensors", "graph.json", "layout.safetensors", "layout.json"] {
         assert!(ship.join(f).exists(), "{f} shipped");
     }

@@ -92,6 +92,11 @@ pub struct EditorConfig {
     /// offset of a few decimetres is then not lost in the unit-variance noise.
     #[serde(default = "one")]
     pub layout_offset_scale: f32,
+    /// The layout network predicts the clean value x̂_0 instead of the noise ε (the samplers get
+    /// ε back from it). ε-prediction needs the offset to the last few millimetres to denoise
+    /// the final steps; x̂_0-prediction learns a stated move directly. `false` in older files.
+    #[serde(default)]
+    pub layout_predict_x0: bool,
     /// Layout training: loss weight of the op's target slot (the others weigh 1).
     #[serde(default = "one")]
     pub layout_target_weight: f32,
@@ -139,6 +144,7 @@ impl EditorConfig {
             layout_cfg_drop_prob: 0.5,
             layout_anchored: true,
             layout_offset_scale: 3.0,
+            layout_predict_x0: true,
             layout_target_weight: 4.0,
         }
     }

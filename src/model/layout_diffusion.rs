@@ -294,9 +294,38 @@ impl LayoutDiffusion {
     }
 
     /// Predicted noise `[B, N, 8]` (zero on padded target slots) for noisy target boxes (relative
-    /// to `anchors` when anchored) at timesteps `t` (`0..T`, one per example).
+    /// to `anchors` when anchored) at timesteps `t` (`0..T`, one per example). An x0-predicting
+    /// model's output is turned into noise: `ε = (x_t − √ᾱ_t x̂_0) / √(1 − ᾱ_t)`.
     #[allow(clippy::too_many_arguments)]
     pub fn forward(
+        &self,
+        noisy_boxes: &Tensor,
+        t: &[usize],
+        target: &GraphTensors,
+        source: &GraphTensors,
+        source_boxes: &Tensor,
+        anchors: &Tensor,
+        enc: &EncodedCondition,
+        text_keep: &Tensor,
+        source_keep: &Tensor,
+    ) -> Result<Tensor> {
+        let out = self.predict(noisy_boxes, t, target, source, source_boxes, anchors, enc, text_keep, source_keep)?;
+        if !self.cfg.layout_predict_x0 {
+            return Ok(out);
+        }
+        let dev = noisy_boxes.device();
+        let b = t.len();
+        let ab: Vec<f64> = t.iter().map(|&t| self.schedule.alphas_cumprod[t]).collect();
+        let sa = Tensor::from_vec(ab.iter().map(|a| a.sqrt() as f32).collect::<Vec<_>>(), (b, 1, 1), dev)?;
+        let s1 = Tensor::from_vec(ab.iter().map(|a| (1.0 - a).sqrt() as f32).collect::<Vec<_>>(), (b, 1, 1), dev)?;
+        let mask = target.classes.ne(self.cfg.node_empty())?.to_dtype(DType::F32)?.unsqueeze(2)?;
+        (noisy_boxes - out.broadcast_mul(&sa)?)?.broadcast_div(&s1)?.broadcast_mul(&mask)
+    }
+
+    /// The network's output `[B, N, 8]`: the noise, or x̂_0 for `layout_predict_x0` configs
+    /// (zero on padded target slots).
+    #[allow(clippy::too_many_arguments)]
+    pub fn predict(
         &self,
         noisy_boxes: &Tensor,
         t: &[usize],
@@ -343,11 +372,12 @@ impl LayoutDiffusion {
         }
         let io = BlockInputs { t_emb: &t_emb, ctx: &enc.ctx, ctx_mask: &enc.ctx_mask, node_mask: &node_mask };
         let (x, _) = self.trunk.forward(&x, &e, &io)?;
-        let eps = self.head.forward(&layer_norm(&x.narrow(1, 0, n)?)?)?;
-        eps.broadcast_mul(&tgt_mask.unsqueeze(2)?)
+        let out = self.head.forward(&layer_norm(&x.narrow(1, 0, n)?)?)?;
+        out.broadcast_mul(&tgt_mask.unsqueeze(2)?)
     }
 
-    /// ε-prediction loss on the real target boxes, weighted per slot (`LayoutBatch::weights`).
+    /// ε- (or x̂_0-) prediction loss on the real target boxes, weighted per slot
+    /// (`LayoutBatch::weights`).
     pub fn loss(&self, batch: &LayoutBatch, noise: &LayoutNoise) -> Result<LayoutLoss> {
         let dev = batch.target_boxes.device();
         let (b, n, _) = batch.target_boxes.dims3()?;
@@ -357,11 +387,12 @@ impl LayoutDiffusion {
         let enc = self.encode_condition(&batch.cond)?;
         let tk = Tensor::from_slice(&noise.text_keep, b, dev)?;
         let sk = Tensor::from_slice(&noise.source_keep, b, dev)?;
-        let pred = self.forward(&noisy, &noise.t, &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &tk, &sk)?;
+        let pred = self.predict(&noisy, &noise.t, &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &tk, &sk)?;
+        let goal = if self.cfg.layout_predict_x0 { x0 } else { eps };
         let real = batch.target.classes.ne(self.cfg.node_empty())?.to_dtype(DType::F32)?;
         let mask = (real * &batch.weights)?.unsqueeze(2)?;
         let count = f64::from(mask.sum_all()?.to_scalar::<f32>()?.max(1.0));
-        let sq = (pred - eps)?.sqr()?.broadcast_mul(&mask)?;
+        let sq = (pred - goal)?.sqr()?.broadcast_mul(&mask)?;
         let part = |a: usize, l: usize| -> Result<f32> { (sq.narrow(2, a, l)?.sum_all()? / count)?.to_scalar::<f32>() };
         Ok(LayoutLoss { pos: part(0, 3)?, size: part(3, 3)?, angle: part(6, 2)?, total: (sq.sum_all()? / count)? })
     }
@@ -422,9 +453,12 @@ impl LayoutDiffusion {
     ) -> Result<Tensor> {
         let (b, n) = target.classes.dims2()?;
         let dev = target.classes.device().clone();
+        // x̂_0 is clipped to the range of the diffused values: boxes lie in [−1, 1], offsets
+        // between two of them in [−2, 2] times the offset scale.
+        let clip = Some(if self.cfg.layout_anchored { 2.0 * self.cfg.layout_offset_scale } else { 1.0 });
         let sampler: Box<dyn GaussianSampler> = match opts.sampler {
-            LayoutSamplerKind::Ddpm => Box::new(DdpmSampler::new(self.schedule.clone(), opts.steps)),
-            LayoutSamplerKind::Ddim => Box::new(DdimSampler::new(self.schedule.clone(), opts.steps)),
+            LayoutSamplerKind::Ddpm => Box::new(DdpmSampler { clip, ..DdpmSampler::new(self.schedule.clone(), opts.steps) }),
+            LayoutSamplerKind::Ddim => Box::new(DdimSampler { clip, ..DdimSampler::new(self.schedule.clone(), opts.steps) }),
         };
         let enc = self.encode_condition(cond)?;
         let mask = target.classes.ne(self.cfg.node_empty())?.to_dtype(DType::F32)?.unsqueeze(2)?;
@@ -464,7 +498,7 @@ impl LayoutDiffusion {
             }
             let eps = self.guided_eps(&x, &vec![t; b], target, source, source_boxes, anchors, &enc, opts.guidance)?;
             let noise = if sampler.needs_noise(k) { Some(randn(rng)?) } else { None };
-            let x0 = self.schedule.predict_x0(&x, &eps, t, true)?;
+            let x0 = self.schedule.predict_x0(&x, &eps, t, clip)?;
             x = sampler.step(k, &eps, &x, noise.as_ref())?.broadcast_mul(&mask)?;
             let to_rows = |v: &Tensor| -> Result<Vec<Vec<[f32; BOX_DIM]>>> {
                 let v = absolute(v)?.flatten_all()?.to_vec1::<f32>()?;
@@ -657,9 +691,10 @@ mod tests {
             let noisy = m.schedule().q_sample(&offset, &eps, &noise.t).unwrap();
             let enc = m.encode_condition(&batch.cond).unwrap();
             let one = Tensor::ones(2, DType::F32, &dev).unwrap();
-            let pred = m.forward(&noisy, &noise.t, &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &one, &one).unwrap();
+            let pred = m.predict(&noisy, &noise.t, &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &one, &one).unwrap();
             let w = (real * &batch.weights).unwrap();
-            let sq = (pred - eps).unwrap().sqr().unwrap().sum(2).unwrap();
+            let goal = if cfg.layout_predict_x0 { offset } else { eps };
+            let sq = (pred - goal).unwrap().sqr().unwrap().sum(2).unwrap();
             let total = (sq * &w).unwrap().sum_all().unwrap().to_scalar::<f32>().unwrap();
             total / w.sum_all().unwrap().to_scalar::<f32>().unwrap()
         };

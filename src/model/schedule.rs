@@ -73,11 +73,14 @@ impl GaussianSchedule {
         (c0, ct, var)
     }
 
-    /// `x̂_0 = (x_t − √(1 − ᾱ_t) ε) / √ᾱ_t`, optionally clipped to [−1, 1].
-    pub fn predict_x0(&self, x: &Tensor, eps: &Tensor, t: usize, clip: bool) -> Result<Tensor> {
+    /// `x̂_0 = (x_t − √(1 − ᾱ_t) ε) / √ᾱ_t`, optionally clipped to [−c, c].
+    pub fn predict_x0(&self, x: &Tensor, eps: &Tensor, t: usize, clip: Option<f32>) -> Result<Tensor> {
         let ab = self.alphas_cumprod[t];
         let x0 = ((x - (eps * (1.0 - ab).sqrt())?)? / ab.sqrt())?;
-        if clip { x0.clamp(-1f32, 1f32) } else { Ok(x0) }
+        match clip {
+            Some(c) => x0.clamp(-c, c),
+            None => Ok(x0),
+        }
     }
 }
 
@@ -107,13 +110,14 @@ pub trait GaussianSampler {
 pub struct DdpmSampler {
     pub schedule: GaussianSchedule,
     pub timesteps: Vec<usize>,
-    pub clip: bool,
+    /// Bound of x̂_0 (the data range: 1 for boxes in [−1, 1]); `None` = no clipping.
+    pub clip: Option<f32>,
 }
 
 impl DdpmSampler {
     pub fn new(schedule: GaussianSchedule, steps: usize) -> DdpmSampler {
         let timesteps = respaced_timesteps(schedule.train_steps(), steps);
-        DdpmSampler { schedule, timesteps, clip: true }
+        DdpmSampler { schedule, timesteps, clip: Some(1.0) }
     }
 }
 
@@ -145,13 +149,14 @@ impl GaussianSampler for DdpmSampler {
 pub struct DdimSampler {
     pub schedule: GaussianSchedule,
     pub timesteps: Vec<usize>,
-    pub clip: bool,
+    /// Bound of x̂_0 (the data range: 1 for boxes in [−1, 1]); `None` = no clipping.
+    pub clip: Option<f32>,
 }
 
 impl DdimSampler {
     pub fn new(schedule: GaussianSchedule, steps: usize) -> DdimSampler {
         let timesteps = respaced_timesteps(schedule.train_steps(), steps);
-        DdimSampler { schedule, timesteps, clip: true }
+        DdimSampler { schedule, timesteps, clip: Some(1.0) }
     }
 }
 

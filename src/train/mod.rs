@@ -82,6 +82,9 @@ pub struct TrainOptions {
     pub op_conditioning: bool,
     /// Stop (after a checkpoint) once this much wall time has passed.
     pub max_minutes: Option<f64>,
+    /// Stop (after a checkpoint) at this step; the learning-rate schedule still runs to `steps`,
+    /// so a shorter run is the same as the first part of the full one (ablations).
+    pub stop_at: Option<usize>,
 }
 
 /// Progress saved beside a checkpoint.
@@ -402,13 +405,14 @@ pub fn train(opts: &TrainOptions, on_log: &mut dyn FnMut(&StepLog)) -> Result<Tr
             on_log(&StepLog { step: state.step, total: opts.steps, loss: state.last_loss, parts: parts.clone(), lr, grad_norm });
             (window, window_n) = (0.0, 0);
         }
-        let out_of_time = opts.max_minutes.is_some_and(|m| start.elapsed().as_secs_f64() > m * 60.0);
+        let out_of_time = opts.max_minutes.is_some_and(|m| start.elapsed().as_secs_f64() > m * 60.0)
+            || opts.stop_at.is_some_and(|s| state.step >= s);
         if state.step % opts.checkpoint_every == 0 || state.step == opts.steps || out_of_time {
             log.flush()?;
             save_checkpoint(opts, &vm, &meta, &opt, &state)?;
         }
         if out_of_time {
-            eprintln!("{name}: time limit reached at step {}", state.step);
+            eprintln!("{name}: stopped at step {} (time or --stop-at limit)", state.step);
             break;
         }
     }
@@ -416,4 +420,55 @@ pub fn train(opts: &TrainOptions, on_log: &mut dyn FnMut(&StepLog)) -> Result<Tr
         save_checkpoint(opts, &vm, &meta, &opt, &state)?;
     }
     Ok(TrainSummary { checkpoint: checkpoint::paths(&opts.out, name).0, state })
+}
+
+#[cfg(test)]
+mod diagnostics {
+    use super::*;
+
+    /// How well a layout checkpoint predicts the op target's clean offset (x̂_0) at a few noise
+    /// levels, per op kind: `EDITROOM_DIAG_CKPT=checkpoints/bedroom-v3 cargo test --release
+    /// --lib layout_x0_error -- --ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn layout_x0_error() {
+        let dir = PathBuf::from(std::env::var("EDITROOM_DIAG_CKPT").unwrap_or("checkpoints/bedroom-v3".into()));
+        let dev = Device::Cpu;
+        let (m, meta): (LayoutDiffusion, LayoutMeta) = checkpoint::load(&dir, "layout", &dev, |vb, meta: &LayoutMeta| LayoutDiffusion::new(vb, &meta.config)).unwrap();
+        let cfg = meta.config.clone();
+        let pairs: Vec<EditPair> = dataset::read_pairs(Path::new("data/bedroom-train")).unwrap().take(3000).map(|p| p.unwrap()).collect();
+        let codes = bundle::object_codes_from(&bundle::models_dir(), &training_features().unwrap()).unwrap();
+        let tok = CommandTokenizer::for_config(&cfg).unwrap();
+        let code_fn = |o: &crate::scene::Object| codes.codes(o);
+        for kind in crate::ops::OpKind::ALL {
+            let ex: Vec<examples::Example> = pairs
+                .iter()
+                .filter(|p| p.op.kind() == kind)
+                .take(32)
+                .map(|p| examples::example(p, &cfg, &meta.normalizer, &code_fn, None).unwrap())
+                .collect();
+            let refs: Vec<&examples::Example> = ex.iter().collect();
+            let b = examples::layout_batch(&refs, &cfg, &tok, &dev).unwrap();
+            let (bs, n, _) = b.target_boxes.dims3().unwrap();
+            let real = b.target.classes.ne(cfg.node_empty()).unwrap().to_dtype(DType::F32).unwrap().unsqueeze(2).unwrap();
+            let x0 = ((&b.target_boxes - b.anchors.broadcast_mul(&real).unwrap()).unwrap() * f64::from(cfg.layout_offset_scale)).unwrap();
+            let enc = m.encode_condition(&b.cond).unwrap();
+            let one = Tensor::ones(bs, DType::F32, &dev).unwrap();
+            let mut line = format!("{:>9}:", kind.name());
+            for t in [20usize, 100, 300, 600] {
+                let eps = Tensor::randn(0f32, 1.0, (bs, n, BOX_DIM), &dev).unwrap();
+                let ts = vec![t; bs];
+                let noisy = m.schedule().q_sample(&x0, &eps, &ts).unwrap();
+                let pred = m.forward(&noisy, &ts, &b.target, &b.source, &b.source_boxes, &b.anchors, &enc, &one, &one).unwrap();
+                let x0h = m.schedule().predict_x0(&noisy, &pred, t, None).unwrap();
+                // Error on the op target slot only, and the size of the true offset there.
+                let w: Vec<f32> = ex.iter().flat_map(|e| (0..n).map(move |s| if e.op_target == Some(s) { 1.0 } else { 0.0 })).collect();
+                let w = Tensor::from_vec(w, (bs, n, 1), &dev).unwrap();
+                let err = (x0h - &x0).unwrap().abs().unwrap().broadcast_mul(&w).unwrap().sum_all().unwrap().to_scalar::<f32>().unwrap();
+                let mag = x0.abs().unwrap().broadcast_mul(&w).unwrap().sum_all().unwrap().to_scalar::<f32>().unwrap();
+                line += &format!("  t={t}: |err| {:.3} vs |x0| {:.3}", err / bs as f32, mag / bs as f32);
+            }
+            println!("{line}");
+        }
+    }
 }
