@@ -54,6 +54,21 @@ pub fn op_vector(op: &EditOp, room: RoomType) -> Vec<f32> {
     v
 }
 
+/// The op vector a model of `cfg` takes: `op_vector`, and with `op_displacement` the move of a
+/// translate as a signed vector in metres (x, z) after it, so the offset is linear in the input
+/// (the one-hot direction times the distance is not).
+pub fn op_vector_for(cfg: &EditorConfig, op: &EditOp) -> Vec<f32> {
+    let mut v = op_vector(op, cfg.room_type);
+    if cfg.op_displacement {
+        let d = match op {
+            EditOp::Translate { direction, distance, .. } => direction.vector().map(|c| c * distance),
+            _ => [0.0, 0.0],
+        };
+        v.extend_from_slice(&d);
+    }
+    v
+}
+
 /// Per-slot flags `[n, 2]` (row-major): `[is target, is reference]`.
 pub fn node_flags(n: usize, target: Option<usize>, reference: Option<usize>) -> Vec<f32> {
     let mut f = vec![0f32; n * 2];
@@ -251,5 +266,13 @@ mod tests {
         assert_eq!(node_flags(3, Some(2), Some(0)), vec![0.0, 1.0, 0.0, 0.0, 1.0, 0.0]);
         let op = EditOp::Add { category: Category::Nightstand, description: String::new(), relation: Relation::LeftOf, reference: "bed".into() };
         assert_eq!(op_slots(&op, &[Some("lamp"), None, Some("bed")]), (None, Some(2)));
+        let cfg = EditorConfig::tiny(room);
+        let left = EditOp::Translate { target: "a".into(), direction: Direction::Left, distance: 0.7 };
+        let v = op_vector_for(&cfg, &left);
+        assert_eq!(v.len(), cfg.op_dim());
+        assert_eq!(&v[d..], &[-0.7, 0.0], "a left move is −x");
+        assert_eq!(&v[..d], &op_vector(&left, room)[..]);
+        let old = EditorConfig { op_displacement: false, ..cfg };
+        assert_eq!(op_vector_for(&old, &left).len(), d);
     }
 }

@@ -65,6 +65,10 @@ pub struct EditorConfig {
     /// `false` in files saved before this existed.
     #[serde(default)]
     pub op_at_target: bool,
+    /// The op vector ends with a translate's signed move in metres (`condition::op_vector_for`).
+    /// `false` in older files.
+    #[serde(default)]
+    pub op_displacement: bool,
 
     /// Graph diffusion steps (absorbing schedule, 100) and default sampling steps (≤ that).
     pub graph_steps: usize,
@@ -132,6 +136,7 @@ impl EditorConfig {
             op_conditioning: true,
             op_desc_dim: 0,
             op_at_target: true,
+            op_displacement: true,
             graph_steps: 100,
             graph_sample_steps: 100,
             layout_train_steps: 1000,
@@ -249,7 +254,7 @@ impl EditorConfig {
 
     /// Width of the op vector (see `condition::op_vector`).
     pub fn op_dim(&self) -> usize {
-        super::condition::op_dim(self.num_classes, self.num_relations)
+        super::condition::op_dim(self.num_classes, self.num_relations) + if self.op_displacement { 2 } else { 0 }
     }
 
     pub fn validate(&self) -> Result<(), String> {

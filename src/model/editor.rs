@@ -19,7 +19,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::command_encoder::CommandTokenizer;
-use super::condition::{condition_from_parts, node_flags, op_vector};
+use super::condition::{condition_from_parts, node_flags, op_vector_for};
 use super::encode::{op_target_slots, slot_anchors, slot_boxes, slot_graph, untouched_slots};
 use super::graph_diffusion::{GraphDiffusion, GraphMode, GraphSampleOptions, GraphTensors, SlotGraph};
 use super::layout_diffusion::{boxes_tensor, BoxNormalizer, LayoutDiffusion, LayoutMeta, LayoutMode, LayoutSampleOptions, LayoutSamplerKind, BOX_DIM};
@@ -207,7 +207,7 @@ impl RoomEditor {
         let src_rows = slot_boxes(n, scene, &slots, norm);
         let anchor_rows = slot_anchors(&src_rows, op, scene, &slots);
         let text = template(op, scene);
-        let opv = op_vector(op, room);
+        let (gopv, lopv) = (op_vector_for(gcfg, op), op_vector_for(lcfg, op));
         let (tslot, rslot) = op_target_slots(op, scene, &slots);
         let flags = node_flags(n, tslot, rslot);
         let preserve = opts.mode == EditMode::Preserve;
@@ -231,7 +231,7 @@ impl RoomEditor {
                 steps: opts.graph_steps.unwrap_or(gcfg.graph_sample_steps).clamp(1, gcfg.graph_steps),
                 ..GraphSampleOptions::from_config(gcfg)
             };
-            let gcond = self.condition(&self.graph_tok, gcfg.op_conditioning, &text, &opv, &flags, rc)?;
+            let gcond = self.condition(&self.graph_tok, gcfg.op_conditioning, &text, &gopv, &flags, rc)?;
             let keep_b = vec![keep.clone(); rc];
             let gmode = if preserve { GraphMode::Preserve(&keep_b) } else { GraphMode::Regenerate };
             let mut graphs = self.graph.sample(&source, &gcond, gmode, &gopts, &mut rng, &mut |r| {
@@ -273,7 +273,7 @@ impl RoomEditor {
                     sampler: if opts.ddpm { LayoutSamplerKind::Ddpm } else { LayoutSamplerKind::Ddim },
                     ..LayoutSampleOptions::from_config(lcfg)
                 };
-                let lcond = self.condition(&self.layout_tok, lcfg.op_conditioning, &text, &opv, &flags, rc)?;
+                let lcond = self.condition(&self.layout_tok, lcfg.op_conditioning, &text, &lopv, &flags, rc)?;
                 let lmode = if preserve { LayoutMode::PreserveDims(&hold) } else { LayoutMode::Regenerate };
                 self.layout.sample(&target, &source, &source_boxes, &anchors, &lcond, lmode, &lopts, &mut rng, &mut |r| {
                     progress(EditProgress { stage: "layout", report: r.clone() });

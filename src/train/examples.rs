@@ -6,7 +6,7 @@ use rand::RngCore;
 
 use crate::data::pairs::EditPair;
 use crate::model::command_encoder::CommandTokenizer;
-use crate::model::condition::{condition_from_parts, node_flags, op_vector};
+use crate::model::condition::{condition_from_parts, node_flags, op_vector_for};
 use crate::model::config::EditorConfig;
 use crate::model::encode::{op_target_slots, slot_anchors, slot_boxes, slot_graph, target_slots, CodeFn};
 use crate::model::graph_diffusion::{GraphBatch, GraphTensors, SlotGraph};
@@ -47,7 +47,7 @@ pub fn example(pair: &EditPair, cfg: &EditorConfig, norm: &BoxNormalizer, codes:
         target_boxes: slot_boxes(n, &pair.target, &tslots, norm),
         op_target: t,
         command: pair.command.clone(),
-        op_vector: op_vector(&pair.op, pair.room_type),
+        op_vector: op_vector_for(cfg, &pair.op),
         flags: node_flags(n, t, r),
     })
 }
