@@ -82,6 +82,9 @@ enum Command {
         /// Candidates per edit for the model editor.
         #[arg(long, default_value_t = 4)]
         candidates: usize,
+        /// Do not move an edited object that pokes out of the room back inside.
+        #[arg(long)]
+        no_settle: bool,
     },
     /// Edit a scene with the diffusion models: plan the command (or read op JSON), run each op
     /// through the target-graph and target-layout diffusion, write the edited scene.
@@ -101,7 +104,7 @@ enum Command {
         mode: editroom::model::editor::EditMode,
         #[arg(long, default_value_t = 0)]
         seed: u64,
-        /// Denoising steps for both models (default: the models' own, 25).
+        /// Denoising steps for both models (default: the models' own, 15).
         #[arg(long)]
         steps: Option<usize>,
         /// DDPM for the layout instead of DDIM.
@@ -110,6 +113,9 @@ enum Command {
         /// Candidates sampled per op; the first without collisions is kept.
         #[arg(long, default_value_t = 4)]
         candidates: usize,
+        /// Do not move an edited object that pokes out of the room back inside.
+        #[arg(long)]
+        no_settle: bool,
         /// Write every denoising step's scene here.
         #[arg(long)]
         trace: Option<PathBuf>,
@@ -299,12 +305,12 @@ fn main() -> ExitCode {
             data_generate(room, scenes, seed, pairs_per_scene, &out)
         }
         Some(Command::Data(DataCommand::Stats { dir })) => data_stats(&dir),
-        Some(Command::Eval { room, pairs, seed, mode, editors, out, models, candidates }) => {
+        Some(Command::Eval { room, pairs, seed, mode, editors, out, models, candidates, no_settle }) => {
             let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
-            eval(editroom::eval::EvalArgs { room, pairs, seed, mode, editors, out, models, candidates })
+            eval(editroom::eval::EvalArgs { room, pairs, seed, mode, editors, out, models, candidates, settle: !no_settle })
         }
-        Some(Command::Edit { scene, command, ops, out, mode, seed, steps, ddpm, candidates, trace, planner, models }) => {
-            let opts = editroom::model::editor::EditOptions { mode, seed, graph_steps: steps, layout_steps: steps, ddpm, candidates };
+        Some(Command::Edit { scene, command, ops, out, mode, seed, steps, ddpm, candidates, no_settle, trace, planner, models }) => {
+            let opts = editroom::model::editor::EditOptions { mode, seed, graph_steps: steps, layout_steps: steps, ddpm, candidates, settle: !no_settle };
             let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
             edit(&scene, command.as_deref(), ops.as_deref(), &out, &opts, trace.as_deref(), &planner, &models)
         }

@@ -89,11 +89,13 @@ pub struct EditorOptions {
     pub models: PathBuf,
     /// Candidates per edit for the model editor.
     pub candidates: usize,
+    /// `EditOptions::settle` for the model editor.
+    pub settle: bool,
 }
 
 impl EditorOptions {
     pub fn new(room: RoomType) -> EditorOptions {
-        EditorOptions { room, mode: EditMode::default(), seed: 0, models: crate::model::bundle::models_dir(), candidates: 4 }
+        EditorOptions { room, mode: EditMode::default(), seed: 0, models: crate::model::bundle::models_dir(), candidates: 4, settle: true }
     }
 }
 
@@ -109,7 +111,7 @@ impl ModelEditor {
     pub fn new(opts: &EditorOptions) -> Result<ModelEditor, String> {
         let mut models = crate::model::bundle::Models::load(&opts.models).map_err(|e| e.to_string())?;
         models.editor(opts.room).map_err(|e| e.to_string())?;
-        let e = crate::model::editor::EditOptions { mode: opts.mode, seed: opts.seed, candidates: opts.candidates, ..Default::default() };
+        let e = crate::model::editor::EditOptions { mode: opts.mode, seed: opts.seed, candidates: opts.candidates, settle: opts.settle, ..Default::default() };
         Ok(ModelEditor { models, opts: e, count: 0 })
     }
 }
@@ -245,6 +247,7 @@ pub struct EvalArgs {
     pub out: PathBuf,
     pub models: PathBuf,
     pub candidates: usize,
+    pub settle: bool,
 }
 
 /// The folder under `out` the held-out split is generated into.
@@ -260,7 +263,7 @@ pub fn run(args: &EvalArgs, progress: &mut dyn FnMut(&str, usize, usize)) -> Res
     if args.editors.is_empty() {
         return Err("no editors to evaluate (--editors identity,exact,…)".into());
     }
-    let opts = EditorOptions { room: args.room, mode: args.mode, seed: args.seed, models: args.models.clone(), candidates: args.candidates };
+    let opts = EditorOptions { room: args.room, mode: args.mode, seed: args.seed, models: args.models.clone(), candidates: args.candidates, settle: args.settle };
     let mut editors: Vec<Box<dyn Editor>> = args.editors.iter().map(|n| build_editor(n.trim(), &opts)).collect::<Result<_, _>>()?;
     let data = args.out.join(TEST_DATA_DIR);
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
@@ -272,6 +275,7 @@ pub fn run(args: &EvalArgs, progress: &mut dyn FnMut(&str, usize, usize)) -> Res
     report.settings.insert("room".into(), args.room.to_string());
     report.settings.insert("seed".into(), format!("{:#x}", args.seed));
     report.settings.insert("mode".into(), args.mode.to_string());
+    report.settings.insert("settle".into(), if args.settle { "on" } else { "off" }.into());
     report.settings.insert("test data".into(), data.display().to_string());
     report.notes.extend(note);
     write_report(&report, &args.out)?;

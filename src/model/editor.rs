@@ -76,11 +76,18 @@ pub struct EditOptions {
     pub ddpm: bool,
     /// Candidates sampled in one batch; the first valid one is kept.
     pub candidates: usize,
+    /// An edited object that pokes out of the room by a little (≤ `SETTLE_MAX_SHIFT`) is moved
+    /// inside by the smallest shift before the candidate is checked: a designer expects a
+    /// wardrobe turned against a wall to stay in the room, not to fail on 2 cm.
+    pub settle: bool,
 }
+
+/// The largest shift `EditOptions::settle` makes (metres).
+pub const SETTLE_MAX_SHIFT: f32 = 0.25;
 
 impl Default for EditOptions {
     fn default() -> Self {
-        EditOptions { mode: EditMode::Preserve, seed: 0, graph_steps: None, layout_steps: None, ddpm: false, candidates: 4 }
+        EditOptions { mode: EditMode::Preserve, seed: 0, graph_steps: None, layout_steps: None, ddpm: false, candidates: 4, settle: true }
     }
 }
 
@@ -220,6 +227,7 @@ impl RoomEditor {
         type Best = (usize, usize, Scene, Option<String>, usize, Vec<StepReport>, Vec<StepReport>);
         let mut best: Option<Best> = None;
         let mut tried = 0;
+        let mut settled = 0;
         for rc in rounds {
             let source = GraphTensors::from_slots(&vec![src_graph.clone(); rc], &dev)?;
             let source_boxes = boxes_tensor(&vec![src_rows.clone(); rc], &dev)?;
@@ -285,7 +293,15 @@ impl RoomEditor {
             // 3. Scenes; keep the first valid candidate, else the one with the fewest problems.
             for (ci, g) in graphs.iter().enumerate() {
                 let rows: Vec<[f32; BOX_DIM]> = (0..n).map(|s| boxes[(ci * n + s) * BOX_DIM..][..BOX_DIM].try_into().unwrap()).collect();
-                let (out, changed) = self.assemble(scene, op, g, &rows, &hold[ci], norm, tslot);
+                let (mut out, changed) = self.assemble(scene, op, g, &rows, &hold[ci], norm, tslot);
+                if opts.settle {
+                    if let Some(i) = changed.as_deref().and_then(|id| out.index_of(id)) {
+                        if let Some(moved) = collision::nudged_inside(&out.room, &out.objects[i], SETTLE_MAX_SHIFT) {
+                            out.objects[i] = moved;
+                            settled += 1;
+                        }
+                    }
+                }
                 let bad = problems(&out, changed.as_deref());
                 if best.as_ref().is_none_or(|b| bad < b.4) {
                     best = Some((tried + ci, ci, out, changed, bad, graph_reports.clone(), layout_reports.clone()));
@@ -300,6 +316,9 @@ impl RoomEditor {
             }
         }
         let (ci, local, out, changed, bad, graph_reports, layout_reports) = best.expect("at least one candidate");
+        if settled > 0 {
+            notes.push(format!("settle: {settled} candidate(s) moved back inside the room (≤ {SETTLE_MAX_SHIFT} m)"));
+        }
         if bad > 0 {
             notes.push(format!("all {tried} candidates collide or leave the room; kept the one with the fewest problems ({bad})"));
         }
@@ -559,7 +578,8 @@ mod tests {
         let s = bedroom();
         for op in ops() {
             let mut steps = (0, 0);
-            let opts = EditOptions { seed: 3, candidates: 2, ..Default::default() };
+            // Settling off: the held dimensions are exactly the source's (settling may shift).
+            let opts = EditOptions { seed: 3, candidates: 2, settle: false, ..Default::default() };
             let out = ed
                 .edit(&s, &op, &opts, &mut |p| match p.stage {
                     "graph" => steps.0 += 1,
@@ -579,6 +599,12 @@ mod tests {
                 EditOp::Rotate { target, .. } => {
                     let (a, b) = (s.get(target).unwrap(), out.scene.get(target).unwrap());
                     assert_eq!((a.size, a.position), (b.size, b.position), "a rotate only turns");
+                    // Settling on: the same edit ends inside the room or where it was.
+                    let settled = ed.edit(&s, &op, &EditOptions { settle: true, ..opts.clone() }, &mut |_| {}).unwrap().scene;
+                    let c = settled.get(target).unwrap();
+                    let shift = ((c.position[0] - b.position[0]).powi(2) + (c.position[2] - b.position[2]).powi(2)).sqrt();
+                    assert_eq!(c.yaw, b.yaw);
+                    assert!(shift == 0.0 || (crate::scene::collision::inside_room(&settled.room, c) && shift <= SETTLE_MAX_SHIFT + 1e-4), "{shift}");
                 }
                 EditOp::Remove { target } => {
                     assert!(out.scene.get(target).is_none());

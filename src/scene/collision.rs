@@ -174,6 +174,33 @@ pub fn inside_room(room: &Room, o: &Object) -> bool {
     !poly.iter().any(|&v| convex_contains(&inner, v))
 }
 
+/// The object moved by the smallest shift that brings its box inside the room (floor to
+/// ceiling, and its footprint within the floor's bounding rectangle), when that shift lands it
+/// inside the room and is at most `max_shift` metres; `None` when it is already inside or no
+/// such shift works (e.g. it is larger than the room, or an L-shaped floor is in the way).
+pub fn nudged_inside(room: &Room, o: &Object, max_shift: f32) -> Option<Object> {
+    if inside_room(room, o) {
+        return None;
+    }
+    let poly = room.floor_polygon();
+    let fp = o.footprint();
+    let span = |pts: &mut dyn Iterator<Item = f32>| pts.fold((f32::MAX, f32::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    let fix = |(lo, hi): (f32, f32), (rlo, rhi): (f32, f32)| -> f32 {
+        // Just inside, not on the wall: the containment test allows touching within EPS.
+        let m = EPS / 2.0;
+        if lo < rlo { rlo + m - lo } else if hi > rhi { rhi - m - hi } else { 0.0 }
+    };
+    let dx = fix(span(&mut fp.iter().map(|p| p[0])), span(&mut poly.iter().map(|p| p[0])));
+    let dz = fix(span(&mut fp.iter().map(|p| p[1])), span(&mut poly.iter().map(|p| p[1])));
+    let dy = fix((o.bottom(), o.top()), (0.0, room.height()));
+    if (dx * dx + dy * dy + dz * dz).sqrt() > max_shift {
+        return None;
+    }
+    let mut moved = o.clone();
+    moved.position = [o.position[0] + dx, o.position[1] + dy, o.position[2] + dz];
+    inside_room(room, &moved).then_some(moved)
+}
+
 fn shrink(fp: &[[f32; 2]; 4], by: f32) -> [[f32; 2]; 4] {
     let c = [(fp[0][0] + fp[2][0]) / 2.0, (fp[0][1] + fp[2][1]) / 2.0];
     fp.map(|p| {
@@ -211,6 +238,22 @@ mod tests {
     }
 
     const UNIT: [f32; 3] = [1.0, 1.0, 1.0];
+
+    #[test]
+    fn nudging_brings_a_poking_object_inside_by_the_smallest_shift() {
+        let room = Room { room_type: RoomType::Bedroom, size: [4.0, 2.8, 3.0], floor: None };
+        // 1 m cube 5 cm through the +x wall, turned 10°.
+        let o = boxy(1.55, 0.5, 0.0, UNIT, 10.0);
+        assert!(!inside_room(&room, &o));
+        let n = nudged_inside(&room, &o, 0.3).expect("a small shift fixes it");
+        assert!(inside_room(&room, &n));
+        let half = 0.5 * (10f32.to_radians().cos() + 10f32.to_radians().sin());
+        assert!((n.position[0] - (2.0 - half)).abs() < 2e-3, "{:?}", n.position);
+        assert_eq!((n.position[1], n.position[2], n.yaw), (0.5, 0.0, 10.0));
+        assert!(nudged_inside(&room, &n, 0.3).is_none(), "inside already");
+        assert!(nudged_inside(&room, &boxy(2.9, 0.5, 0.0, UNIT, 0.0), 0.3).is_none(), "too far out");
+        assert!(nudged_inside(&room, &boxy(0.0, 0.5, 0.0, [4.5, 1.0, 1.0], 0.0), 1.0).is_none(), "wider than the room");
+    }
 
     #[test]
     fn axis_aligned_touching_is_not_colliding() {
