@@ -76,9 +76,10 @@ pub struct EditOptions {
     pub ddpm: bool,
     /// Candidates sampled in one batch; the first valid one is kept.
     pub candidates: usize,
-    /// An edited object that pokes out of the room by a little (≤ `SETTLE_MAX_SHIFT`) is moved
-    /// inside by the smallest shift before the candidate is checked: a designer expects a
-    /// wardrobe turned against a wall to stay in the room, not to fail on 2 cm.
+    /// An edited object that pokes out of the room or into a neighbour by a little (a shift of
+    /// ≤ `SETTLE_MAX_SHIFT` fixes it) is moved by the smallest such shift before the candidate is
+    /// checked: a designer expects a wardrobe turned against a wall to stay in the room, not to
+    /// fail on 2 cm.
     pub settle: bool,
 }
 
@@ -296,7 +297,7 @@ impl RoomEditor {
                 let (mut out, changed) = self.assemble(scene, op, g, &rows, &hold[ci], norm, tslot);
                 if opts.settle {
                     if let Some(i) = changed.as_deref().and_then(|id| out.index_of(id)) {
-                        if let Some(moved) = collision::nudged_inside(&out.room, &out.objects[i], SETTLE_MAX_SHIFT) {
+                        if let Some(moved) = collision::settled(&out, i, SETTLE_MAX_SHIFT) {
                             out.objects[i] = moved;
                             settled += 1;
                         }
@@ -317,7 +318,7 @@ impl RoomEditor {
         }
         let (ci, local, out, changed, bad, graph_reports, layout_reports) = best.expect("at least one candidate");
         if settled > 0 {
-            notes.push(format!("settle: {settled} candidate(s) moved back inside the room (≤ {SETTLE_MAX_SHIFT} m)"));
+            notes.push(format!("settle: {settled} candidate(s) moved clear of walls and furniture (≤ {SETTLE_MAX_SHIFT} m)"));
         }
         if bad > 0 {
             notes.push(format!("all {tried} candidates collide or leave the room; kept the one with the fewest problems ({bad})"));

@@ -201,6 +201,33 @@ pub fn nudged_inside(room: &Room, o: &Object, max_shift: f32) -> Option<Object> 
     inside_room(room, &moved).then_some(moved)
 }
 
+/// Object `i` of the scene moved by the smallest horizontal shift (2 cm rings over 8
+/// directions, up to `max_shift`, after `nudged_inside`) that leaves it inside the room and
+/// clear of every other object; `None` when it is fine already or no such shift exists.
+pub fn settled(scene: &Scene, i: usize, max_shift: f32) -> Option<Object> {
+    let o = scene.objects.get(i)?;
+    let clear = |c: &Object| inside_room(&scene.room, c) && (0..scene.objects.len()).all(|j| j == i || !collides(c, &scene.objects[j]));
+    if clear(o) {
+        return None;
+    }
+    let base = nudged_inside(&scene.room, o, max_shift).unwrap_or_else(|| o.clone());
+    if clear(&base) {
+        return Some(base);
+    }
+    const STEP: f32 = 0.02;
+    let rings = (max_shift / STEP).floor() as usize;
+    (1..=rings).find_map(|k| {
+        let r = k as f32 * STEP;
+        (0..8).find_map(|d| {
+            let a = d as f32 * std::f32::consts::FRAC_PI_4;
+            let mut c = base.clone();
+            c.position[0] += r * a.cos();
+            c.position[2] += r * a.sin();
+            clear(&c).then_some(c)
+        })
+    })
+}
+
 fn shrink(fp: &[[f32; 2]; 4], by: f32) -> [[f32; 2]; 4] {
     let c = [(fp[0][0] + fp[2][0]) / 2.0, (fp[0][1] + fp[2][1]) / 2.0];
     fp.map(|p| {
@@ -253,6 +280,22 @@ mod tests {
         assert!(nudged_inside(&room, &n, 0.3).is_none(), "inside already");
         assert!(nudged_inside(&room, &boxy(2.9, 0.5, 0.0, UNIT, 0.0), 0.3).is_none(), "too far out");
         assert!(nudged_inside(&room, &boxy(0.0, 0.5, 0.0, [4.5, 1.0, 1.0], 0.0), 1.0).is_none(), "wider than the room");
+    }
+
+    #[test]
+    fn settling_clears_a_small_overlap_with_the_smallest_shift() {
+        let room = Room { room_type: RoomType::Bedroom, size: [4.0, 2.8, 3.0], floor: None };
+        let mut a = boxy(0.0, 0.5, 0.0, UNIT, 0.0);
+        a.id = "a".into();
+        let b = boxy(0.9, 0.5, 0.0, UNIT, 0.0); // 10 cm into `a` along x
+        let scene = Scene { room, objects: vec![a, b] };
+        let s = settled(&scene, 1, 0.25).expect("a 10 cm shift clears it");
+        assert!(s.position[0] >= 1.0 - 1e-4 && s.position[0] <= 1.0 + 0.02 + 1e-4, "{:?}", s.position);
+        assert_eq!(s.position[2], 0.0, "straight out along +x, the shortest way");
+        let mut fine = scene.clone();
+        fine.objects[1] = s;
+        assert!(settled(&fine, 1, 0.25).is_none(), "nothing to do");
+        assert!(settled(&scene, 1, 0.05).is_none(), "the overlap is larger than the allowed shift");
     }
 
     #[test]
