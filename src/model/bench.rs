@@ -6,7 +6,8 @@ use std::time::Instant;
 
 use super::bundle::Models;
 use super::editor::{EditOptions, EditProgress};
-use crate::scene::{RoomType, Scene};
+use crate::ops::{Direction, EditOp};
+use crate::scene::{collision, RoomType, Scene};
 
 #[derive(Debug, Clone)]
 pub struct EditBench {
@@ -33,17 +34,26 @@ fn median(mut v: Vec<f64>) -> f64 {
     if v.len() % 2 == 1 { v[m] } else { 0.5 * (v[m - 1] + v[m]) }
 }
 
-/// Times `runs` single-op edits after one warm-up: planning "move the X 0.3 m to the left"
-/// (X: the first object whose category is unique in the room) with the rules planner, then
-/// both diffusions.
+/// Times `runs` single-op edits after one warm-up: planning "move the X 0.3 m to the D" with the
+/// rules planner, then both diffusions. X and D: the first object of a unique category and
+/// direction for which the exact move is valid (a move into a neighbour would time the
+/// all-candidates-fail case, not a typical edit).
 pub fn bench_room(models: &mut Models, room: RoomType, scene: &Scene, opts: &EditOptions, runs: usize) -> candle_core::Result<EditBench> {
     let editor = models.editor(room)?;
-    let unique = scene
+    let valid = |o: &crate::scene::Object, d: Direction| {
+        let op = EditOp::Translate { target: o.id.clone(), direction: d, distance: 0.3 };
+        crate::ops::apply(scene, &op, None).is_ok_and(|r| {
+            let i = r.scene.index_of(&o.id).expect("moved object");
+            collision::colliders_of(&r.scene, i).is_empty() && collision::out_of_room(&r.scene).is_empty()
+        })
+    };
+    let (unique, direction) = scene
         .objects
         .iter()
-        .find(|o| scene.count(o.category) == 1)
-        .ok_or_else(|| candle_core::Error::Msg("the demo room has no object of a unique category".into()))?;
-    let command = format!("move the {} 0.3 m to the left", unique.category.label());
+        .filter(|o| scene.count(o.category) == 1)
+        .find_map(|o| Direction::ALL.into_iter().find(|&d| valid(o, d)).map(|d| (o, d)))
+        .ok_or_else(|| candle_core::Error::Msg("the demo room has no object of a unique category that can move 0.3 m".into()))?;
+    let command = format!("move the {} 0.3 m to the {}", unique.category.label(), direction.name());
     let planner = crate::planner::RulesPlanner::new();
     let (mut graph_steps, mut layout_steps, mut edits) = (Vec::new(), Vec::new(), Vec::new());
     let (mut ng, mut nl) = (0, 0);
