@@ -600,12 +600,15 @@ mod tests {
                 EditOp::Rotate { target, .. } => {
                     let (a, b) = (s.get(target).unwrap(), out.scene.get(target).unwrap());
                     assert_eq!((a.size, a.position), (b.size, b.position), "a rotate only turns");
-                    // Settling on: the same edit ends inside the room or where it was.
-                    let settled = ed.edit(&s, &op, &EditOptions { settle: true, ..opts.clone() }, &mut |_| {}).unwrap().scene;
-                    let c = settled.get(target).unwrap();
-                    let shift = ((c.position[0] - b.position[0]).powi(2) + (c.position[2] - b.position[2]).powi(2)).sqrt();
-                    assert_eq!(c.yaw, b.yaw);
-                    assert!(shift == 0.0 || (crate::scene::collision::inside_room(&settled.room, c) && shift <= SETTLE_MAX_SHIFT + 1e-4), "{shift}");
+                    // Settling on (it may also change which candidate wins): a rotate still keeps
+                    // the size and height, moves at most SETTLE_MAX_SHIFT, and a valid outcome is
+                    // inside the room.
+                    let r = ed.edit(&s, &op, &EditOptions { settle: true, ..opts.clone() }, &mut |_| {}).unwrap();
+                    let c = r.scene.get(target).unwrap();
+                    let shift = ((c.position[0] - a.position[0]).powi(2) + (c.position[2] - a.position[2]).powi(2)).sqrt();
+                    assert_eq!((c.size, c.position[1]), (a.size, a.position[1]));
+                    assert!(shift <= SETTLE_MAX_SHIFT + 1e-4, "{shift}");
+                    assert!(!r.valid || crate::scene::collision::inside_room(&r.scene.room, c));
                 }
                 EditOp::Remove { target } => {
                     assert!(out.scene.get(target).is_none());

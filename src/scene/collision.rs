@@ -202,8 +202,9 @@ pub fn nudged_inside(room: &Room, o: &Object, max_shift: f32) -> Option<Object> 
 }
 
 /// Object `i` of the scene moved by the smallest horizontal shift (2 cm rings over 8
-/// directions, up to `max_shift`, after `nudged_inside`) that leaves it inside the room and
-/// clear of every other object; `None` when it is fine already or no such shift exists.
+/// directions after `nudged_inside`, at most `max_shift` in all) that leaves it inside the
+/// room and clear of every other object; `None` when it is fine already or no such shift
+/// exists.
 pub fn settled(scene: &Scene, i: usize, max_shift: f32) -> Option<Object> {
     let o = scene.objects.get(i)?;
     let clear = |c: &Object| inside_room(&scene.room, c) && (0..scene.objects.len()).all(|j| j == i || !collides(c, &scene.objects[j]));
@@ -223,7 +224,8 @@ pub fn settled(scene: &Scene, i: usize, max_shift: f32) -> Option<Object> {
             let mut c = base.clone();
             c.position[0] += r * a.cos();
             c.position[2] += r * a.sin();
-            clear(&c).then_some(c)
+            let moved = ((c.position[0] - o.position[0]).powi(2) + (c.position[2] - o.position[2]).powi(2)).sqrt();
+            (moved <= max_shift && clear(&c)).then_some(c)
         })
     })
 }
