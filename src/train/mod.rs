@@ -423,52 +423,63 @@ pub fn train(opts: &TrainOptions, on_log: &mut dyn FnMut(&StepLog)) -> Result<Tr
 }
 
 #[cfg(test)]
-mod diagnostics {
+mod tests {
     use super::*;
+    use crate::data::furniture::FurnitureDb;
+    use crate::data::pairs::edit_pairs;
+    use crate::data::room_gen::generate_rooms;
+    use crate::ops::OpKind;
 
-    /// How well a layout checkpoint predicts the op target's clean offset (x̂_0) at a few noise
-    /// levels, per op kind: `EDITROOM_DIAG_CKPT=checkpoints/bedroom-v3 cargo test --release
-    /// --lib layout_x0_error -- --ignored --nocapture`.
+    /// Mean |x̂_0 − x_0| on the op target's slot (all 8 diffused values) and mean |x_0| there, for
+    /// up to 32 pairs of `kind`, at noise level `t`.
+    fn x0_error(m: &LayoutDiffusion, meta: &LayoutMeta, ex: &[examples::Example], t: usize) -> (f32, f32) {
+        let (cfg, dev) = (&meta.config, Device::Cpu);
+        let tok = CommandTokenizer::for_config(cfg).unwrap();
+        let refs: Vec<&examples::Example> = ex.iter().collect();
+        let b = examples::layout_batch(&refs, cfg, &tok, &dev).unwrap();
+        let (bs, n, _) = b.target_boxes.dims3().unwrap();
+        let real = b.target.classes.ne(cfg.node_empty()).unwrap().to_dtype(DType::F32).unwrap().unsqueeze(2).unwrap();
+        let x0 = ((&b.target_boxes - b.anchors.broadcast_mul(&real).unwrap()).unwrap() * f64::from(cfg.layout_offset_scale)).unwrap();
+        let enc = m.encode_condition(&b.cond).unwrap();
+        let one = Tensor::ones(bs, DType::F32, &dev).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(t as u64);
+        let eps = Tensor::from_vec(crate::model::layers::randn_vec(&mut rng, bs * n * BOX_DIM), (bs, n, BOX_DIM), &dev).unwrap();
+        let ts = vec![t; bs];
+        let noisy = m.schedule().q_sample(&x0, &eps, &ts).unwrap();
+        let pred = m.forward(&noisy, &ts, &b.target, &b.source, &b.source_boxes, &b.anchors, &enc, &one, &one).unwrap();
+        let x0h = m.schedule().predict_x0(&noisy, &pred, t, None).unwrap();
+        let w: Vec<f32> = ex.iter().flat_map(|e| (0..n).map(move |s| if e.op_target == Some(s) { 1.0 } else { 0.0 })).collect();
+        let w = Tensor::from_vec(w, (bs, n, 1), &dev).unwrap();
+        let sum = |v: Tensor| v.abs().unwrap().broadcast_mul(&w).unwrap().sum_all().unwrap().to_scalar::<f32>().unwrap() / bs as f32;
+        (sum((x0h - &x0).unwrap()), sum(x0))
+    }
+
+    /// The shipped bedroom layout model, on pairs of rooms it never saw (seed 99), predicts the
+    /// edited object's clean offset well inside its size: the check that session 2's model
+    /// failed (its error was larger than the offset). Measured on these pairs when shipped
+    /// (t = 100, error / offset): translate 0.44, rotate 0.08, scale 0.23.
     #[test]
-    #[ignore]
-    fn layout_x0_error() {
-        let dir = PathBuf::from(std::env::var("EDITROOM_DIAG_CKPT").unwrap_or("checkpoints/bedroom-v3".into()));
+    fn shipped_bedroom_layout_predicts_the_stated_offsets() {
+        let dir = bundle::models_dir().join("bedroom");
         let dev = Device::Cpu;
         let (m, meta): (LayoutDiffusion, LayoutMeta) = checkpoint::load(&dir, "layout", &dev, |vb, meta: &LayoutMeta| LayoutDiffusion::new(vb, &meta.config)).unwrap();
-        let cfg = meta.config.clone();
-        let pairs: Vec<EditPair> = dataset::read_pairs(Path::new("data/bedroom-train")).unwrap().take(3000).map(|p| p.unwrap()).collect();
+        assert!(meta.config.layout_anchored && meta.config.layout_predict_x0);
         let codes = bundle::object_codes_from(&bundle::models_dir(), &training_features().unwrap()).unwrap();
-        let tok = CommandTokenizer::for_config(&cfg).unwrap();
         let code_fn = |o: &crate::scene::Object| codes.codes(o);
-        for kind in crate::ops::OpKind::ALL {
+        let db = FurnitureDb::embedded().unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(99);
+        let pairs: Vec<EditPair> = generate_rooms(RoomType::Bedroom, 60, 99).unwrap().iter().flat_map(|s| edit_pairs(s, "held-out", 12, db, &mut rng)).collect();
+        for (kind, bound) in [(OpKind::Translate, 0.6), (OpKind::Rotate, 0.3), (OpKind::Scale, 0.45)] {
             let ex: Vec<examples::Example> = pairs
                 .iter()
                 .filter(|p| p.op.kind() == kind)
                 .take(32)
-                .map(|p| examples::example(p, &cfg, &meta.normalizer, &code_fn, None).unwrap())
+                .map(|p| examples::example(p, &meta.config, &meta.normalizer, &code_fn, None).unwrap())
                 .collect();
-            let refs: Vec<&examples::Example> = ex.iter().collect();
-            let b = examples::layout_batch(&refs, &cfg, &tok, &dev).unwrap();
-            let (bs, n, _) = b.target_boxes.dims3().unwrap();
-            let real = b.target.classes.ne(cfg.node_empty()).unwrap().to_dtype(DType::F32).unwrap().unsqueeze(2).unwrap();
-            let x0 = ((&b.target_boxes - b.anchors.broadcast_mul(&real).unwrap()).unwrap() * f64::from(cfg.layout_offset_scale)).unwrap();
-            let enc = m.encode_condition(&b.cond).unwrap();
-            let one = Tensor::ones(bs, DType::F32, &dev).unwrap();
-            let mut line = format!("{:>9}:", kind.name());
-            for t in [20usize, 100, 300, 600] {
-                let eps = Tensor::randn(0f32, 1.0, (bs, n, BOX_DIM), &dev).unwrap();
-                let ts = vec![t; bs];
-                let noisy = m.schedule().q_sample(&x0, &eps, &ts).unwrap();
-                let pred = m.forward(&noisy, &ts, &b.target, &b.source, &b.source_boxes, &b.anchors, &enc, &one, &one).unwrap();
-                let x0h = m.schedule().predict_x0(&noisy, &pred, t, None).unwrap();
-                // Error on the op target slot only, and the size of the true offset there.
-                let w: Vec<f32> = ex.iter().flat_map(|e| (0..n).map(move |s| if e.op_target == Some(s) { 1.0 } else { 0.0 })).collect();
-                let w = Tensor::from_vec(w, (bs, n, 1), &dev).unwrap();
-                let err = (x0h - &x0).unwrap().abs().unwrap().broadcast_mul(&w).unwrap().sum_all().unwrap().to_scalar::<f32>().unwrap();
-                let mag = x0.abs().unwrap().broadcast_mul(&w).unwrap().sum_all().unwrap().to_scalar::<f32>().unwrap();
-                line += &format!("  t={t}: |err| {:.3} vs |x0| {:.3}", err / bs as f32, mag / bs as f32);
-            }
-            println!("{line}");
+            assert!(ex.len() >= 16, "{kind:?}: {} pairs", ex.len());
+            let (err, size) = x0_error(&m, &meta, &ex, 100);
+            println!("{kind:?}: |x̂0 − x0| {err:.3} vs |x0| {size:.3}");
+            assert!(size > 0.1 && err < bound * size, "{kind:?}: error {err:.3} against an offset of {size:.3}");
         }
     }
 }
