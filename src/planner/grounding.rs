@@ -259,6 +259,25 @@ pub fn description_words(np: &Np) -> Vec<String> {
     out
 }
 
+/// The objects among `ids` whose descriptions contain the most of the content words of `text`
+/// (a whole description, say); all of the tied best ones.
+pub fn best_described(scene: &Scene, ids: &[String], text: &str) -> Vec<String> {
+    let mut words: Vec<String> = Vec::new();
+    for w in text.to_lowercase().split(|c: char| !c.is_alphanumeric()) {
+        if w.len() < 2 || lexicon::is_stop_word(w) || lexicon::is_noise_modifier(w) {
+            continue;
+        }
+        let n = lexicon::norm_word(w);
+        if !words.contains(&n) {
+            words.push(n);
+        }
+    }
+    let scored: Vec<(&Object, usize)> =
+        ids.iter().filter_map(|id| scene.get(id)).map(|o| (o, description_score(o, &words))).collect();
+    let best = scored.iter().map(|(_, s)| *s).max().unwrap_or(0);
+    scored.into_iter().filter(|(_, s)| *s == best).map(|(o, _)| o.id.clone()).collect()
+}
+
 /// How many of `words` the object's description (or category name) contains.
 fn description_score(o: &Object, words: &[String]) -> usize {
     let desc: Vec<String> = o

@@ -13,6 +13,7 @@ pub mod llm;
 pub mod numbers;
 pub mod parser;
 pub mod rules;
+pub mod templates;
 
 pub use llm::{LlmPlanner, LlmSettings};
 pub use rules::RulesPlanner;

@@ -15,6 +15,9 @@ pub enum Quantity {
     Factor(f32),
     /// "10%", "ten percent".
     Percent(f32),
+    /// A proportion written as a fraction with no unit: "a quarter", "half", "two thirds",
+    /// "1/3". Sized by what surrounds it: "a quarter larger" is ×1.25, "half as big" ×0.5.
+    Fraction(f32),
     /// A number with no unit.
     Bare(f32),
 }
@@ -178,42 +181,11 @@ pub fn number_at(words: &[&str], i: usize) -> Option<(f64, usize)> {
 /// The quantity at `words[i]`: a number with an optional unit, or a word like "twice" or
 /// "a quarter turn". Returns it and how many words it spans.
 pub fn quantity_at(words: &[&str], i: usize) -> Option<(Quantity, usize)> {
+    if let Some(q) = turn_at(words, i).or_else(|| factor_word_at(words, i)) {
+        return Some(q);
+    }
     let w = *words.get(i)?;
     let at = |k: usize| words.get(i + k).copied().unwrap_or("");
-    // Turns and right angles.
-    let turn = |k: usize| matches!(at(k), "turn" | "turns" | "rotation" | "revolution" | "spin");
-    {
-        let (skip, rest) = if matches!(w, "a" | "an" | "one") { (1, at(1)) } else { (0, w) };
-        let angle = match rest {
-            "quarter" if turn(skip + 1) => Some((90.0, skip + 2)),
-            "quarter" if at(skip + 1) == "of" && at(skip + 2) == "a" && turn(skip + 3) => Some((90.0, skip + 4)),
-            "half" if turn(skip + 1) => Some((180.0, skip + 2)),
-            "half" if at(skip + 1) == "a" && turn(skip + 2) => Some((180.0, skip + 3)),
-            "full" | "complete" | "whole" if turn(skip + 1) => Some((360.0, skip + 2)),
-            "right" if at(skip + 1) == "angle" => Some((90.0, skip + 2)),
-            "u" if turn(skip + 1) => Some((180.0, skip + 2)),
-            _ => None,
-        };
-        if let Some((a, n)) = angle {
-            return Some((Quantity::Angle(a), n));
-        }
-    }
-    match w {
-        "twice" => return Some((Quantity::Factor(2.0), 1)),
-        "thrice" => return Some((Quantity::Factor(3.0), 1)),
-        "double" if !matches!(at(1), "bed" | "beds") => return Some((Quantity::Factor(2.0), 1)),
-        "triple" => return Some((Quantity::Factor(3.0), 1)),
-        "x" | "×" => {
-            if let Some(v) = digits(at(1)) {
-                return Some((Quantity::Factor(v as f32), 2));
-            }
-        }
-        "factor" if at(1) == "of" => {
-            let (v, n) = number_at(words, i + 2)?;
-            return Some((Quantity::Factor(v as f32), n + 2));
-        }
-        _ => {}
-    }
     // "a metre", "an inch", "a foot and a half".
     let (value, mut n) = match number_at(words, i) {
         Some(v) => v,
@@ -230,45 +202,107 @@ pub fn quantity_at(words: &[&str], i: usize) -> Option<(Quantity, usize)> {
             n += 1;
         }
     }
-    let unit = at(n);
-    if let Some(k) = length_unit(unit, at(n + 1)) {
-        let mut metres = value * k;
-        n += 1;
-        // "a metre and a half"
-        if at(n) == "and" && matches!(at(n + 1), "a" | "one") && fraction_word(at(n + 2)).is_some() {
-            metres += fraction_word(at(n + 2)).unwrap_or(0.0) * k;
-            n += 3;
-        }
-        // "2 feet 6 inches", "1 m 20 cm", "2'6\"".
-        let skip = usize::from(at(n) == "and");
-        if let Some(v2) = digits(at(n + skip)).or_else(|| small_number(at(n + skip)))
-            && let Some(k2) = length_unit(at(n + skip + 1), at(n + skip + 2))
-            && k2 < k
-        {
-            metres += v2 * k2;
-            n += skip + 2;
-        }
-        return Some((Quantity::Length(metres as f32), n));
+    if let Some(q) = with_unit(words, i, value, n) {
+        return Some(q);
     }
-    if let Some(k) = angle_unit(unit) {
-        // "90 degree turn": the noun "turn" after a degree count is part of the quantity.
-        let mut m = n + 1;
-        if k == 1.0 && turn(m) {
-            m += 1;
+    if value > 0.0 && value < 1.0 && written_as_fraction(&words[i..i + n]) {
+        // "half again as big": the fraction is added to the whole.
+        if at(n) == "again" {
+            return Some((Quantity::Factor((1.0 + value) as f32), n + 1));
         }
-        return Some((Quantity::Angle((value * k) as f32), m));
-    }
-    match unit {
-        "%" | "percent" | "pct" => return Some((Quantity::Percent(value as f32), n + 1)),
-        "per" if at(n + 1) == "cent" => return Some((Quantity::Percent(value as f32), n + 2)),
-        "times" | "x" | "×" | "fold" => return Some((Quantity::Factor(value as f32), n + 1)),
-        _ => {}
+        return Some((Quantity::Fraction(value as f32), n));
     }
     // A bare "a"/"one" is an article, not a number.
     if matches!(w, "a" | "an") || (w == "one" && n == 1) {
         return None;
     }
     Some((Quantity::Bare(value as f32), n))
+}
+
+fn is_turn(w: &str) -> bool {
+    matches!(w, "turn" | "turns" | "rotation" | "revolution" | "spin")
+}
+
+/// Turns and right angles: "a quarter turn", "half a turn", "a right angle", "a U-turn".
+fn turn_at(words: &[&str], i: usize) -> Option<(Quantity, usize)> {
+    let w = *words.get(i)?;
+    let at = |k: usize| words.get(i + k).copied().unwrap_or("");
+    let turn = |k: usize| is_turn(at(k));
+    let (skip, rest) = if matches!(w, "a" | "an" | "one") { (1, at(1)) } else { (0, w) };
+    let (a, n) = match rest {
+        "quarter" if turn(skip + 1) => (90.0, skip + 2),
+        "quarter" if at(skip + 1) == "of" && at(skip + 2) == "a" && turn(skip + 3) => (90.0, skip + 4),
+        "half" if turn(skip + 1) => (180.0, skip + 2),
+        "half" if at(skip + 1) == "a" && turn(skip + 2) => (180.0, skip + 3),
+        "full" | "complete" | "whole" if turn(skip + 1) => (360.0, skip + 2),
+        "right" if at(skip + 1) == "angle" => (90.0, skip + 2),
+        "u" if turn(skip + 1) => (180.0, skip + 2),
+        _ => return None,
+    };
+    Some((Quantity::Angle(a), n))
+}
+
+/// Multipliers said in words: "twice", "triple", "x2", "a factor of 3".
+fn factor_word_at(words: &[&str], i: usize) -> Option<(Quantity, usize)> {
+    let w = *words.get(i)?;
+    let at = |k: usize| words.get(i + k).copied().unwrap_or("");
+    match w {
+        "twice" => Some((Quantity::Factor(2.0), 1)),
+        "thrice" => Some((Quantity::Factor(3.0), 1)),
+        "double" if !matches!(at(1), "bed" | "beds") => Some((Quantity::Factor(2.0), 1)),
+        "triple" => Some((Quantity::Factor(3.0), 1)),
+        "x" | "×" => digits(at(1)).map(|v| (Quantity::Factor(v as f32), 2)),
+        "factor" if at(1) == "of" => number_at(words, i + 2).map(|(v, n)| (Quantity::Factor(v as f32), n + 2)),
+        _ => None,
+    }
+}
+
+/// `value` (its number spans `n` words from `i`) with the unit after it: a length, an angle, a
+/// percentage or a factor.
+fn with_unit(words: &[&str], i: usize, value: f64, n: usize) -> Option<(Quantity, usize)> {
+    let at = |k: usize| words.get(i + k).copied().unwrap_or("");
+    let unit = at(n);
+    if let Some(k) = length_unit(unit, at(n + 1)) {
+        return Some(length_from(words, i, value, n, k));
+    }
+    if let Some(k) = angle_unit(unit) {
+        // "90 degree turn": the noun "turn" after a degree count is part of the quantity.
+        let m = if k == 1.0 && is_turn(at(n + 1)) { n + 2 } else { n + 1 };
+        return Some((Quantity::Angle((value * k) as f32), m));
+    }
+    match unit {
+        "%" | "percent" | "pct" => Some((Quantity::Percent(value as f32), n + 1)),
+        "per" if at(n + 1) == "cent" => Some((Quantity::Percent(value as f32), n + 2)),
+        "times" | "x" | "×" | "fold" => Some((Quantity::Factor(value as f32), n + 1)),
+        _ => None,
+    }
+}
+
+/// A length of `value` units of `k` metres whose unit word is at `i + n`, with what may follow:
+/// "a metre and a half", "2 feet 6 inches", "1 m 20 cm".
+fn length_from(words: &[&str], i: usize, value: f64, n: usize, k: f64) -> (Quantity, usize) {
+    let at = |k: usize| words.get(i + k).copied().unwrap_or("");
+    let mut metres = value * k;
+    let mut n = n + 1;
+    if at(n) == "and" && matches!(at(n + 1), "a" | "one") && fraction_word(at(n + 2)).is_some() {
+        metres += fraction_word(at(n + 2)).unwrap_or(0.0) * k;
+        n += 3;
+    }
+    let skip = usize::from(at(n) == "and");
+    if let Some(v2) = digits(at(n + skip)).or_else(|| small_number(at(n + skip)))
+        && let Some(k2) = length_unit(at(n + skip + 1), at(n + skip + 2))
+        && k2 < k
+    {
+        metres += v2 * k2;
+        n += skip + 2;
+    }
+    (Quantity::Length(metres as f32), n)
+}
+
+/// Whether a number's words name a fraction ("a quarter", "two thirds", "1/3") rather than a
+/// decimal ("0.25").
+fn written_as_fraction(words: &[&str]) -> bool {
+    words.iter().any(|w| fraction_word(w).is_some() || (w.contains('/') && digits(w).is_some()))
 }
 
 #[cfg(test)]
@@ -332,5 +366,21 @@ mod tests {
         assert_eq!(q("a nightstand"), None);
         assert_eq!(q("one"), None);
         assert_eq!(q("2 in front"), Some((Quantity::Bare(2.0), 1)));
+    }
+
+    #[test]
+    fn fractions_of_size() {
+        assert_eq!(q("a quarter larger"), Some((Quantity::Fraction(0.25), 2)));
+        assert_eq!(q("half as big"), Some((Quantity::Fraction(0.5), 1)));
+        assert_eq!(q("a half larger"), Some((Quantity::Fraction(0.5), 2)));
+        assert_eq!(q("three quarters"), Some((Quantity::Fraction(0.75), 2)));
+        assert_eq!(q("1/4 larger"), Some((Quantity::Fraction(0.25), 1)));
+        assert_eq!(q("half again as big"), Some((Quantity::Factor(1.5), 2)));
+        assert!(matches!(q("a third smaller"), Some((Quantity::Fraction(f), 2)) if (f - 1.0 / 3.0).abs() < 1e-6));
+        // Decimals, whole numbers and fractions with a unit stay what they were.
+        assert_eq!(q("0.25 larger"), Some((Quantity::Bare(0.25), 1)));
+        assert_eq!(q("one and a half"), Some((Quantity::Bare(1.5), 4)));
+        assert_eq!(ang("a quarter turn"), 90.0);
+        assert!((len("half a metre") - 0.5).abs() < 1e-6);
     }
 }

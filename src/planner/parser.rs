@@ -949,7 +949,8 @@ impl<'a> Parser<'a> {
 
     fn unit_follows(&self, k: usize) -> bool {
         let next = self.at(k);
-        numbers::quantity_at(self.w, k.saturating_sub(1)).is_some_and(|(q, n)| n > 1 && !matches!(q, Quantity::Bare(_)))
+        numbers::quantity_at(self.w, k.saturating_sub(1))
+            .is_some_and(|(q, n)| n > 1 && !matches!(q, Quantity::Bare(_) | Quantity::Fraction(_)))
             || matches!(
                 next,
                 "m" | "cm"
@@ -991,41 +992,69 @@ impl<'a> Parser<'a> {
     }
 
     /// Scans modifier words from `j` for a head noun within a few words: (position, head,
-    /// length, plural).
+    /// length, plural). A furniture noun followed by more modifiers and another furniture noun
+    /// is a modifier itself, as English compounds end in their head: "the light wood
+    /// nightstand" is a nightstand, "a bedside lamp" a lamp.
     fn noun_after_modifiers(&self, j: usize) -> Option<(usize, HeadWord, usize, bool)> {
         let mut k = j;
+        let mut noun: Option<(usize, Head, usize, bool)> = None;
         while k < self.w.len() && k < j + 6 {
-            if let Some((h, n, plural)) = lexicon::noun_at(self.w, k) {
-                return Some((k, HeadWord::Noun(h), n, plural));
+            if let Some((h, n, plural)) = self.furniture_noun_at(k) {
+                noun = Some((k, h, n, plural));
+                k += n;
+                continue;
             }
-            let w = self.at(k);
-            if (w == "one" || w == "ones") && k > j {
-                return Some((k, HeadWord::One, 1, w == "ones"));
-            }
-            if (w == "one" || w == "ones") && k == j && j > 0 && lexicon::det_at(self.w, j - 1).is_some() {
-                return Some((k, HeadWord::One, 1, w == "ones"));
-            }
-            if w == "wall" || w == "walls" {
-                return Some((k, HeadWord::Wall, 1, w == "walls"));
-            }
-            if w == "room" || w == "bedroom" {
-                return Some((k, HeadWord::Room, 1, false));
-            }
-            if let Some((name, n)) = lexicon::non_furniture_at(self.w, k) {
-                return Some((k, HeadWord::Other(name), n, false));
-            }
-            if !self.is_wordy(k) || numbers::digits(w).is_some() {
-                return None;
-            }
-            if self.verb_here(k).is_some() && !matches!(w, "set" | "double" | "light" | "hanging") {
-                return None;
-            }
-            if lexicon::relation_at(self.w, k).is_some() {
+            if noun.is_some() {
+                if !self.is_modifier(k) {
+                    break;
+                }
+            } else if let Some(other) = self.other_head_at(j, k) {
+                return Some(other);
+            } else if !self.is_modifier(k) {
                 return None;
             }
             k += 1;
         }
-        None
+        noun.map(|(k, h, n, plural)| (k, HeadWord::Noun(h), n, plural))
+    }
+
+    /// The furniture noun at `k`, unless a longer non-furniture phrase starts there ("desk
+    /// lamp", "table lamp").
+    fn furniture_noun_at(&self, k: usize) -> Option<(Head, usize, bool)> {
+        let (h, n, plural) = lexicon::noun_at(self.w, k)?;
+        match lexicon::non_furniture_at(self.w, k) {
+            Some((_, m)) if m > n => None,
+            _ => Some((h, n, plural)),
+        }
+    }
+
+    /// A head that is not a furniture noun at `k` ("one", "the wall", "the room", "the window"),
+    /// for a phrase whose modifiers start at `j`.
+    fn other_head_at(&self, j: usize, k: usize) -> Option<(usize, HeadWord, usize, bool)> {
+        let w = self.at(k);
+        let one = w == "one" || w == "ones";
+        if one && (k > j || (j > 0 && lexicon::det_at(self.w, j - 1).is_some())) {
+            return Some((k, HeadWord::One, 1, w == "ones"));
+        }
+        if w == "wall" || w == "walls" {
+            return Some((k, HeadWord::Wall, 1, w == "walls"));
+        }
+        if w == "room" || w == "bedroom" {
+            return Some((k, HeadWord::Room, 1, false));
+        }
+        lexicon::non_furniture_at(self.w, k).map(|(name, n)| (k, HeadWord::Other(name), n, false))
+    }
+
+    /// Whether the word at `k` can stand between a determiner and its noun.
+    fn is_modifier(&self, k: usize) -> bool {
+        let w = self.at(k);
+        if !self.is_wordy(k) || numbers::digits(w).is_some() {
+            return false;
+        }
+        if self.verb_here(k).is_some() && !matches!(w, "set" | "double" | "light" | "hanging") {
+            return false;
+        }
+        lexicon::relation_at(self.w, k).is_none()
     }
 }
 
@@ -1109,6 +1138,30 @@ mod tests {
         assert_eq!(nps[1].body, "king-size bed with a tufted headboard");
         let c = clauses("remove the chair that is left of the desk");
         assert!(matches!(c[0].items[1], Item::Rel { kind: RelKind::Left, .. }), "{:?}", c[0].items);
+    }
+
+    #[test]
+    fn a_class_word_before_another_class_noun_is_a_modifier() {
+        let head_of = |s: &str| {
+            let c = clauses(s);
+            let Some(Item::Np(np)) = c[0].items.first() else { panic!("{s}: {:?}", c[0].items) };
+            (np.head.clone(), np.modifiers.clone())
+        };
+        let (head, mods) = head_of("move the light wood nightstand 20 cm right");
+        assert!(matches!(&head, NpHead::Noun(_, n) if n == "nightstand"), "{head:?}");
+        assert_eq!(mods, ["light", "wood"]);
+        let (head, _) = head_of("add a bedside lamp above the bed");
+        assert!(matches!(&head, NpHead::Noun(_, n) if n == "lamp"), "{head:?}");
+        let (head, _) = head_of("remove the bed side table");
+        assert!(matches!(&head, NpHead::Noun(_, n) if n == "side table"), "{head:?}");
+        // A class noun alone, or before directions and numbers, stays the head.
+        let (head, mods) = head_of("move the light left 30 cm");
+        assert!(matches!(&head, NpHead::Noun(_, n) if n == "light") && mods.is_empty(), "{head:?}");
+        let c = clauses("move the bed left of the desk");
+        assert!(matches!(&c[0].items[0], Item::Np(np) if matches!(&np.head, NpHead::Noun(_, n) if n == "bed")));
+        // A longer non-furniture phrase wins over the furniture noun it starts with.
+        let (head, _) = head_of("remove the desk lamp");
+        assert_eq!(head, NpHead::NonFurniture("desk lamp".into()));
     }
 
     #[test]

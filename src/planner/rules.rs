@@ -8,6 +8,15 @@
 //! * No distance → 0.5 m ("a bit" 0.2 m, "a lot" 1 m); no angle → 90° counter-clockwise
 //!   ("slightly" 15°); "bigger"/"smaller" with no number → ×1.2 / ×0.8 ("slightly" ×1.1 / ×0.9,
 //!   "much" ×1.5 / ×0.6). A bare number is metres for moves up to 5, centimetres above.
+//! * A fraction with a sense changes the size by that part: "a quarter larger" ×1.25, "a third
+//!   smaller" ×2/3, "enlarge by a quarter" ×1.25, "half again as big" ×1.5; without one, or
+//!   with "as big", it is the factor itself: "half as big", "half the size" ×0.5.
+//! * A furniture word before another furniture noun is a modifier ("the light wood nightstand"
+//!   is a nightstand, "a bedside lamp" a lamp). One verb phrase acts on the objects it lists:
+//!   two mentions in a row with nothing joining them ("move the bed the desk left") are an
+//!   error, not two targets.
+//! * The paper's template commands ("Move object towards the left direction for 0.5 meters :
+//!   {description}", …) are read back exactly into the op they describe (`templates`).
 //! * Turning "left" is counter-clockwise seen from above (positive yaw), "right" clockwise.
 //! * "next to"/"beside" for add is "left of" or "right of" the reference, on the side with more
 //!   free floor (ties go left), and "closely …" when the two centres would end up under 1 m
@@ -22,7 +31,7 @@ use super::grounding::{self, Context, Grounded, RelFilter};
 use super::lexicon::{self, Degree, Det, Head, RelKind, ScaleSense, VerbKind};
 use super::numbers::Quantity;
 use super::parser::{self, Clause, Item, Np, NpHead, Prep, WallMode};
-use super::{Plan, PlanError, Planner, aabb_half, approx_placement, check_ops, order_ops};
+use super::{Plan, PlanError, Planner, aabb_half, approx_placement, check_ops, order_ops, templates};
 use crate::ops::{self, Direction, EditOp};
 use crate::scene::graph::{CLOSE_DISTANCE, Relation};
 use crate::scene::{Category, Object, Scene};
@@ -81,16 +90,9 @@ impl Planner for RulesPlanner {
     }
 
     fn plan(&self, scene: &Scene, command: &str) -> Result<Plan, PlanError> {
-        let trimmed = command.trim();
-        if trimmed.is_empty() {
-            return Err(PlanError::NotUnderstood(format!("the command is empty; type an edit, {EXAMPLE}")));
-        }
-        let n = trimmed.chars().count();
-        if n > parser::MAX_COMMAND_CHARS {
-            return Err(PlanError::NotUnderstood(format!(
-                "the command is {n} characters long; keep it under {} (one or a few edits at a time)",
-                parser::MAX_COMMAND_CHARS
-            )));
+        let trimmed = checked_command(command)?;
+        if let Some(plan) = templates::plan(scene, trimmed) {
+            return finish(scene, plan?);
         }
         let ids: Vec<String> = scene.objects.iter().map(|o| o.id.to_lowercase()).collect();
         let tokens = parser::tokenize(trimmed, &ids);
@@ -115,19 +117,41 @@ impl Planner for RulesPlanner {
             }
             return Ok(Plan { ops: Vec::new(), notes: st.notes });
         }
-        let mut ops = st.ops;
-        order_ops(&mut ops);
-        if let Err((i, e)) = check_ops(scene, &ops) {
-            return Err(PlanError::Invalid(format!("op {} ({}) does not fit the scene: {e}", i + 1, ops[i].kind())));
-        }
-        let mut notes = Vec::new();
-        for n in st.notes {
-            if !notes.contains(&n) {
-                notes.push(n);
-            }
-        }
-        Ok(Plan { ops, notes })
+        finish(scene, Plan { ops: st.ops, notes: st.notes })
     }
+}
+
+/// The command without surrounding space, unless it is empty or far too long.
+fn checked_command(command: &str) -> Result<&str, PlanError> {
+    let trimmed = command.trim();
+    if trimmed.is_empty() {
+        return Err(PlanError::NotUnderstood(format!("the command is empty; type an edit, {EXAMPLE}")));
+    }
+    let n = trimmed.chars().count();
+    if n > parser::MAX_COMMAND_CHARS {
+        return Err(PlanError::NotUnderstood(format!(
+            "the command is {n} characters long; keep it under {} (one or a few edits at a time)",
+            parser::MAX_COMMAND_CHARS
+        )));
+    }
+    Ok(trimmed)
+}
+
+/// Puts the ops in the reference order, checks them against the scene in turn and drops
+/// repeated notes.
+fn finish(scene: &Scene, plan: Plan) -> Result<Plan, PlanError> {
+    let mut ops = plan.ops;
+    order_ops(&mut ops);
+    if let Err((i, e)) = check_ops(scene, &ops) {
+        return Err(PlanError::Invalid(format!("op {} ({}) does not fit the scene: {e}", i + 1, ops[i].kind())));
+    }
+    let mut notes = Vec::new();
+    for n in plan.notes {
+        if !notes.contains(&n) {
+            notes.push(n);
+        }
+    }
+    Ok(Plan { ops, notes })
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -379,6 +403,67 @@ enum Action {
     Remove,
 }
 
+/// What a verb of `kind` does with these items: "put a lamp …" adds, "put the lamp …" moves,
+/// "turn the bed into a sofa" replaces, "make it bigger" scales.
+fn action_of(kind: VerbKind, items: &[Item]) -> Result<Action, PlanError> {
+    let instead = has_prep(items, &[Prep::InsteadOf, Prep::InPlaceOf]);
+    Ok(match kind {
+        VerbKind::Move => Action::Move,
+        VerbKind::Put if instead => Action::Replace,
+        VerbKind::Put if first_np(items).is_some_and(|n| n.is_indefinite()) => Action::Add,
+        VerbKind::Put => Action::Move,
+        VerbKind::Add if instead => Action::Replace,
+        VerbKind::Add => Action::Add,
+        VerbKind::Rotate
+            if has_prep(items, &[Prep::Into]) && items.iter().any(|i| matches!(i, Item::Np(n) if n.is_indefinite())) =>
+        {
+            Action::Replace
+        }
+        VerbKind::Rotate | VerbKind::Face => Action::Rotate { flip: false },
+        VerbKind::Flip => Action::Rotate { flip: true },
+        VerbKind::Scale(s) => Action::Scale(s),
+        VerbKind::Make if items.iter().any(|i| matches!(i, Item::Face { .. })) => Action::Rotate { flip: false },
+        VerbKind::Make if items.iter().any(is_size_change) => Action::Scale(ScaleSense::Neutral),
+        VerbKind::Make => {
+            return Err(PlanError::NotUnderstood(
+                "“make …” needs “bigger”, “smaller”, a factor (“twice as big”) or “face …”".into(),
+            ));
+        }
+        VerbKind::Replace => Action::Replace,
+        VerbKind::Remove => Action::Remove,
+    })
+}
+
+/// A word that makes "make …" a scale: a comparative, "as big", a factor, a size adjective.
+fn is_size_change(i: &Item) -> bool {
+    match i {
+        Item::Comp { .. } | Item::AsBig(_) => true,
+        Item::Qty(q) => {
+            matches!(q, Quantity::Factor(_) | Quantity::Percent(_) | Quantity::Fraction(_) | Quantity::Bare(_))
+        }
+        Item::Unknown(w) => lexicon::size_word(w).is_some(),
+        _ => false,
+    }
+}
+
+/// One verb phrase never becomes ops on objects it did not list: two noun phrases in a row
+/// with nothing joining them ("move the bed the desk left") are a misreading, not two targets.
+fn one_target_per_phrase(items: &[Item]) -> Result<(), PlanError> {
+    for pair in items.windows(2) {
+        let [Item::Np(a), Item::Np(b)] = pair else { continue };
+        // "them both": an apposition, not a second mention.
+        if matches!(b.head, NpHead::Pronoun { .. }) && b.text.starts_with("both") {
+            continue;
+        }
+        return Err(PlanError::NotUnderstood(format!(
+            "“{}” and “{}” follow each other with nothing joining them: say “{} and {}” for both, \
+             or name one object",
+            a.text, b.text, a.text, b.text
+        )));
+    }
+    Ok(())
+}
+
 fn first_np(items: &[Item]) -> Option<&Np> {
     items.iter().find_map(|i| if let Item::Np(n) = i { Some(n) } else { None })
 }
@@ -415,84 +500,31 @@ impl State<'_> {
     }
 
     fn action(&self, c: &Clause) -> Result<Action, PlanError> {
-        let kind = match &c.verb {
-            Some(v) => v.kind,
-            None => match self.last_verb {
-                Some(k) => k,
-                None => {
-                    let words: Vec<String> = c
-                        .items
-                        .iter()
-                        .filter_map(|i| match i {
-                            Item::Np(n) => Some(n.text.clone()),
-                            Item::Unknown(w) => Some(w.clone()),
-                            _ => None,
-                        })
-                        .collect();
-                    return Err(PlanError::NotUnderstood(format!(
-                        "no action word in “{}”: start with move, rotate, scale, replace, add or remove ({EXAMPLE})",
-                        words.join(" ")
-                    )));
-                }
-            },
+        let kind = match (&c.verb, self.last_verb) {
+            (Some(v), _) => v.kind,
+            (None, Some(k)) => k,
+            (None, None) => {
+                let words: Vec<String> = c
+                    .items
+                    .iter()
+                    .filter_map(|i| match i {
+                        Item::Np(n) => Some(n.text.clone()),
+                        Item::Unknown(w) => Some(w.clone()),
+                        _ => None,
+                    })
+                    .collect();
+                return Err(PlanError::NotUnderstood(format!(
+                    "no action word in “{}”: start with move, rotate, scale, replace, add or remove ({EXAMPLE})",
+                    words.join(" ")
+                )));
+            }
         };
-        let items = &c.items;
-        let indefinite_first = first_np(items).is_some_and(|n| n.is_indefinite());
-        Ok(match kind {
-            VerbKind::Move => Action::Move,
-            VerbKind::Put => {
-                if has_prep(items, &[Prep::InsteadOf, Prep::InPlaceOf]) {
-                    Action::Replace
-                } else if indefinite_first {
-                    Action::Add
-                } else {
-                    Action::Move
-                }
-            }
-            VerbKind::Add => {
-                if has_prep(items, &[Prep::InsteadOf, Prep::InPlaceOf]) {
-                    Action::Replace
-                } else {
-                    Action::Add
-                }
-            }
-            VerbKind::Rotate => {
-                if has_prep(items, &[Prep::Into]) && items.iter().any(|i| matches!(i, Item::Np(n) if n.is_indefinite()))
-                {
-                    Action::Replace
-                } else {
-                    Action::Rotate { flip: false }
-                }
-            }
-            VerbKind::Flip => Action::Rotate { flip: true },
-            VerbKind::Face => Action::Rotate { flip: false },
-            VerbKind::Scale(s) => Action::Scale(s),
-            VerbKind::Make => {
-                if items.iter().any(|i| matches!(i, Item::Face { .. })) {
-                    Action::Rotate { flip: false }
-                } else if items.iter().any(|i| {
-                    matches!(
-                        i,
-                        Item::Comp { .. }
-                            | Item::AsBig(_)
-                            | Item::Qty(Quantity::Factor(_) | Quantity::Percent(_) | Quantity::Bare(_))
-                    )
-                }) || items.iter().any(|i| matches!(i, Item::Unknown(w) if lexicon::size_word(w).is_some()))
-                {
-                    Action::Scale(ScaleSense::Neutral)
-                } else {
-                    return Err(PlanError::NotUnderstood(
-                        "“make …” needs “bigger”, “smaller”, a factor (“twice as big”) or “face …”".into(),
-                    ));
-                }
-            }
-            VerbKind::Replace => Action::Replace,
-            VerbKind::Remove => Action::Remove,
-        })
+        action_of(kind, &c.items)
     }
 
     fn clause(&mut self, c: &Clause) -> Result<(), PlanError> {
         let action = self.action(c)?;
+        one_target_per_phrase(&c.items)?;
         if let Some(v) = &c.verb {
             self.last_verb = Some(v.kind);
         }
@@ -674,223 +706,89 @@ impl State<'_> {
     }
 
     fn moves(&mut self, ids: &[String], args: &[Elem]) -> Result<(), PlanError> {
-        #[derive(Debug, Clone)]
-        enum Motion {
-            Step(Direction, Option<f32>),
-            Dest { kind: RelKind, reference: RefTo, text: String },
-            Aim { away: bool, to: AimTo, dist: Option<f32> },
-            Wall { side: Option<Direction>, mode: WallMode, dist: Option<f32> },
-            Center,
-        }
-        let degree = Self::degree(args);
-        let mut motions: Vec<Motion> = Vec::new();
-        // (index in motions of a Step, or None) paired with lengths in order typed.
-        #[derive(Clone, Copy)]
-        enum Ev {
-            Dir(usize),
-            Len(f32),
-        }
-        let mut evs: Vec<Ev> = Vec::new();
-        let mut pending_unit_note: Option<String> = None;
-        let has_explicit_dir = args.iter().any(|e| matches!(e, Elem::Item(Item::Dir(_))));
-        for e in args {
-            match e {
-                Elem::Item(Item::Dir(d)) => {
-                    motions.push(Motion::Step(*d, None));
-                    evs.push(Ev::Dir(motions.len() - 1));
-                }
-                Elem::Pos(v) if !has_explicit_dir => {
-                    if *v == [0.0, 0.0] {
-                        motions.push(Motion::Center);
-                    } else if let Some(d) = vec_dir(*v) {
-                        motions.push(Motion::Step(d, None));
-                        evs.push(Ev::Dir(motions.len() - 1));
-                    }
-                }
-                Elem::Item(Item::Qty(q)) => match *q {
-                    Quantity::Length(m) => evs.push(Ev::Len(m)),
-                    Quantity::Bare(v) => {
-                        let (m, note) = bare_length(v)?;
-                        pending_unit_note = Some(note);
-                        evs.push(Ev::Len(m));
-                    }
-                    Quantity::Angle(_) => {
-                        return Err(PlanError::NotUnderstood(
-                            "a move takes a distance (e.g. 30 cm); to turn the object, say “rotate … 90 degrees”"
-                                .into(),
-                        ));
-                    }
-                    Quantity::Factor(_) | Quantity::Percent(_) => {
-                        return Err(PlanError::NotUnderstood(
-                            "a move takes a distance (e.g. 30 cm); to resize, say “make … bigger”".into(),
-                        ));
-                    }
-                },
-                Elem::Rel { kind, reference, text, .. }
-                    if !motions.iter().any(|m| matches!(m, Motion::Dest { .. })) =>
-                {
-                    motions.push(Motion::Dest { kind: *kind, reference: reference.clone(), text: text.clone() });
-                }
-                Elem::PrepNp(Prep::To, p) => {
-                    if matches!(p.np.head, NpHead::Room) {
-                        continue;
-                    }
-                    motions.push(Motion::Dest {
-                        kind: RelKind::Side,
-                        reference: RefTo::Phrase(Box::new(p.clone())),
-                        text: format!("to {}", p.np.text),
-                    });
-                }
-                Elem::Aim { face: false, away, to } => match to {
-                    AimTo::Dir(d) => {
-                        let d = if *away { d.opposite() } else { *d };
-                        motions.push(Motion::Step(d, None));
-                        evs.push(Ev::Dir(motions.len() - 1));
-                    }
-                    AimTo::Wall(side) => motions.push(Motion::Wall {
-                        side: *side,
-                        mode: if *away { WallMode::Against } else { WallMode::Toward },
-                        dist: None,
-                    }),
-                    to => motions.push(Motion::Aim { away: *away, to: to.clone(), dist: None }),
-                },
-                Elem::Aim { face: true, .. } => {
-                    return Err(PlanError::NotUnderstood("to make it face something, say “rotate … to face …”".into()));
-                }
-                Elem::Item(Item::Wall { side, mode }) => {
-                    motions.push(Motion::Wall { side: *side, mode: *mode, dist: None })
-                }
-                Elem::Item(Item::Center) => motions.push(Motion::Center),
-                _ => {}
-            }
-        }
-        // Pair lengths with directions in the style the command uses ("30 cm left" or "left 30 cm").
-        let dirs: Vec<usize> =
-            evs.iter().enumerate().filter(|(_, e)| matches!(e, Ev::Dir(_))).map(|(k, _)| k).collect();
-        let lens: Vec<usize> =
-            evs.iter().enumerate().filter(|(_, e)| matches!(e, Ev::Len(_))).map(|(k, _)| k).collect();
-        let mut dist_of: Vec<Option<f32>> = vec![None; motions.len()];
-        let mut used_len = vec![false; evs.len()];
-        if !dirs.is_empty() && !lens.is_empty() {
-            let prefix = lens[0] < dirs[0];
-            if prefix {
-                for &l in &lens {
-                    if let Some(&d) = dirs.iter().find(|&&d| d > l && !dirs.iter().any(|&x| x < d && x > l))
-                        && let (Ev::Dir(m), Ev::Len(v)) = (evs[d], evs[l])
-                        && dist_of[m].is_none()
-                    {
-                        dist_of[m] = Some(v);
-                        used_len[l] = true;
-                    }
-                }
-            } else {
-                for (k, &d) in dirs.iter().enumerate() {
-                    let next_dir = dirs.get(k + 1).copied().unwrap_or(usize::MAX);
-                    if let Some(&l) = lens.iter().find(|&&l| l > d && l < next_dir && !used_len[l])
-                        && let (Ev::Dir(m), Ev::Len(v)) = (evs[d], evs[l])
-                    {
-                        dist_of[m] = Some(v);
-                        used_len[l] = true;
-                    }
-                }
-            }
-            // "left and forward by 1 m": one trailing length for every direction.
-            if lens.len() == 1
-                && dirs.len() > 1
-                && lens[0] > *dirs.last().unwrap_or(&0)
-                && let Ev::Len(v) = evs[lens[0]]
-            {
-                for &d in &dirs {
-                    if let Ev::Dir(m) = evs[d] {
-                        dist_of[m] = Some(v);
-                    }
-                }
-            }
-        }
-        let leftover: Vec<f32> = lens
-            .iter()
-            .filter(|&&l| !used_len[l])
-            .filter_map(|&l| if let Ev::Len(v) = evs[l] { Some(v) } else { None })
-            .collect();
-        for (m, motion) in motions.iter_mut().enumerate() {
-            match motion {
-                Motion::Step(_, dist) => *dist = dist_of[m],
-                Motion::Aim { dist, .. } | Motion::Wall { dist, .. } => *dist = leftover.first().copied(),
-                _ => {}
-            }
-        }
-        if motions.is_empty() {
-            let hint = if lens.is_empty() { "" } else { " (a distance alone is not enough)" };
+        let mut m = MoveArgs::read(args)?;
+        m.pair_lengths();
+        if m.motions.is_empty() {
+            let lengths = m.evs.iter().any(|e| matches!(e, Ev::Len(_)));
+            let hint = if lengths { " (a distance alone is not enough)" } else { "" };
             return Err(PlanError::NotUnderstood(format!(
                 "which way? Say left, right, front or back{hint}, e.g. “move the bed 30 cm to the left”"
             )));
         }
-        if let Some(n) = pending_unit_note {
+        if let Some(n) = m.unit_note.take() {
             self.note(n);
         }
-        let default_step = match degree {
+        let default_step = match Self::degree(args) {
             Some(Degree::Slight) => self.d.small_step,
             Some(Degree::Much) => self.d.big_step,
             None => self.d.step,
         };
         for id in ids {
-            for motion in &motions {
-                match motion {
-                    Motion::Step(d, dist) => {
-                        let dist = match dist {
-                            Some(v) if *v < 0.0 => {
-                                self.step(id, d.opposite(), -v)?;
-                                continue;
-                            }
-                            Some(v) => *v,
-                            None => {
-                                self.note(format!(
-                                    "no distance given: moved {} m {} (the default step)",
-                                    fmt(default_step),
-                                    d.name()
-                                ));
-                                default_step
-                            }
-                        };
-                        self.step(id, *d, dist)?;
-                    }
-                    Motion::Dest { kind, reference, text } => {
-                        let r = match reference {
-                            RefTo::Phrase(p) => self.ground_one(p)?,
-                            RefTo::Previous => self.ctx.last.first().cloned().ok_or_else(|| {
-                                PlanError::NotUnderstood(format!("“{text}” of what? Name the object"))
-                            })?,
-                            RefTo::Missing => {
-                                return Err(PlanError::NotUnderstood(format!("“{text}” what? Name the object")));
-                            }
-                        };
-                        self.move_to(id, *kind, &r, text)?;
-                    }
-                    Motion::Aim { away, to, dist } => {
-                        let point = match to {
-                            AimTo::Phrase(p) => {
-                                let r = self.ground_one(p)?;
-                                if &r == id {
-                                    return Err(PlanError::NotUnderstood("an object cannot move toward itself".into()));
-                                }
-                                Target::Object(r)
-                            }
-                            AimTo::Center => Target::Center,
-                            AimTo::Missing => {
-                                return Err(PlanError::NotUnderstood(
-                                    "closer to what? e.g. “move the chair closer to the desk”".into(),
-                                ));
-                            }
-                            AimTo::Wall(_) | AimTo::Dir(_) => unreachable!("mapped above"),
-                        };
-                        self.move_toward(id, point, *away, *dist, default_step)?;
-                    }
-                    Motion::Wall { side, mode, dist } => self.move_wall(id, *side, *mode, *dist, default_step)?,
-                    Motion::Center => self.move_center(id)?,
-                }
+            for motion in &m.motions {
+                self.run_motion(id, motion, default_step)?;
             }
         }
         Ok(())
+    }
+
+    fn run_motion(&mut self, id: &str, motion: &Motion, default_step: f32) -> Result<(), PlanError> {
+        match motion {
+            Motion::Step(d, dist) => self.step_or_default(id, *d, *dist, default_step),
+            Motion::Dest { kind, reference, text } => {
+                let r = self.reference_of(reference, text)?;
+                self.move_to(id, *kind, &r, text)
+            }
+            Motion::Aim { away, to, dist } => {
+                let point = self.aim_point(id, to)?;
+                self.move_toward(id, point, *away, *dist, default_step)
+            }
+            Motion::Wall { side, mode, dist } => self.move_wall(id, *side, *mode, *dist, default_step),
+            Motion::Center => self.move_center(id),
+        }
+    }
+
+    /// A step of `dist` (a negative one goes the other way), or the default step with a note.
+    fn step_or_default(&mut self, id: &str, d: Direction, dist: Option<f32>, default: f32) -> Result<(), PlanError> {
+        match dist {
+            Some(v) if v < 0.0 => self.step(id, d.opposite(), -v),
+            Some(v) => self.step(id, d, v),
+            None => {
+                self.note(format!("no distance given: moved {} m {} (the default step)", fmt(default), d.name()));
+                self.step(id, d, default)
+            }
+        }
+    }
+
+    /// The object a relation phrase's reference names.
+    fn reference_of(&mut self, reference: &RefTo, text: &str) -> Result<String, PlanError> {
+        match reference {
+            RefTo::Phrase(p) => self.ground_one(p),
+            RefTo::Previous => self
+                .ctx
+                .last
+                .first()
+                .cloned()
+                .ok_or_else(|| PlanError::NotUnderstood(format!("“{text}” of what? Name the object"))),
+            RefTo::Missing => Err(PlanError::NotUnderstood(format!("“{text}” what? Name the object"))),
+        }
+    }
+
+    /// Where "toward …"/"away from …" points for a move of `id`.
+    fn aim_point(&mut self, id: &str, to: &AimTo) -> Result<Target, PlanError> {
+        match to {
+            AimTo::Phrase(p) => {
+                let r = self.ground_one(p)?;
+                if r == id {
+                    return Err(PlanError::NotUnderstood("an object cannot move toward itself".into()));
+                }
+                Ok(Target::Object(r))
+            }
+            AimTo::Center => Ok(Target::Center),
+            AimTo::Missing => {
+                Err(PlanError::NotUnderstood("closer to what? e.g. “move the chair closer to the desk”".into()))
+            }
+            AimTo::Wall(_) | AimTo::Dir(_) => unreachable!("read as steps and walls by MoveArgs"),
+        }
     }
 
     fn step(&mut self, id: &str, d: Direction, dist: f32) -> Result<(), PlanError> {
@@ -1099,69 +997,32 @@ impl State<'_> {
     }
 
     fn rotates(&mut self, ids: &[String], args: &[Elem], flip: bool) -> Result<(), PlanError> {
-        let mut angle: Option<f32> = None;
-        let mut absolute = false;
-        let mut sense: Option<i8> = None;
-        let mut around = false;
-        let mut aim: Option<(bool, AimTo)> = None;
-        let mut prev_to = false;
-        for e in args {
-            match e {
-                Elem::Item(Item::Qty(q)) => match *q {
-                    Quantity::Angle(a) | Quantity::Bare(a) => {
-                        if angle.is_none() {
-                            angle = Some(a);
-                            absolute = prev_to;
-                        }
-                    }
-                    Quantity::Length(_) => {
-                        return Err(PlanError::NotUnderstood(
-                            "a rotation takes an angle (e.g. 90 degrees); to move the object, say “move … 30 cm left”"
-                                .into(),
-                        ));
-                    }
-                    Quantity::Factor(_) | Quantity::Percent(_) => {
-                        return Err(PlanError::NotUnderstood(
-                            "a rotation takes an angle, e.g. “rotate the chair 45 degrees”".into(),
-                        ));
-                    }
-                },
-                Elem::Item(Item::Sense(s)) => sense = Some(*s),
-                Elem::Item(Item::Dir(Direction::Left)) => sense = Some(1),
-                Elem::Item(Item::Dir(Direction::Right)) => sense = Some(-1),
-                Elem::Item(Item::Dir(d)) => aim = Some((false, AimTo::Dir(*d))),
-                Elem::Item(Item::Around) => around = true,
-                Elem::Aim { away, to, .. } => aim = Some((*away, to.clone())),
-                Elem::Rel { kind: RelKind::Facing, reference: RefTo::Phrase(p), .. } => {
-                    aim = Some((false, AimTo::Phrase(p.clone())));
-                }
-                Elem::PrepNp(Prep::To, p) if aim.is_none() => aim = Some((false, AimTo::Phrase(Box::new(p.clone())))),
-                Elem::Item(Item::Wall { side, .. }) if aim.is_none() => aim = Some((false, AimTo::Wall(*side))),
-                _ => {}
-            }
-            prev_to = matches!(e, Elem::Item(Item::Prep(Prep::To)));
-        }
-        if let Some((away, to)) = aim
-            && angle.is_none()
+        let r = RotateArgs::read(args)?;
+        if let Some((away, to)) = &r.aim
+            && r.angle.is_none()
         {
             for id in ids {
-                self.face(id, away, &to)?;
+                self.face(id, *away, to)?;
             }
             return Ok(());
         }
-        let degree = Self::degree(args);
-        let a = match angle {
-            Some(a) => {
-                let mut a = a;
-                if sense == Some(-1) && a > 0.0 {
-                    a = -a;
-                }
-                a
-            }
-            None if around || flip => 180.0,
+        let a = self.rotation_angle(&r, flip, Self::degree(args));
+        for id in ids {
+            self.rotate_one(id, a, r.absolute)?;
+        }
+        Ok(())
+    }
+
+    /// The angle a rotate clause asks for: as given (clockwise made negative), a half turn for
+    /// "around"/"flip", else the default with a note.
+    fn rotation_angle(&mut self, r: &RotateArgs, flip: bool, degree: Option<Degree>) -> f32 {
+        match r.angle {
+            Some(a) if r.sense == Some(-1) && a > 0.0 => -a,
+            Some(a) => a,
+            None if r.around || flip => 180.0,
             None => {
                 let base = if degree == Some(Degree::Slight) { self.d.small_angle } else { self.d.angle };
-                let a = if sense == Some(-1) { -base } else { base };
+                let a = if r.sense == Some(-1) { -base } else { base };
                 self.note(format!(
                     "no angle given: rotated {}° {} (the default)",
                     fmt(base),
@@ -1169,26 +1030,28 @@ impl State<'_> {
                 ));
                 a
             }
-        };
-        for id in ids {
-            let a = if absolute {
-                let o = self.obj(id)?;
-                let d = wrap_degrees(a - o.yaw);
-                self.note(format!("rotated {id} by {}° to reach a yaw of {}°", fmt(d), fmt(a)));
-                d
-            } else {
-                a
-            };
-            let a = round(a, 3);
-            if a == 0.0 {
-                self.note(format!("{id} already has that orientation; nothing to rotate"));
-                continue;
-            }
-            if a.abs() > 360.0 {
-                return Err(PlanError::Invalid(format!("rotate angle must be within ±360°, got {}°", fmt(a))));
-            }
-            self.push(EditOp::Rotate { target: id.clone(), angle: a })?;
         }
+    }
+
+    /// Rotates `id` by `a`, or to a yaw of `a` when `absolute` ("rotate it to 90°").
+    fn rotate_one(&mut self, id: &str, a: f32, absolute: bool) -> Result<(), PlanError> {
+        let a = if absolute {
+            let o = self.obj(id)?;
+            let d = wrap_degrees(a - o.yaw);
+            self.note(format!("rotated {id} by {}° to reach a yaw of {}°", fmt(d), fmt(a)));
+            d
+        } else {
+            a
+        };
+        let a = round(a, 3);
+        if a == 0.0 {
+            self.note(format!("{id} already has that orientation; nothing to rotate"));
+            return Ok(());
+        }
+        if a.abs() > 360.0 {
+            return Err(PlanError::Invalid(format!("rotate angle must be within ±360°, got {}°", fmt(a))));
+        }
+        self.push(EditOp::Rotate { target: id.to_string(), angle: a })?;
         Ok(())
     }
 
@@ -1234,119 +1097,93 @@ impl State<'_> {
     }
 
     fn scales(&mut self, ids: &[String], args: &[Elem], sense: ScaleSense) -> Result<(), PlanError> {
-        let mut sign: i8 = match sense {
-            ScaleSense::Bigger => 1,
-            ScaleSense::Smaller => -1,
-            _ => 0,
-        };
-        let fixed = if let ScaleSense::Fixed(f) = sense { Some(f) } else { None };
-        let mut qty: Option<(Quantity, bool)> = None;
-        let mut axis = lexicon::SizeAxis::Volume;
-        let mut prev_to = false;
-        for e in args {
-            match e {
-                Elem::Item(Item::Comp { sign: s, axis: a }) => {
-                    sign = *s;
-                    axis = *a;
-                }
-                Elem::Item(Item::AsBig(s)) if *s < 0 => {
-                    sign = -1;
-                }
-                Elem::Item(Item::Vertical(w)) => {
-                    sign = if matches!(w.as_str(), "up" | "upward" | "upwards" | "higher" | "raise" | "lift") {
-                        1
-                    } else {
-                        -1
-                    };
-                }
-                Elem::Item(Item::Qty(q)) if qty.is_none() => qty = Some((*q, prev_to)),
-                Elem::Item(Item::Unknown(w)) => {
-                    if let Some((a, s)) = lexicon::size_word(w) {
-                        sign = s;
-                        axis = a;
-                    }
-                }
-                _ => {}
-            }
-            prev_to = matches!(e, Elem::Item(Item::Prep(Prep::To)));
-        }
-        let as_big = args.iter().any(|e| matches!(e, Elem::Item(Item::AsBig(_))));
-        let degree = Self::degree(args);
-        let percent =
-            |p: f32, to: bool, sign: i8| if to || sign == 0 { p / 100.0 } else { 1.0 + sign as f32 * p / 100.0 };
+        let s = ScaleArgs::read(args, sense);
         for id in ids {
-            let f = match (fixed, qty) {
-                (Some(f), _) => f,
-                (None, Some((Quantity::Factor(f), _))) => {
-                    if as_big && sign >= 0 {
-                        f
-                    } else {
-                        orient(f, sign)
-                    }
-                }
-                (None, Some((Quantity::Percent(p), to))) => percent(p, to, sign),
-                (None, Some((Quantity::Bare(v), to))) => {
-                    if v > 0.0 && v <= 10.0 {
-                        if as_big && sign >= 0 { v } else { orient(v, sign) }
-                    } else if v > 10.0 && v < 1000.0 {
-                        self.note(format!("no unit given: read {} as {}%", fmt(v), fmt(v)));
-                        percent(v, to, sign)
-                    } else {
-                        return Err(PlanError::NotUnderstood(format!(
-                            "{} is not a scale factor; say e.g. “1.5 times bigger”",
-                            fmt(v)
-                        )));
-                    }
-                }
-                (None, Some((Quantity::Length(l), _))) => {
-                    if sign == 0 {
-                        return Err(PlanError::NotUnderstood(
-                            "bigger or smaller? e.g. “make the desk 20 cm wider”".into(),
-                        ));
-                    }
-                    // "20 cm wider": the uniform factor that adds 20 cm to that dimension.
-                    let o = self.obj(id)?;
-                    let dim = match axis {
-                        lexicon::SizeAxis::Height => o.size[1],
-                        lexicon::SizeAxis::Width => o.size[0],
-                        _ => o.size[0].max(o.size[2]),
-                    };
-                    let delta = l * sign as f32;
-                    let f = (dim + delta) / dim;
-                    self.note(format!(
-                        "scaling is uniform: ×{} changes {id}'s {} m dimension by {} m",
-                        fmt(round(f, 4)),
-                        fmt(dim),
-                        fmt(delta)
-                    ));
-                    f
-                }
-                (None, Some((Quantity::Angle(_), _))) => {
-                    return Err(PlanError::NotUnderstood(
-                        "a scale takes a factor (e.g. 1.5 times), not an angle".into(),
-                    ));
-                }
-                (None, None) => match (sign, degree) {
-                    (1, Some(Degree::Slight)) => self.default_scale(self.d.slightly_bigger, "slightly bigger"),
-                    (1, Some(Degree::Much)) => self.default_scale(self.d.much_bigger, "much bigger"),
-                    (1, None) => self.default_scale(self.d.bigger, "bigger"),
-                    (-1, Some(Degree::Slight)) => self.default_scale(self.d.slightly_smaller, "slightly smaller"),
-                    (-1, Some(Degree::Much)) => self.default_scale(self.d.much_smaller, "much smaller"),
-                    (-1, None) => self.default_scale(self.d.smaller, "smaller"),
-                    _ => {
-                        return Err(PlanError::NotUnderstood(
-                            "bigger or smaller? e.g. “scale the bed by 1.2” or “make the bed 10% smaller”".into(),
-                        ));
-                    }
-                },
-            };
-            let f = round(f, 4);
+            let f = round(self.scale_factor(id, &s)?, 4);
             if f.is_nan() || f <= 0.0 || f == 1.0 {
                 return Err(PlanError::Invalid(format!("a scale factor of {} changes nothing", fmt(f))));
             }
             self.push(EditOp::Scale { target: id.clone(), factor: f })?;
         }
         Ok(())
+    }
+
+    /// The factor a scale clause gives `id`.
+    fn scale_factor(&mut self, id: &str, s: &ScaleArgs) -> Result<f32, PlanError> {
+        if let Some(f) = s.fixed {
+            return Ok(f);
+        }
+        let Some((q, to)) = s.qty else { return self.default_factor(s) };
+        Ok(match q {
+            Quantity::Factor(f) => {
+                if s.as_big && s.sign >= 0 {
+                    f
+                } else {
+                    orient(f, s.sign)
+                }
+            }
+            Quantity::Percent(p) => s.percent(p, to),
+            // "half as big" is ×0.5; "a quarter larger", "shrink by a third" change the size by
+            // that part: ×1.25, ×2/3.
+            Quantity::Fraction(f) if s.as_big => f,
+            Quantity::Fraction(f) => s.percent(f * 100.0, to),
+            Quantity::Bare(v) => self.bare_factor(v, to, s)?,
+            Quantity::Length(l) => self.length_factor(id, l, s)?,
+            Quantity::Angle(_) => {
+                return Err(PlanError::NotUnderstood("a scale takes a factor (e.g. 1.5 times), not an angle".into()));
+            }
+        })
+    }
+
+    /// A number with no unit: a factor up to 10, a percentage above.
+    fn bare_factor(&mut self, v: f32, to: bool, s: &ScaleArgs) -> Result<f32, PlanError> {
+        if v > 0.0 && v <= 10.0 {
+            Ok(if s.as_big && s.sign >= 0 { v } else { orient(v, s.sign) })
+        } else if v > 10.0 && v < 1000.0 {
+            self.note(format!("no unit given: read {} as {}%", fmt(v), fmt(v)));
+            Ok(s.percent(v, to))
+        } else {
+            Err(PlanError::NotUnderstood(format!("{} is not a scale factor; say e.g. “1.5 times bigger”", fmt(v))))
+        }
+    }
+
+    /// "20 cm wider": the uniform factor that adds 20 cm to that dimension.
+    fn length_factor(&mut self, id: &str, l: f32, s: &ScaleArgs) -> Result<f32, PlanError> {
+        if s.sign == 0 {
+            return Err(PlanError::NotUnderstood("bigger or smaller? e.g. “make the desk 20 cm wider”".into()));
+        }
+        let o = self.obj(id)?;
+        let dim = match s.axis {
+            lexicon::SizeAxis::Height => o.size[1],
+            lexicon::SizeAxis::Width => o.size[0],
+            _ => o.size[0].max(o.size[2]),
+        };
+        let delta = l * s.sign as f32;
+        let f = (dim + delta) / dim;
+        self.note(format!(
+            "scaling is uniform: ×{} changes {id}'s {} m dimension by {} m",
+            fmt(round(f, 4)),
+            fmt(dim),
+            fmt(delta)
+        ));
+        Ok(f)
+    }
+
+    /// "bigger"/"smaller" with no number: the defaults, by degree.
+    fn default_factor(&mut self, s: &ScaleArgs) -> Result<f32, PlanError> {
+        Ok(match (s.sign, s.degree) {
+            (1, Some(Degree::Slight)) => self.default_scale(self.d.slightly_bigger, "slightly bigger"),
+            (1, Some(Degree::Much)) => self.default_scale(self.d.much_bigger, "much bigger"),
+            (1, None) => self.default_scale(self.d.bigger, "bigger"),
+            (-1, Some(Degree::Slight)) => self.default_scale(self.d.slightly_smaller, "slightly smaller"),
+            (-1, Some(Degree::Much)) => self.default_scale(self.d.much_smaller, "much smaller"),
+            (-1, None) => self.default_scale(self.d.smaller, "smaller"),
+            _ => {
+                return Err(PlanError::NotUnderstood(
+                    "bigger or smaller? e.g. “scale the bed by 1.2” or “make the bed 10% smaller”".into(),
+                ));
+            }
+        })
     }
 
     fn default_scale(&mut self, f: f32, what: &str) -> f32 {
@@ -1671,6 +1508,312 @@ impl State<'_> {
 enum Target {
     Object(String),
     Center,
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rotate and scale clauses' arguments.
+
+#[derive(Debug, Default)]
+struct RotateArgs {
+    angle: Option<f32>,
+    /// "rotate it to 90°": a yaw to reach, not an angle to turn by.
+    absolute: bool,
+    /// +1 counter-clockwise, −1 clockwise.
+    sense: Option<i8>,
+    around: bool,
+    /// What to face ("toward the desk"), and whether away from it.
+    aim: Option<(bool, AimTo)>,
+}
+
+impl RotateArgs {
+    fn read(args: &[Elem]) -> Result<RotateArgs, PlanError> {
+        let mut r = RotateArgs::default();
+        let mut prev_to = false;
+        for e in args {
+            match e {
+                Elem::Item(Item::Qty(q)) => r.quantity(*q, prev_to)?,
+                Elem::Item(Item::Sense(s)) => r.sense = Some(*s),
+                Elem::Item(Item::Dir(Direction::Left)) => r.sense = Some(1),
+                Elem::Item(Item::Dir(Direction::Right)) => r.sense = Some(-1),
+                Elem::Item(Item::Dir(d)) => r.aim = Some((false, AimTo::Dir(*d))),
+                Elem::Item(Item::Around) => r.around = true,
+                Elem::Aim { away, to, .. } => r.aim = Some((*away, to.clone())),
+                Elem::Rel { kind: RelKind::Facing, reference: RefTo::Phrase(p), .. } => {
+                    r.aim = Some((false, AimTo::Phrase(p.clone())));
+                }
+                Elem::PrepNp(Prep::To, p) if r.aim.is_none() => {
+                    r.aim = Some((false, AimTo::Phrase(Box::new(p.clone()))));
+                }
+                Elem::Item(Item::Wall { side, .. }) if r.aim.is_none() => r.aim = Some((false, AimTo::Wall(*side))),
+                _ => {}
+            }
+            prev_to = matches!(e, Elem::Item(Item::Prep(Prep::To)));
+        }
+        Ok(r)
+    }
+
+    fn quantity(&mut self, q: Quantity, after_to: bool) -> Result<(), PlanError> {
+        match q {
+            Quantity::Angle(a) | Quantity::Bare(a) | Quantity::Fraction(a) => {
+                if self.angle.is_none() {
+                    self.angle = Some(a);
+                    self.absolute = after_to;
+                }
+                Ok(())
+            }
+            Quantity::Length(_) => Err(PlanError::NotUnderstood(
+                "a rotation takes an angle (e.g. 90 degrees); to move the object, say “move … 30 cm left”".into(),
+            )),
+            Quantity::Factor(_) | Quantity::Percent(_) => Err(PlanError::NotUnderstood(
+                "a rotation takes an angle, e.g. “rotate the chair 45 degrees”".into(),
+            )),
+        }
+    }
+}
+
+#[derive(Debug)]
+struct ScaleArgs {
+    /// +1 bigger, −1 smaller, 0 not said.
+    sign: i8,
+    /// "double", "halve": the verb's own factor.
+    fixed: Option<f32>,
+    /// The first quantity, and whether "to" came right before it ("scale it to 50%").
+    qty: Option<(Quantity, bool)>,
+    axis: lexicon::SizeAxis,
+    /// "twice as big", "half as big".
+    as_big: bool,
+    degree: Option<Degree>,
+}
+
+impl ScaleArgs {
+    fn read(args: &[Elem], sense: ScaleSense) -> ScaleArgs {
+        let mut s = ScaleArgs {
+            sign: match sense {
+                ScaleSense::Bigger => 1,
+                ScaleSense::Smaller => -1,
+                _ => 0,
+            },
+            fixed: if let ScaleSense::Fixed(f) = sense { Some(f) } else { None },
+            qty: None,
+            axis: lexicon::SizeAxis::Volume,
+            as_big: args.iter().any(|e| matches!(e, Elem::Item(Item::AsBig(_)))),
+            degree: State::degree(args),
+        };
+        let mut prev_to = false;
+        for e in args {
+            s.read_one(e, prev_to);
+            prev_to = matches!(e, Elem::Item(Item::Prep(Prep::To)));
+        }
+        s
+    }
+
+    fn read_one(&mut self, e: &Elem, prev_to: bool) {
+        match e {
+            Elem::Item(Item::Comp { sign, axis }) => {
+                self.sign = *sign;
+                self.axis = *axis;
+            }
+            Elem::Item(Item::AsBig(s)) if *s < 0 => self.sign = -1,
+            Elem::Item(Item::Vertical(w)) => {
+                let up = matches!(w.as_str(), "up" | "upward" | "upwards" | "higher" | "raise" | "lift");
+                self.sign = if up { 1 } else { -1 };
+            }
+            Elem::Item(Item::Qty(q)) if self.qty.is_none() => self.qty = Some((*q, prev_to)),
+            Elem::Item(Item::Unknown(w)) => {
+                if let Some((a, s)) = lexicon::size_word(w) {
+                    self.sign = s;
+                    self.axis = a;
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// `p` percent: of the size after "to" or with no sense, else added or taken away.
+    fn percent(&self, p: f32, to: bool) -> f32 {
+        if to || self.sign == 0 { p / 100.0 } else { 1.0 + self.sign as f32 * p / 100.0 }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// A move clause's arguments: motions in the order typed, and the lengths that go with them.
+
+#[derive(Debug, Clone)]
+enum Motion {
+    Step(Direction, Option<f32>),
+    Dest { kind: RelKind, reference: RefTo, text: String },
+    Aim { away: bool, to: AimTo, dist: Option<f32> },
+    Wall { side: Option<Direction>, mode: WallMode, dist: Option<f32> },
+    Center,
+}
+
+/// A direction (the index of its step in the motions) or a length, in the order typed.
+#[derive(Debug, Clone, Copy)]
+enum Ev {
+    Dir(usize),
+    Len(f32),
+}
+
+#[derive(Debug, Default)]
+struct MoveArgs {
+    motions: Vec<Motion>,
+    evs: Vec<Ev>,
+    /// "no unit given: read 40 as centimetres".
+    unit_note: Option<String>,
+}
+
+impl MoveArgs {
+    fn read(args: &[Elem]) -> Result<MoveArgs, PlanError> {
+        let has_explicit_dir = args.iter().any(|e| matches!(e, Elem::Item(Item::Dir(_))));
+        let mut m = MoveArgs::default();
+        for e in args {
+            m.read_one(e, has_explicit_dir)?;
+        }
+        Ok(m)
+    }
+
+    fn step(&mut self, d: Direction) {
+        self.motions.push(Motion::Step(d, None));
+        self.evs.push(Ev::Dir(self.motions.len() - 1));
+    }
+
+    fn has_dest(&self) -> bool {
+        self.motions.iter().any(|m| matches!(m, Motion::Dest { .. }))
+    }
+
+    fn read_one(&mut self, e: &Elem, has_explicit_dir: bool) -> Result<(), PlanError> {
+        match e {
+            Elem::Item(Item::Dir(d)) => self.step(*d),
+            Elem::Pos(v) if !has_explicit_dir => {
+                if *v == [0.0, 0.0] {
+                    self.motions.push(Motion::Center);
+                } else if let Some(d) = vec_dir(*v) {
+                    self.step(d);
+                }
+            }
+            Elem::Item(Item::Qty(q)) => self.quantity(*q)?,
+            Elem::Rel { kind, reference, text, .. } if !self.has_dest() => {
+                self.motions.push(Motion::Dest { kind: *kind, reference: reference.clone(), text: text.clone() });
+            }
+            Elem::PrepNp(Prep::To, p) if !matches!(p.np.head, NpHead::Room) => self.motions.push(Motion::Dest {
+                kind: RelKind::Side,
+                reference: RefTo::Phrase(Box::new(p.clone())),
+                text: format!("to {}", p.np.text),
+            }),
+            Elem::Aim { face: false, away, to } => self.aim(*away, to),
+            Elem::Aim { face: true, .. } => {
+                return Err(PlanError::NotUnderstood("to make it face something, say “rotate … to face …”".into()));
+            }
+            Elem::Item(Item::Wall { side, mode }) => {
+                self.motions.push(Motion::Wall { side: *side, mode: *mode, dist: None })
+            }
+            Elem::Item(Item::Center) => self.motions.push(Motion::Center),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn quantity(&mut self, q: Quantity) -> Result<(), PlanError> {
+        match q {
+            Quantity::Length(m) => self.evs.push(Ev::Len(m)),
+            Quantity::Bare(v) | Quantity::Fraction(v) => {
+                let (m, note) = bare_length(v)?;
+                self.unit_note = Some(note);
+                self.evs.push(Ev::Len(m));
+            }
+            Quantity::Angle(_) => {
+                return Err(PlanError::NotUnderstood(
+                    "a move takes a distance (e.g. 30 cm); to turn the object, say “rotate … 90 degrees”".into(),
+                ));
+            }
+            Quantity::Factor(_) | Quantity::Percent(_) => {
+                return Err(PlanError::NotUnderstood(
+                    "a move takes a distance (e.g. 30 cm); to resize, say “make … bigger”".into(),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn aim(&mut self, away: bool, to: &AimTo) {
+        match to {
+            AimTo::Dir(d) => self.step(if away { d.opposite() } else { *d }),
+            AimTo::Wall(side) => self.motions.push(Motion::Wall {
+                side: *side,
+                mode: if away { WallMode::Against } else { WallMode::Toward },
+                dist: None,
+            }),
+            to => self.motions.push(Motion::Aim { away, to: to.clone(), dist: None }),
+        }
+    }
+
+    /// Gives each step its length in the style the command uses ("30 cm left" or "left 30
+    /// cm"), and aims and walls the first length no step took.
+    fn pair_lengths(&mut self) {
+        let dirs: Vec<usize> = (0..self.evs.len()).filter(|&k| matches!(self.evs[k], Ev::Dir(_))).collect();
+        let lens: Vec<usize> = (0..self.evs.len()).filter(|&k| matches!(self.evs[k], Ev::Len(_))).collect();
+        let mut dist_of: Vec<Option<f32>> = vec![None; self.motions.len()];
+        let mut used = vec![false; self.evs.len()];
+        if !dirs.is_empty() && !lens.is_empty() {
+            if lens[0] < dirs[0] {
+                self.pair_prefix(&dirs, &lens, &mut dist_of, &mut used);
+            } else {
+                self.pair_suffix(&dirs, &lens, &mut dist_of, &mut used);
+            }
+            self.share_trailing(&dirs, &lens, &mut dist_of);
+        }
+        let leftover = lens.iter().filter(|&&l| !used[l]).find_map(|&l| len_at(&self.evs, l));
+        for (m, motion) in self.motions.iter_mut().enumerate() {
+            match motion {
+                Motion::Step(_, dist) => *dist = dist_of[m],
+                Motion::Aim { dist, .. } | Motion::Wall { dist, .. } => *dist = leftover,
+                _ => {}
+            }
+        }
+    }
+
+    /// "30 cm left and 10 cm back": each length goes to the direction right after it.
+    fn pair_prefix(&self, dirs: &[usize], lens: &[usize], dist_of: &mut [Option<f32>], used: &mut [bool]) {
+        for &l in lens {
+            if let Some(&d) = dirs.iter().find(|&&d| d > l && !dirs.iter().any(|&x| x < d && x > l))
+                && let (Ev::Dir(m), Ev::Len(v)) = (self.evs[d], self.evs[l])
+                && dist_of[m].is_none()
+            {
+                dist_of[m] = Some(v);
+                used[l] = true;
+            }
+        }
+    }
+
+    /// "left 30 cm and back 10 cm": each direction takes the first length before the next one.
+    fn pair_suffix(&self, dirs: &[usize], lens: &[usize], dist_of: &mut [Option<f32>], used: &mut [bool]) {
+        for (k, &d) in dirs.iter().enumerate() {
+            let next_dir = dirs.get(k + 1).copied().unwrap_or(usize::MAX);
+            if let Some(&l) = lens.iter().find(|&&l| l > d && l < next_dir && !used[l])
+                && let (Ev::Dir(m), Ev::Len(v)) = (self.evs[d], self.evs[l])
+            {
+                dist_of[m] = Some(v);
+                used[l] = true;
+            }
+        }
+    }
+
+    /// "left and forward by 1 m": one trailing length for every direction.
+    fn share_trailing(&self, dirs: &[usize], lens: &[usize], dist_of: &mut [Option<f32>]) {
+        if lens.len() != 1 || dirs.len() < 2 || lens[0] <= *dirs.last().unwrap_or(&0) {
+            return;
+        }
+        let Some(v) = len_at(&self.evs, lens[0]) else { return };
+        for &d in dirs {
+            if let Ev::Dir(m) = self.evs[d] {
+                dist_of[m] = Some(v);
+            }
+        }
+    }
+}
+
+fn len_at(evs: &[Ev], k: usize) -> Option<f32> {
+    if let Ev::Len(v) = evs[k] { Some(v) } else { None }
 }
 
 fn orient(f: f32, sign: i8) -> f32 {
