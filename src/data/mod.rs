@@ -9,12 +9,14 @@
 //!   by `ops::apply`.
 //! * [`dataset`]: writing and reading a dataset folder (`scene-NNNNN.room.json`, `pairs.jsonl`,
 //!   `dataset.json`).
+//! * [`sizes`]: per-class size percentiles and the real piece that best matches a description.
 //! * [`stats`]: the real 3D-FRONT figures and the same figures measured on a generated dataset.
 
 pub mod dataset;
 pub mod furniture;
 pub mod pairs;
 pub mod room_gen;
+pub mod sizes;
 pub mod stats;
 
 pub use dataset::{GenerateOptions, GenerateSummary, generate, read_pairs};

@@ -1,7 +1,10 @@
 //! The six atomic edit ops (DESIGN §4): their JSON form, validation against a scene, exact
-//! geometric application, and the paper's template commands.
+//! geometric application, the paper's template commands, what to do when an exact result is
+//! not free ([`conflict`]) and where new objects may stand ([`place`]).
 
 mod apply;
+pub mod conflict;
+pub mod place;
 mod template;
 
 pub use apply::{apply, apply_all, wrap_degrees, ApplyResult, Placement};

@@ -1,0 +1,366 @@
+//! When an op's exact result collides or leaves the room: what is in the way, the geometric
+//! alternatives closest to the request (stop short, slide along the obstacle, shift a turned or
+//! scaled object clear, or turn / scale less), how far each falls short, and the per-op conflict
+//! report that `editroom edit --report` writes and the app's chat reads (docs/FORMATS.md).
+
+use serde::{Deserialize, Serialize};
+
+use super::{wrap_degrees, EditOp};
+use crate::scene::collision::{collides, inside_room};
+use crate::scene::{Object, Scene};
+
+/// The obstacle name used for the room's walls, floor or ceiling.
+pub const WALL: &str = "wall";
+
+/// Ids of the objects `o` collides with (every object but index `skip`), then [`WALL`] when it
+/// is not inside the room.
+pub fn obstacles(scene: &Scene, o: &Object, skip: Option<usize>) -> Vec<String> {
+    let mut out: Vec<String> = scene
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|&(j, other)| Some(j) != skip && collides(o, other))
+        .map(|(_, other)| other.id.clone())
+        .collect();
+    if !inside_room(&scene.room, o) {
+        out.push(WALL.to_string());
+    }
+    out
+}
+
+/// Whether `o` stands inside the room and clear of every object but index `skip`.
+pub fn is_free(scene: &Scene, o: &Object, skip: Option<usize>) -> bool {
+    inside_room(&scene.room, o) && scene.objects.iter().enumerate().all(|(j, other)| Some(j) == skip || !collides(o, other))
+}
+
+/// The edited object's box as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BoxReport {
+    pub id: String,
+    pub position: [f32; 3],
+    pub size: [f32; 3],
+    pub yaw: f32,
+}
+
+impl BoxReport {
+    pub fn of(o: &Object) -> BoxReport {
+        BoxReport { id: o.id.clone(), position: o.position, size: o.size, yaw: o.yaw }
+    }
+}
+
+/// One candidate the editor tried for an op.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CandidateReport {
+    /// Where it came from: `exact`, `model`, `stop-short`, `slide`, `shift`, `turn-less`,
+    /// `scale-less`, `relation` (placed on the relation's side), `nearest-free`.
+    pub source: String,
+    pub accepted: bool,
+    /// Why it was not kept (`collides with …`, `outside the room`, `relation not met`, `farther
+    /// from the request`), `None` for the kept one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rejected: Option<String>,
+    /// Its distance from the request in the op's cost units (see [`cost`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost: Option<f32>,
+}
+
+/// What happened to one op (docs/FORMATS.md, "conflict report").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OpReport {
+    pub requested: EditOp,
+    /// The edited or added object as written (`None` for a remove, or when nothing was written).
+    pub achieved: Option<BoxReport>,
+    /// What is missing from the request: metres (translate), degrees (rotate), factor (scale);
+    /// for add and replace the distance in metres from where the exact placement would stand.
+    pub shortfall: f32,
+    /// What stood in the way of the exact result (object ids, or `wall`).
+    pub obstacles: Vec<String>,
+    pub candidates: Vec<CandidateReport>,
+    /// The horizontal shift `[dx, dz]` that moved the kept candidate clear, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settled: Option<[f32; 2]>,
+    /// The result is inside the room and collides with nothing.
+    pub feasible: bool,
+    /// One line for a person: "stopped 0.32 m short: nightstand-1 is in the way".
+    pub message: String,
+}
+
+/// The file `editroom edit --report` writes: every op's report, and whether all were feasible.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReportFile {
+    pub format: String,
+    pub version: u32,
+    pub feasible: bool,
+    pub ops: Vec<OpReport>,
+}
+
+/// The `format` of a [`ReportFile`].
+pub const REPORT_FORMAT: &str = "editroom-edit-report";
+
+impl ReportFile {
+    pub fn new(ops: Vec<OpReport>) -> ReportFile {
+        ReportFile { format: REPORT_FORMAT.into(), version: 1, feasible: ops.iter().all(|o| o.feasible), ops }
+    }
+}
+
+/// The exact result of a numeric op (translate, rotate, scale): its target as `ops::apply` leaves it.
+pub fn exact_numeric(scene: &Scene, op: &EditOp) -> Option<Object> {
+    match op {
+        EditOp::Translate { target, .. } | EditOp::Rotate { target, .. } | EditOp::Scale { target, .. } => {
+            super::apply(scene, op, None).ok()?.scene.get(target).cloned()
+        }
+        _ => None,
+    }
+}
+
+fn xz_shift(a: &Object, b: &Object) -> f32 {
+    ((a.position[0] - b.position[0]).powi(2) + (a.position[2] - b.position[2]).powi(2)).sqrt()
+}
+
+fn size_change_pct(a: &Object, b: &Object) -> f32 {
+    (0..3).map(|k| (a.size[k] / b.size[k].max(1e-6) - 1.0).abs()).fold(0.0, f32::max) * 100.0
+}
+
+/// How far `got` is from the exact result `want` of `op` on `source`, in points: a centimetre
+/// along the requested move is 1, a centimetre sideways or of any other shift 2 for a translate
+/// (stopping short is what a designer expects first) and 1 otherwise, a degree of yaw 2, a
+/// percent of size 2.
+pub fn cost(op: &EditOp, source: &Object, want: &Object, got: &Object) -> f32 {
+    let yaw = wrap_degrees(got.yaw - want.yaw).abs();
+    let size = size_change_pct(got, want);
+    let shift = match op {
+        EditOp::Translate { direction, distance, .. } => {
+            let v = direction.vector();
+            let (dx, dz) = (got.position[0] - source.position[0], got.position[2] - source.position[2]);
+            let along = dx * v[0] + dz * v[1];
+            let perp = (dx * v[1] - dz * v[0]).abs();
+            (distance - along).abs() * 100.0 + 2.0 * perp * 100.0
+        }
+        _ => xz_shift(got, want) * 100.0,
+    };
+    shift + 2.0 * yaw + 2.0 * size
+}
+
+/// The shortfall of `got` against `op`, in the op's unit (metres, degrees, factor).
+pub fn shortfall(op: &EditOp, source: &Object, got: &Object) -> f32 {
+    match op {
+        EditOp::Translate { direction, distance, .. } => {
+            let v = direction.vector();
+            let along = (got.position[0] - source.position[0]) * v[0] + (got.position[2] - source.position[2]) * v[1];
+            (distance - along).max(0.0)
+        }
+        EditOp::Rotate { angle, .. } => (wrap_degrees(angle - wrap_degrees(got.yaw - source.yaw))).abs(),
+        EditOp::Scale { factor, .. } => {
+            let got_f = got.size[0] / source.size[0].max(1e-6);
+            (factor - got_f).abs()
+        }
+        _ => 0.0,
+    }
+}
+
+/// Whether `got` does at least a little of `op` on `source` (1 cm, 1°, 1 %): a result that
+/// stays where it was is no result.
+pub fn does_some_of(op: &EditOp, source: &Object, got: &Object) -> bool {
+    let short = shortfall(op, source, got);
+    match op {
+        EditOp::Translate { distance, .. } => short <= distance - 0.01,
+        EditOp::Rotate { angle, .. } => short <= angle.abs() - 1.0,
+        EditOp::Scale { factor, .. } => short <= (factor - 1.0).abs() - 0.01,
+        _ => true,
+    }
+}
+
+/// A geometric alternative for a numeric op whose exact result is not free.
+#[derive(Debug, Clone)]
+pub struct Alternative {
+    pub source: &'static str,
+    pub object: Object,
+}
+
+/// The largest part of a translate that is free: positions from the exact result back toward
+/// the source in 1 cm steps, the first free one (never the source itself).
+pub fn stop_short(scene: &Scene, i: usize, exact: &Object) -> Option<Object> {
+    let src = &scene.objects[i];
+    let d = xz_shift(src, exact);
+    let steps = (d / 0.01).floor() as usize;
+    (1..steps).find_map(|k| {
+        let t = 1.0 - k as f32 * 0.01 / d;
+        let mut o = exact.clone();
+        o.position[0] = src.position[0] + (exact.position[0] - src.position[0]) * t;
+        o.position[2] = src.position[2] + (exact.position[2] - src.position[2]) * t;
+        is_free(scene, &o, Some(i)).then_some(o)
+    })
+}
+
+/// The free position nearest to `o` within `max_shift` metres (2 cm rings, 16 directions),
+/// keeping its size and yaw; `None` when there is none. `skip` is the index of the object it
+/// replaces or moves.
+pub fn nearest_free(scene: &Scene, o: &Object, skip: Option<usize>, max_shift: f32) -> Option<Object> {
+    if is_free(scene, o, skip) {
+        return Some(o.clone());
+    }
+    const STEP: f32 = 0.02;
+    let rings = (max_shift / STEP).floor() as usize;
+    (1..=rings).find_map(|k| {
+        let r = k as f32 * STEP;
+        (0..16).find_map(|d| {
+            let a = d as f32 * std::f32::consts::PI / 8.0;
+            let mut c = o.clone();
+            c.position[0] += r * a.cos();
+            c.position[2] += r * a.sin();
+            is_free(scene, &c, skip).then_some(c)
+        })
+    })
+}
+
+/// A rotate or scale done partly: the op's angle or factor reduced toward none in 1° / 1 %
+/// steps, the first free one.
+fn partial(scene: &Scene, i: usize, op: &EditOp) -> Option<Alternative> {
+    let src = &scene.objects[i];
+    match op {
+        EditOp::Rotate { angle, .. } => {
+            let n = angle.abs().floor() as usize;
+            (1..n).find_map(|k| {
+                let a = angle - angle.signum() * k as f32;
+                let mut o = src.clone();
+                o.yaw = wrap_degrees(src.yaw + a);
+                is_free(scene, &o, Some(i)).then_some(Alternative { source: "turn-less", object: o })
+            })
+        }
+        EditOp::Scale { factor, .. } => {
+            let n = ((factor - 1.0).abs() / 0.01).floor() as usize;
+            (1..n).find_map(|k| {
+                let f = factor - (factor - 1.0).signum() * k as f32 * 0.01;
+                let o = exact_numeric(scene, &EditOp::Scale { target: src.id.clone(), factor: f })?;
+                is_free(scene, &o, Some(i)).then_some(Alternative { source: "scale-less", object: o })
+            })
+        }
+        _ => None,
+    }
+}
+
+/// The largest shift a conflict resolution may make to keep a rotate's angle or a scale's
+/// factor (metres), and a translate's slide along an obstacle.
+pub const MAX_CONFLICT_SHIFT: f32 = 0.5;
+
+/// The geometric alternatives to a numeric op's exact result on object `i`: stop short and
+/// slide for a translate; shift clear and do less for a rotate or scale.
+pub fn alternatives(scene: &Scene, i: usize, op: &EditOp, exact: &Object) -> Vec<Alternative> {
+    let mut out = Vec::new();
+    if matches!(op, EditOp::Translate { .. }) {
+        if let Some(o) = stop_short(scene, i, exact) {
+            out.push(Alternative { source: "stop-short", object: o });
+        }
+        if let Some(o) = nearest_free(scene, exact, Some(i), MAX_CONFLICT_SHIFT) {
+            out.push(Alternative { source: "slide", object: o });
+        }
+    } else {
+        if let Some(o) = nearest_free(scene, exact, Some(i), MAX_CONFLICT_SHIFT) {
+            out.push(Alternative { source: "shift", object: o });
+        }
+        out.extend(partial(scene, i, op));
+    }
+    out
+}
+
+/// Why a candidate for object `i` (or a new object, `skip = None`) is not free, for the report.
+pub fn rejection(scene: &Scene, o: &Object, skip: Option<usize>) -> Option<String> {
+    let obs = obstacles(scene, o, skip);
+    if obs.is_empty() {
+        return None;
+    }
+    let (walls, objects): (Vec<&String>, Vec<&String>) = obs.iter().partition(|s| s.as_str() == WALL);
+    let mut parts = Vec::new();
+    if !objects.is_empty() {
+        parts.push(format!("collides with {}", objects.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ")));
+    }
+    if !walls.is_empty() {
+        parts.push("outside the room".to_string());
+    }
+    Some(parts.join("; "))
+}
+
+/// The person's line for a numeric op's kept result.
+pub fn numeric_message(op: &EditOp, source: &Object, exact: &Object, got: &Object, obstacles: &[String], kept: &str) -> String {
+    let who = if obstacles.is_empty() { String::new() } else { format!(": {} in the way", obstacles.join(", ")) };
+    let moved = xz_shift(got, source);
+    match (op, kept) {
+        (_, "exact") => format!("{} done exactly as asked", source.id),
+        (EditOp::Translate { .. }, "stop-short") => format!("stopped {:.2} m short{who}", shortfall(op, source, got)),
+        (EditOp::Translate { .. }, _) => {
+            format!("moved {:.2} m instead (slid along the obstacle, {:.2} m short){who}", moved, shortfall(op, source, got))
+        }
+        (EditOp::Rotate { .. }, "turn-less") => format!("turned {:.0}° short{who}", shortfall(op, source, got)),
+        (EditOp::Scale { .. }, "scale-less") => format!("scaled by {:.2} instead{who}", got.size[0] / source.size[0].max(1e-6)),
+        _ => format!("shifted {:.2} m to make room{who}", xz_shift(got, exact)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ops::Direction;
+    use crate::scene::{Category, Room, RoomType};
+
+    fn ob(id: &str, x: f32, z: f32, size: [f32; 3], yaw: f32) -> Object {
+        Object { id: id.into(), category: Category::Cabinet, description: String::new(), asset: None, position: [x, size[1] / 2.0, z], size, yaw }
+    }
+
+    fn room() -> Scene {
+        let mut s = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 4.0));
+        s.objects.push(ob("a", 0.0, 0.0, [1.0, 1.0, 1.0], 0.0));
+        s.objects.push(ob("b", -1.3, 0.0, [0.4, 1.0, 0.4], 0.0));
+        s
+    }
+
+    #[test]
+    fn a_blocked_move_stops_short_and_names_the_obstacle() {
+        let s = room();
+        let op = EditOp::Translate { target: "a".into(), direction: Direction::Left, distance: 0.8 };
+        let exact = exact_numeric(&s, &op).unwrap();
+        assert_eq!(obstacles(&s, &exact, Some(0)), vec!["b".to_string()]);
+        let alts = alternatives(&s, 0, &op, &exact);
+        let stop = alts.iter().find(|a| a.source == "stop-short").unwrap();
+        // b's right side is at −1.1, a is 1.0 wide: a's centre can reach −0.6 at most.
+        assert!(stop.object.position[0] >= -0.6 - 1e-4 && stop.object.position[0] <= -0.58, "{:?}", stop.object.position);
+        assert!(is_free(&s, &stop.object, Some(0)));
+        let short = shortfall(&op, &s.objects[0], &stop.object);
+        assert!((short - 0.2).abs() < 0.021, "{short}");
+        assert!(does_some_of(&op, &s.objects[0], &stop.object) && !does_some_of(&op, &s.objects[0], &s.objects[0]));
+        // Stopping short costs less than sliding sideways past the obstacle.
+        let slide = alts.iter().find(|a| a.source == "slide").unwrap();
+        assert!(cost(&op, &s.objects[0], &exact, &stop.object) <= cost(&op, &s.objects[0], &exact, &slide.object));
+        assert!(numeric_message(&op, &s.objects[0], &exact, &stop.object, &["b".into()], "stop-short").contains("short: b in the way"));
+    }
+
+    #[test]
+    fn a_turn_against_the_wall_is_shifted_clear_or_done_partly() {
+        let mut s = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 4.0));
+        // 5 cm from the left wall; turned a quarter, its 1.4 m width pokes 0.35 m out.
+        s.objects.push(ob("w", -1.65, 0.0, [1.4, 2.0, 0.6], 90.0));
+        let op = EditOp::Rotate { target: "w".into(), angle: 90.0 };
+        let exact = exact_numeric(&s, &op).unwrap();
+        assert_eq!(obstacles(&s, &exact, Some(0)), vec![WALL.to_string()]);
+        let alts = alternatives(&s, 0, &op, &exact);
+        let shift = alts.iter().find(|a| a.source == "shift").unwrap();
+        assert!(is_free(&s, &shift.object, Some(0)));
+        assert_eq!(shift.object.yaw, exact.yaw);
+        assert!(xz_shift(&shift.object, &exact) <= MAX_CONFLICT_SHIFT);
+        let less = alts.iter().find(|a| a.source == "turn-less").unwrap();
+        let short = shortfall(&op, &s.objects[0], &less.object);
+        assert!(is_free(&s, &less.object, Some(0)) && short > 80.0 && short < 89.5, "{short}");
+    }
+
+    #[test]
+    fn a_scale_into_a_neighbour_scales_less() {
+        let mut s = room();
+        s.objects[1].position[0] = -0.75;
+        let op = EditOp::Scale { target: "a".into(), factor: 1.5 };
+        let exact = exact_numeric(&s, &op).unwrap();
+        assert!(!is_free(&s, &exact, Some(0)));
+        let less = partial(&s, 0, &op).unwrap();
+        let f = less.object.size[0] / s.objects[0].size[0];
+        assert!(f > 1.0 && f < 1.5 && is_free(&s, &less.object, Some(0)), "{f}");
+        assert_eq!(less.object.bottom(), 0.0);
+    }
+}

@@ -1,0 +1,248 @@
+//! Where a new or replacing object may stand: spots on the side of the reference that the add's
+//! relation names (so the relation holds in the result's scene graph), a facing a designer
+//! would give it, and a replacement's spot (the old centre and yaw, else the nearest free one).
+//! The model editor moves its proposals here when they miss; the `placer` baseline uses these
+//! rules alone.
+
+use super::conflict::{is_free, nearest_free};
+use crate::scene::graph::{relation, Relation, CLOSE_DISTANCE, MAX_EDGE_DISTANCE};
+use crate::scene::{Category, Object, Scene};
+
+/// A replacement that collides at the old spot is moved at most this far (metres).
+pub const MAX_REPLACE_SHIFT: f32 = 1.5;
+/// Spots are this far apart (metres) along and across the relation's direction.
+const SPOT_STEP: f32 = 0.05;
+/// An object whose centre is nearer a wall than this faces away from it.
+const WALL_FACING_DISTANCE: f32 = 0.8;
+
+fn is_seat(c: Category) -> bool {
+    use Category::*;
+    matches!(
+        c,
+        Chair | DiningChair | ChineseChair | DressingChair | Stool | Armchair | LoungeChair | Sofa | MultiSeatSofa | LoveseatSofa | LazySofa | ChaiseLongueSofa | LShapedSofa
+    )
+}
+
+fn is_table(c: Category) -> bool {
+    use Category::*;
+    matches!(c, DiningTable | Table | Desk | DressingTable | CoffeeTable)
+}
+
+fn is_bed(c: Category) -> bool {
+    matches!(c, Category::DoubleBed | Category::SingleBed | Category::KidsBed)
+}
+
+/// The yaw (degrees) that makes an object face the room-frame direction `[x, z]`.
+fn yaw_facing(d: [f32; 2]) -> f32 {
+    d[0].atan2(d[1]).to_degrees()
+}
+
+fn snap_90(yaw: f32) -> f32 {
+    super::wrap_degrees((yaw / 90.0).round() * 90.0)
+}
+
+/// The inward direction from the nearest wall, when the point is within `max` of one.
+fn away_from_nearest_wall(scene: &Scene, p: [f32; 2], max: f32) -> Option<[f32; 2]> {
+    let poly = scene.room.floor_polygon();
+    let n = poly.len();
+    let mut best: Option<(f32, [f32; 2])> = None;
+    for k in 0..n {
+        let (a, b) = (poly[k], poly[(k + 1) % n]);
+        let ab = [b[0] - a[0], b[1] - a[1]];
+        let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+        if len2 <= 0.0 {
+            continue;
+        }
+        let t = (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0);
+        let q = [a[0] + t * ab[0], a[1] + t * ab[1]];
+        let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+        // The inward normal of a counter-clockwise polygon's edge (positive shoelace area on x, z).
+        let len = len2.sqrt();
+        let inward = [-ab[1] / len, ab[0] / len];
+        if d < max && best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, inward));
+        }
+    }
+    best.map(|(_, n)| n)
+}
+
+/// A facing a designer would give a new `category` object standing at `at`: a seat at a table
+/// or desk faces it, a nightstand takes its bed's yaw, anything near a wall faces away from
+/// it, and anything else faces the middle of the room (snapped to a quarter turn).
+pub fn sensible_yaw(scene: &Scene, category: Category, at: [f32; 2], reference: Option<&Object>) -> f32 {
+    if let Some(r) = reference {
+        if is_seat(category) && is_table(r.category) {
+            return snap_90(yaw_facing([r.position[0] - at[0], r.position[2] - at[1]]));
+        }
+        if category == Category::Nightstand && is_bed(r.category) {
+            return r.yaw;
+        }
+    }
+    if let Some(n) = away_from_nearest_wall(scene, at, WALL_FACING_DISTANCE) {
+        return snap_90(yaw_facing(n));
+    }
+    let poly = scene.room.floor_polygon();
+    let c = poly.iter().fold([0.0, 0.0], |s, p| [s[0] + p[0] / poly.len() as f32, s[1] + p[1] / poly.len() as f32]);
+    let d = [c[0] - at[0], c[1] - at[1]];
+    if d[0].abs() + d[1].abs() < 1e-3 { 0.0 } else { snap_90(yaw_facing(d)) }
+}
+
+/// The height of the centre of an object of `size` standing as `category` stands: lamps hang
+/// from the ceiling, everything else is on the floor.
+pub fn standing_y(scene: &Scene, category: Category, size: [f32; 3]) -> f32 {
+    if category.is_lamp() { scene.room.height() - size[1] / 2.0 } else { size[1] / 2.0 }
+}
+
+/// The room-frame direction "subject REL reference" puts the subject in, and the band of
+/// centre distances it allows; `None` for above / below.
+fn side_of(rel: Relation) -> Option<([f32; 2], f32, f32)> {
+    let close = (SPOT_STEP, CLOSE_DISTANCE - 0.01);
+    let far = (CLOSE_DISTANCE, MAX_EDGE_DISTANCE);
+    let (v, (lo, hi)) = match rel {
+        Relation::LeftOf => ([-1.0, 0.0], far),
+        Relation::RightOf => ([1.0, 0.0], far),
+        Relation::InFrontOf => ([0.0, 1.0], far),
+        Relation::Behind => ([0.0, -1.0], far),
+        Relation::CloselyLeftOf => ([-1.0, 0.0], close),
+        Relation::CloselyRightOf => ([1.0, 0.0], close),
+        Relation::CloselyInFrontOf => ([0.0, 1.0], close),
+        Relation::CloselyBehind => ([0.0, -1.0], close),
+        Relation::Above | Relation::Below => return None,
+    };
+    Some((v, lo, hi))
+}
+
+/// Whether "new REL reference" holds in the scene graph's terms.
+pub fn relation_holds(new: &Object, reference: &Object, rel: Relation) -> bool {
+    relation(new, reference) == Some(rel)
+}
+
+/// Candidate centres `[x, z]` for "new REL reference": on the relation's side, within its band
+/// of distances, across it within the 45° sector; nearest to `near` first when given, else
+/// nearest the reference first (then straight across first).
+fn relation_centres(rel: Relation, reference: &Object, near: Option<[f32; 2]>) -> Vec<[f32; 2]> {
+    let c = [reference.position[0], reference.position[2]];
+    let Some((v, lo, hi)) = side_of(rel) else {
+        return vec![c];
+    };
+    let perp = [v[1], -v[0]];
+    let mut spots = Vec::new();
+    let mut along = lo;
+    while along <= hi + 1e-4 {
+        let n_lat = (along * 0.95 / SPOT_STEP).floor() as i32;
+        for k in -n_lat..=n_lat {
+            let lat = k as f32 * SPOT_STEP;
+            spots.push(([c[0] + v[0] * along + perp[0] * lat, c[1] + v[1] * along + perp[1] * lat], along, lat.abs()));
+        }
+        along += SPOT_STEP;
+    }
+    match near {
+        Some(p) => spots.sort_by(|a, b| dist2(a.0, p).total_cmp(&dist2(b.0, p))),
+        None => spots.sort_by(|a, b| (a.1, a.2).partial_cmp(&(b.1, b.2)).unwrap_or(std::cmp::Ordering::Equal)),
+    }
+    spots.into_iter().map(|s| s.0).collect()
+}
+
+fn dist2(a: [f32; 2], b: [f32; 2]) -> f32 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+}
+
+/// `proto` (category, size, description and id of the new object) placed so that "new REL
+/// reference" holds, it is inside the room and clear of everything: the first such spot,
+/// nearest `near` when given. Its yaw is `yaw` when given, else [`sensible_yaw`] at the spot.
+/// For above (a lamp over a table, say) the spot is the reference's centre.
+pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference: &Object, near: Option<[f32; 2]>, yaw: Option<f32>) -> Option<Object> {
+    let y = match rel {
+        Relation::Above if !proto.category.is_lamp() => reference.top() + proto.size[1] / 2.0,
+        _ => standing_y(scene, proto.category, proto.size),
+    };
+    relation_centres(rel, reference, near).into_iter().find_map(|p| {
+        let mut o = proto.clone();
+        o.position = [p[0], y, p[1]];
+        o.yaw = yaw.unwrap_or_else(|| sensible_yaw(scene, proto.category, p, Some(reference)));
+        (relation_holds(&o, reference, rel) && is_free(scene, &o, None)).then_some(o)
+    })
+}
+
+/// `new` (with its real size) at the spot of object `i`: the old centre and yaw, standing as
+/// its category stands; if it collides there, the nearest free spot within
+/// [`MAX_REPLACE_SHIFT`]; `None` when there is none.
+pub fn replacement_spot(scene: &Scene, i: usize, new: &Object) -> Option<Object> {
+    let old = &scene.objects[i];
+    let mut o = new.clone();
+    o.yaw = old.yaw;
+    let on_floor = old.bottom().abs() < 0.02;
+    let hung = (scene.room.height() - old.top()).abs() < 0.02;
+    let y = if hung { scene.room.height() - o.size[1] / 2.0 } else if on_floor { o.size[1] / 2.0 } else { old.bottom() + o.size[1] / 2.0 };
+    o.position = [old.position[0], y, old.position[2]];
+    nearest_free(scene, &o, Some(i), MAX_REPLACE_SHIFT)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Room, RoomType};
+
+    fn ob(id: &str, cat: Category, x: f32, z: f32, size: [f32; 3], yaw: f32) -> Object {
+        Object { id: id.into(), category: cat, description: String::new(), asset: None, position: [x, size[1] / 2.0, z], size, yaw }
+    }
+
+    fn bedroom() -> Scene {
+        let mut s = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 4.0));
+        s.objects.push(ob("double_bed-1", Category::DoubleBed, 0.0, -0.9, [1.8, 1.0, 2.1], 0.0));
+        s.objects.push(ob("desk-1", Category::Desk, 1.4, 1.6, [1.2, 0.75, 0.6], 180.0));
+        s
+    }
+
+    #[test]
+    fn every_relation_can_be_placed_and_holds() {
+        let s = bedroom();
+        let (bed, desk) = (s.objects[0].clone(), s.objects[1].clone());
+        let proto = ob("nightstand-1", Category::Nightstand, 0.0, 0.0, [0.5, 0.55, 0.45], 0.0);
+        // Centres under 1 m apart ("closely") fit beside the desk, not beside a 1.8 m bed.
+        for (rel, r) in [
+            (Relation::CloselyLeftOf, &desk),
+            (Relation::CloselyBehind, &desk),
+            (Relation::LeftOf, &bed),
+            (Relation::RightOf, &bed),
+            (Relation::InFrontOf, &bed),
+        ] {
+            let o = place_in_relation(&s, &proto, rel, r, None, None).unwrap_or_else(|| panic!("{rel:?}"));
+            assert!(relation_holds(&o, r, rel), "{rel:?}: {:?}", o.position);
+            assert!(is_free(&s, &o, None), "{rel:?}");
+            assert_eq!(o.size, proto.size);
+        }
+        assert!(place_in_relation(&s, &proto, Relation::CloselyLeftOf, &bed, None, None).is_none());
+        // The bed is against the back wall: nothing fits behind it.
+        assert!(place_in_relation(&s, &proto, Relation::Behind, &bed, None, None).is_none());
+        // Nearest the model's proposal first.
+        let near = place_in_relation(&s, &proto, Relation::InFrontOf, &bed, Some([1.0, 1.0]), None).unwrap();
+        assert!((near.position[0] - 1.0).abs() < 0.06 && (near.position[2] - 1.0).abs() < 0.06, "{:?}", near.position);
+    }
+
+    #[test]
+    fn facings_a_designer_expects() {
+        let s = bedroom();
+        let (bed, desk) = (&s.objects[0], &s.objects[1]);
+        assert_eq!(sensible_yaw(&s, Category::Nightstand, [-1.3, -1.7], Some(bed)), bed.yaw);
+        // A chair behind the desk (toward −z from it, at z = 1.6) faces +z, the desk.
+        assert_eq!(sensible_yaw(&s, Category::Chair, [1.4, 0.9], Some(desk)), 0.0);
+        // Against the left wall: faces +x (yaw 90); against the front wall: faces −z (180).
+        assert_eq!(sensible_yaw(&s, Category::Wardrobe, [-1.7, 0.5], None), 90.0);
+        assert_eq!(sensible_yaw(&s, Category::Wardrobe, [0.3, 1.7], None).abs(), 180.0);
+        assert_eq!(sensible_yaw(&s, Category::Wardrobe, [1.7, 0.0], None), -90.0);
+    }
+
+    #[test]
+    fn a_replacement_keeps_the_spot_or_moves_to_the_nearest_free_one() {
+        let s = bedroom();
+        let small = ob("desk-1", Category::Desk, 0.0, 0.0, [1.0, 0.7, 0.5], 0.0);
+        let o = replacement_spot(&s, 1, &small).unwrap();
+        assert_eq!((o.position[0], o.position[2], o.yaw), (1.4, 1.6, 180.0));
+        assert_eq!(o.position[1], 0.35);
+        // Too deep for the spot against the wall: moved clear, inside the room.
+        let deep = ob("desk-1", Category::Desk, 0.0, 0.0, [1.2, 0.75, 1.0], 0.0);
+        let o = replacement_spot(&s, 1, &deep).unwrap();
+        assert!(is_free(&s, &o, Some(1)) && o.position[2] < 1.6);
+    }
+}
