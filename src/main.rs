@@ -70,8 +70,8 @@ enum Command {
         /// preserve or regenerate (for the model editor).
         #[arg(long, default_value = "preserve")]
         mode: editroom::eval::EditMode,
-        /// Comma-separated editors: identity, exact, model.
-        #[arg(long, value_delimiter = ',', default_value = "identity,exact,model")]
+        /// Comma-separated editors: identity, exact, placer, model.
+        #[arg(long, value_delimiter = ',', default_value = "identity,exact,placer,model")]
         editors: Vec<String>,
         /// Folder for test-data/, eval.md and eval.json.
         #[arg(long)]
@@ -85,6 +85,12 @@ enum Command {
         /// Do not move an edited object that pokes out of the room back inside.
         #[arg(long)]
         no_settle: bool,
+        /// Also evaluate on the hand-made rooms of this folder (e.g. tests/data/rooms).
+        #[arg(long)]
+        rooms: Option<PathBuf>,
+        /// Forced-conflict cases (numeric ops whose exact result collides) evaluated beside the split.
+        #[arg(long, default_value_t = 60)]
+        conflicts: usize,
     },
     /// Edit a scene with the diffusion models: plan the command (or read op JSON), run each op
     /// through the target-graph and target-layout diffusion, write the edited scene.
@@ -119,6 +125,13 @@ enum Command {
         /// Write every denoising step's scene here.
         #[arg(long)]
         trace: Option<PathBuf>,
+        /// Write the per-op conflict report here (JSON: requested, achieved, shortfall,
+        /// obstacles, candidates, settled; docs/FORMATS.md).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Write the best result even when no candidate is free of collisions (exit 0, not 3).
+        #[arg(long)]
+        allow_collisions: bool,
         /// rules or llm.
         #[arg(long, default_value = "rules")]
         planner: String,
@@ -305,14 +318,19 @@ fn main() -> ExitCode {
             data_generate(room, scenes, seed, pairs_per_scene, &out)
         }
         Some(Command::Data(DataCommand::Stats { dir })) => data_stats(&dir),
-        Some(Command::Eval { room, pairs, seed, mode, editors, out, models, candidates, no_settle }) => {
+        Some(Command::Eval { room, pairs, seed, mode, editors, out, models, candidates, no_settle, rooms, conflicts }) => {
             let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
-            eval(editroom::eval::EvalArgs { room, pairs, seed, mode, editors, out, models, candidates, settle: !no_settle })
+            eval(editroom::eval::EvalArgs { room, pairs, seed, mode, editors, out, models, candidates, settle: !no_settle, rooms, conflicts })
         }
-        Some(Command::Edit { scene, command, ops, out, mode, seed, steps, ddpm, candidates, no_settle, trace, planner, models }) => {
+        Some(Command::Edit { scene, command, ops, out, mode, seed, steps, ddpm, candidates, no_settle, trace, report, allow_collisions, planner, models }) => {
             let opts = editroom::model::editor::EditOptions { mode, seed, graph_steps: steps, layout_steps: steps, ddpm, candidates, settle: !no_settle };
             let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
-            edit(&scene, command.as_deref(), ops.as_deref(), &out, &opts, trace.as_deref(), &planner, &models)
+            let files = EditFiles { out: &out, trace: trace.as_deref(), report: report.as_deref(), allow_collisions };
+            match edit(&scene, command.as_deref(), ops.as_deref(), &files, &opts, &planner, &models) {
+                Ok(true) => Ok(()),
+                Ok(false) => std::process::exit(3),
+                Err(e) => Err(e),
+            }
         }
         Some(Command::Train {
             stage,
@@ -430,33 +448,45 @@ fn data_generate(
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
+/// Where `editroom edit` writes.
+struct EditFiles<'a> {
+    out: &'a std::path::Path,
+    trace: Option<&'a std::path::Path>,
+    report: Option<&'a std::path::Path>,
+    allow_collisions: bool,
+}
+
+fn load_ops(s: &scene::Scene, command: Option<&str>, ops_file: Option<&std::path::Path>, planner: &str) -> anyhow::Result<Vec<editroom::ops::EditOp>> {
+    match (command, ops_file) {
+        (Some(c), _) => {
+            let p = editroom::planner::from_name(planner, None)?;
+            let plan = p.plan(s, c)?;
+            for n in &plan.notes {
+                eprintln!("note: {n}");
+            }
+            Ok(plan.ops)
+        }
+        (None, Some(f)) => {
+            let text = std::fs::read_to_string(f).map_err(|e| anyhow::anyhow!("{}: {e}", f.display()))?;
+            editroom::ops::parse_ops(&text).map_err(|e| anyhow::anyhow!("{}: {e}", f.display()))
+        }
+        (None, None) => anyhow::bail!("give --command or --ops"),
+    }
+}
+
+/// `editroom edit`. Returns whether every op found a free result (or `--allow-collisions`);
+/// when not, the scene is not written (exit 3), the report is.
 fn edit(
     scene_path: &std::path::Path,
     command: Option<&str>,
     ops_file: Option<&std::path::Path>,
-    out: &std::path::Path,
+    files: &EditFiles,
     opts: &editroom::model::editor::EditOptions,
-    trace: Option<&std::path::Path>,
     planner: &str,
     models: &std::path::Path,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<bool> {
     let s = scene::load(scene_path)?;
-    let ops = match (command, ops_file) {
-        (Some(c), _) => {
-            let p = editroom::planner::from_name(planner, None)?;
-            let plan = p.plan(&s, c)?;
-            for n in &plan.notes {
-                eprintln!("note: {n}");
-            }
-            plan.ops
-        }
-        (None, Some(f)) => {
-            let text = std::fs::read_to_string(f).map_err(|e| anyhow::anyhow!("{}: {e}", f.display()))?;
-            editroom::ops::parse_ops(&text).map_err(|e| anyhow::anyhow!("{}: {e}", f.display()))?
-        }
-        (None, None) => anyhow::bail!("give --command or --ops"),
-    };
+    let ops = load_ops(&s, command, ops_file, planner)?;
     eprintln!("{}", serde_json::to_string(&ops)?);
     let mut m = editroom::model::bundle::Models::load(models)?;
     let bar = indicatif::ProgressBar::new(0).with_style(
@@ -474,15 +504,26 @@ fn edit(
         for n in &o.notes {
             eprintln!("op {}: {n}", i + 1);
         }
+        eprintln!("op {} ({}): {}", i + 1, o.report.requested.kind().name(), o.report.message);
+    }
+    let feasible = outcomes.iter().all(|o| o.valid);
+    if let Some(path) = files.report {
+        let doc = editroom::ops::conflict::ReportFile::new(outcomes.iter().map(|o| o.report.clone()).collect());
+        editroom::atomic_file::write_atomic(path, (serde_json::to_string_pretty(&doc)? + "\n").as_bytes())
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    }
+    if !feasible && !files.allow_collisions {
+        eprintln!("error: no free result for every op; nothing written to {} (--allow-collisions writes the best one)", files.out.display());
+        return Ok(false);
     }
     let last = &outcomes.last().ok_or_else(|| anyhow::anyhow!("no ops"))?.scene;
-    scene::save(out, last)?;
-    if let Some(dir) = trace {
+    scene::save(files.out, last)?;
+    if let Some(dir) = files.trace {
         let n = editroom::model::bundle::write_trace(dir, &outcomes)?;
         eprintln!("trace: {n} scenes in {}", dir.display());
     }
-    println!("{}", report::SceneSummary::of(last).render(&out.display().to_string()));
-    Ok(())
+    println!("{}", report::SceneSummary::of(last).render(&files.out.display().to_string()));
+    Ok(true)
 }
 
 fn bench_edit(runs: usize, candidates: usize, room: Option<scene::RoomType>, models: Option<PathBuf>) -> anyhow::Result<()> {
@@ -571,6 +612,8 @@ fn eval(args: editroom::eval::EvalArgs) -> anyhow::Result<()> {
     })
     .map_err(anyhow::Error::msg)?;
     bar.finish_and_clear();
-    print!("{}", report.to_markdown());
+    // eval.md: the main table and the side splits' tables.
+    let md = args.out.join(editroom::eval::MARKDOWN_FILE);
+    print!("{}", std::fs::read_to_string(&md).unwrap_or_else(|_| report.to_markdown()));
     Ok(())
 }

@@ -25,6 +25,15 @@ fn references_on_a_bedroom_split() {
     assert!(stdout.contains("| **overall** | exact |") && stdout.contains("| translate | identity |"), "{stdout}");
     assert_eq!(std::fs::read_to_string(out.join("eval.md")).unwrap(), stdout);
     assert!(out.join("test-data/pairs.jsonl").exists() && out.join("test-data/dataset.json").exists());
+    // The forced-conflict split: the exact op collides or leaves the room by construction,
+    // doing nothing never does.
+    assert!(stdout.contains("## Forced conflicts"), "{stdout}");
+    let conflicts: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("conflicts.json")).unwrap()).unwrap();
+    let exact = conflicts["editors"].as_array().unwrap().iter().find(|e| e["editor"] == "exact").unwrap();
+    let pairs = exact["pairs"].as_array().unwrap();
+    assert!(pairs.len() >= 10, "{} forced conflicts", pairs.len());
+    assert!(pairs.iter().all(|p| p["collision"] == true || p["out_of_room"] == true), "{pairs:?}");
+    assert_eq!(num(row(&conflicts, "identity", "overall"), "collision_rate"), 0.0);
 
     let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("eval.json")).unwrap()).unwrap();
     assert_eq!(report["pairs"], 60);

@@ -14,7 +14,7 @@ use std::collections::HashSet;
 use serde::{Deserialize, Serialize};
 
 use crate::data::pairs::EditPair;
-use crate::ops::OpKind;
+use crate::ops::{EditOp, OpKind};
 use crate::scene::collision::{collisions, out_of_room};
 use crate::scene::{Object, Scene};
 
@@ -194,6 +194,95 @@ pub struct SceneScores {
     pub collision: bool,
     /// The output has an object outside the room that the target does not have there.
     pub out_of_room: bool,
+    /// Add: the op's relation holds between the new object and its reference in the output's
+    /// scene graph. Translate: the object moved the stated way (within 45° of the direction,
+    /// at least half the distance). `None` for other ops.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relation_ok: Option<bool>,
+    /// Add, replace: the new object's size is a real piece's of its class or within the
+    /// class's 5th–95th percentiles per extent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size_ok: Option<bool>,
+    /// Translate, rotate, scale whose exact result is free: the edited object within 2 cm,
+    /// 2° and 2 % of it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub within_tolerance: Option<bool>,
+    /// Translate, rotate, scale: what the output misses of the request (metres, degrees,
+    /// factor; see `ops::conflict::shortfall`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shortfall: Option<f64>,
+}
+
+/// The tolerances a numeric op is held to: metres, degrees, relative size.
+pub const TOLERANCE: (f32, f32, f32) = (0.02, 2.0, 0.02);
+
+/// The object of `output` the op made or changed: the target by id, else the one object whose
+/// id the source does not have.
+pub fn changed_object<'a>(source: &Scene, op: &EditOp, output: &'a Scene) -> Option<&'a Object> {
+    if let Some(t) = op.target().and_then(|t| output.get(t)) {
+        if !matches!(op, EditOp::Replace { .. }) || t.category == op_category(op).unwrap_or(t.category) {
+            return Some(t);
+        }
+    }
+    let mut new = output.objects.iter().filter(|o| source.get(&o.id).is_none());
+    match (new.next(), new.next()) {
+        (Some(o), None) => Some(o),
+        _ => None,
+    }
+}
+
+fn op_category(op: &EditOp) -> Option<crate::scene::Category> {
+    match op {
+        EditOp::Add { category, .. } | EditOp::Replace { category, .. } => Some(*category),
+        _ => None,
+    }
+}
+
+/// Whether `got` is within [`TOLERANCE`] of `want`.
+pub fn within_tolerance(got: &Object, want: &Object) -> bool {
+    let (dm, dd, ds) = TOLERANCE;
+    let shift = ((got.position[0] - want.position[0]).powi(2) + (got.position[1] - want.position[1]).powi(2) + (got.position[2] - want.position[2]).powi(2)).sqrt();
+    let yaw = crate::ops::wrap_degrees(got.yaw - want.yaw).abs();
+    let size = (0..3).all(|k| (got.size[k] / want.size[k].max(1e-6) - 1.0).abs() <= ds + 1e-4);
+    shift <= dm + 1e-4 && yaw <= dd + 1e-3 && size
+}
+
+/// The designer's measures of `output` for `op` on `source` (see [`SceneScores`]); `exact` is
+/// the op's exact result for numeric ops (`ops::conflict::exact_numeric`).
+pub fn designer_scores(source: &Scene, op: &EditOp, output: &Scene, exact: Option<&Object>) -> (Option<bool>, Option<bool>, Option<bool>) {
+    let got = changed_object(source, op, output);
+    let relation_ok = match op {
+        EditOp::Add { relation, reference, .. } => Some(match (got, output.get(reference)) {
+            (Some(o), Some(r)) => crate::ops::place::relation_holds(o, r, *relation),
+            _ => false,
+        }),
+        EditOp::Translate { target, direction, distance } => Some(match (got, source.get(target)) {
+            (Some(o), Some(s)) => {
+                let v = direction.vector();
+                let (dx, dz) = (o.position[0] - s.position[0], o.position[2] - s.position[2]);
+                let along = dx * v[0] + dz * v[1];
+                let perp = (dx * v[1] - dz * v[0]).abs();
+                along >= 0.5 * distance && perp <= along
+            }
+            _ => false,
+        }),
+        _ => None,
+    };
+    let size_ok = match op {
+        EditOp::Add { category, .. } | EditOp::Replace { category, .. } => {
+            Some(got.is_some_and(|o| o.category == *category && crate::data::sizes::plausible_size(o.category, o.size)))
+        }
+        _ => None,
+    };
+    let within = match (op, exact) {
+        (EditOp::Translate { .. } | EditOp::Rotate { .. } | EditOp::Scale { .. }, Some(want)) => {
+            let skip = source.index_of(&want.id);
+            let free = crate::ops::conflict::is_free(source, want, skip);
+            free.then(|| got.is_some_and(|o| within_tolerance(o, want)))
+        }
+        _ => None,
+    };
+    (relation_ok, size_ok, within)
 }
 
 fn identical_box(a: &Object, b: &Object) -> bool {
@@ -275,7 +364,19 @@ pub fn score_pair(pair: &EditPair, output: &Scene, similarity: Option<Similarity
         }
         Some(ratio(s, tgt_objs.len(), gen_objs.is_empty()))
     });
+    let exact = crate::ops::conflict::exact_numeric(&pair.source, &pair.op);
+    let (relation_ok, size_ok, within_tolerance) = designer_scores(&pair.source, &pair.op, output, exact.as_ref());
+    let shortfall = match (&pair.op, pair.op.target().and_then(|t| pair.source.get(t))) {
+        (EditOp::Translate { .. } | EditOp::Rotate { .. } | EditOp::Scale { .. }, Some(src)) => {
+            Some(changed_object(&pair.source, &pair.op, output).map_or(f64::NAN, |o| crate::ops::conflict::shortfall(&pair.op, src, o) as f64))
+        }
+        _ => None,
+    };
     SceneScores {
+        shortfall: shortfall.filter(|v| v.is_finite()),
+        relation_ok,
+        size_ok,
+        within_tolerance,
         iou: ratio(sum, tgt_objs.len(), gen_objs.is_empty()),
         s_iou,
         symmetric_iou: ratio(sum, gen_objs.len().max(tgt_objs.len()), true),

@@ -5,13 +5,17 @@
 //!   collisions, new objects outside the room).
 //! * [`Editor`]: anything that turns an edit pair's source into an output scene. Two references
 //!   ship here: [`Identity`] (no edit at all) and [`Exact`] (the op applied geometrically with its
-//!   true parameters). [`build_editor`] makes one by name; the model editor plugs in there.
+//!   true parameters). [`build_editor`] makes one by name; the model editor and the
+//!   [`placer`] baseline plug in there.
+//! * [`splits`]: the forced-conflict and hand-made-room splits beside the generated one.
 //! * [`evaluate`]: runs editors over pairs and aggregates per op kind and overall into an
 //!   [`EvalReport`] (markdown table and JSON).
 //! * [`run`]: the `editroom eval` command: held-out split, editors, report files.
 
 pub mod metrics;
+pub mod placer;
 pub mod report;
+pub mod splits;
 
 pub use metrics::{BoxedSimilarity, SceneScores, Similarity, greedy_match, iou_3d, score_pair};
 pub use report::{EditorReport, EvalReport, PairScore, Row};
@@ -30,7 +34,7 @@ use crate::scene::{RoomType, Scene};
 pub const DEFAULT_TEST_SEED: u64 = 0x7E57_5EED;
 
 /// The editors [`build_editor`] knows, in the order they are listed in help and errors.
-pub const EDITOR_NAMES: &[&str] = &["identity", "exact", "model"];
+pub const EDITOR_NAMES: &[&str] = &["identity", "exact", "placer", "model"];
 
 /// A scene editor under evaluation: the pair's source scene and op/command in, a scene out.
 pub trait Editor {
@@ -125,7 +129,12 @@ impl Editor for ModelEditor {
         let opts = crate::model::editor::EditOptions { seed: self.opts.seed.wrapping_add(self.count), ..self.opts.clone() };
         self.count += 1;
         let out = self.models.edit_all(&pair.source, std::slice::from_ref(&pair.op), &opts, &mut |_| {}).map_err(|e| e.to_string())?;
-        out.into_iter().last().map(|o| o.scene).ok_or_else(|| "no outcome".to_string())
+        let last = out.into_iter().last().ok_or_else(|| "no outcome".to_string())?;
+        // As `editroom edit` does: no free result is no result (exit 3).
+        if !last.valid {
+            return Err(format!("no feasible result: {}", last.report.message));
+        }
+        Ok(last.scene)
     }
 }
 
@@ -134,6 +143,7 @@ pub fn build_editor(name: &str, opts: &EditorOptions) -> Result<Box<dyn Editor>,
     match name {
         "identity" => Ok(Box::new(Identity)),
         "exact" => Ok(Box::new(Exact)),
+        "placer" => Ok(Box::new(placer::Placer)),
         "model" => Ok(Box::new(ModelEditor::new(opts)?)),
         _ => Err(format!("unknown editor \"{name}\" (expected one of: {})", EDITOR_NAMES.join(", "))),
     }
@@ -248,6 +258,10 @@ pub struct EvalArgs {
     pub models: PathBuf,
     pub candidates: usize,
     pub settle: bool,
+    /// Hand-made rooms to evaluate beside the generated split (`tests/data/rooms`).
+    pub rooms: Option<PathBuf>,
+    /// Forced-conflict cases (0: none).
+    pub conflicts: usize,
 }
 
 /// The folder under `out` the held-out split is generated into.
@@ -278,14 +292,41 @@ pub fn run(args: &EvalArgs, progress: &mut dyn FnMut(&str, usize, usize)) -> Res
     report.settings.insert("settle".into(), if args.settle { "on" } else { "off" }.into());
     report.settings.insert("test data".into(), data.display().to_string());
     report.notes.extend(note);
-    write_report(&report, &args.out)?;
+    let mut extra = String::new();
+    for (name, title, split) in side_splits(args, &pairs)? {
+        if split.is_empty() {
+            continue;
+        }
+        let mut refs: Vec<&mut dyn Editor> = editors.iter_mut().map(|e| -> &mut dyn Editor { &mut **e }).collect();
+        let mut r = evaluate(&split, &mut refs, None, &mut |d, t| progress(name, d, t));
+        r.settings = report.settings.clone();
+        extra += &format!("\n## {title}\n\n{}", r.to_markdown().split_once("\n\n").map_or(String::new(), |x| x.1.to_string()));
+        let path = args.out.join(format!("{name}.json"));
+        crate::atomic_file::write_atomic(&path, r.to_json().as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    write_report(&report, &args.out, &extra)?;
     Ok(report)
 }
 
-/// Writes `dir/eval.md` and `dir/eval.json` atomically.
-pub fn write_report(report: &EvalReport, dir: &Path) -> Result<(), String> {
+/// The forced-conflict and hand-made-room splits (name, title, pairs) the arguments ask for.
+fn side_splits(args: &EvalArgs, pairs: &[EditPair]) -> Result<Vec<(&'static str, String, Vec<EditPair>)>, String> {
+    let mut out = Vec::new();
+    if args.conflicts > 0 {
+        let split = splits::forced_conflicts(pairs, args.conflicts, args.seed);
+        out.push(("conflicts", format!("Forced conflicts ({} ops whose exact result collides or leaves the room; target = the source)", split.len()), split));
+    }
+    if let Some(dir) = &args.rooms {
+        let split = splits::handmade(dir, args.room, args.seed)?;
+        out.push(("handmade", format!("Hand-made rooms ({}, {} ops; adds: target = the source)", dir.display(), split.len()), split));
+    }
+    Ok(out)
+}
+
+/// Writes `dir/eval.md` (with `extra` markdown after the main table) and `dir/eval.json`
+/// atomically.
+pub fn write_report(report: &EvalReport, dir: &Path, extra: &str) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    for (name, text) in [(MARKDOWN_FILE, report.to_markdown()), (JSON_FILE, report.to_json())] {
+    for (name, text) in [(MARKDOWN_FILE, report.to_markdown() + extra), (JSON_FILE, report.to_json())] {
         let path = dir.join(name);
         crate::atomic_file::write_atomic(&path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     }

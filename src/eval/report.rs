@@ -42,6 +42,16 @@ pub struct Row {
     pub out_of_room_rate: Option<f64>,
     /// Median wall time of one edit, in milliseconds.
     pub median_ms: Option<f64>,
+    /// Shares of the pairs where the measure applies (see `SceneScores`).
+    #[serde(default)]
+    pub relation_accuracy: Option<f64>,
+    #[serde(default)]
+    pub size_plausibility: Option<f64>,
+    #[serde(default)]
+    pub feasible_accuracy: Option<f64>,
+    /// Mean of the pairs' shortfall (translate m, rotate °, scale factor).
+    #[serde(default)]
+    pub mean_shortfall: Option<f64>,
 }
 
 fn mean(v: impl Iterator<Item = f64>) -> Option<f64> {
@@ -51,6 +61,10 @@ fn mean(v: impl Iterator<Item = f64>) -> Option<f64> {
         n += 1;
     }
     (n > 0).then(|| s / n as f64)
+}
+
+fn share(v: impl Iterator<Item = bool>) -> Option<f64> {
+    mean(v.map(|b| if b { 1.0 } else { 0.0 }))
 }
 
 fn median(mut v: Vec<f64>) -> Option<f64> {
@@ -83,6 +97,10 @@ impl Row {
             collision_rate: rate(|s| s.collision),
             out_of_room_rate: rate(|s| s.out_of_room),
             median_ms: median(scores.iter().map(|p| p.ms).collect()),
+            relation_accuracy: share(scores.iter().filter_map(|p| p.scores.relation_ok)),
+            size_plausibility: share(scores.iter().filter_map(|p| p.scores.size_ok)),
+            feasible_accuracy: share(scores.iter().filter_map(|p| p.scores.within_tolerance)),
+            mean_shortfall: mean(scores.iter().filter_map(|p| p.scores.shortfall)),
         }
     }
 }
@@ -171,8 +189,8 @@ impl EvalReport {
         if !self.notes.is_empty() {
             s += "\n";
         }
-        s += "| op | editor | n | failed | IOU | S-IOU | sym. IOU | edited IOU | untouched IOU | collisions | out of room | ms/edit |\n";
-        s += "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        s += "| op | editor | n | failed | IOU | S-IOU | sym. IOU | edited IOU | untouched IOU | relation | size ok | within tol. | shortfall | collisions | out of room | ms/edit |\n";
+        s += "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
         let mut kinds: Vec<&str> = OpKind::ALL.iter().map(|k| k.name()).collect();
         kinds.push("overall");
         for kind in kinds {
@@ -180,7 +198,7 @@ impl EvalReport {
                 let Some(r) = e.row(kind) else { continue };
                 let k = if kind == "overall" { "**overall**".to_string() } else { kind.to_string() };
                 s += &format!(
-                    "| {k} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                    "| {k} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                     e.editor,
                     r.count,
                     r.failed,
@@ -189,6 +207,10 @@ impl EvalReport {
                     f3(r.symmetric_iou),
                     f3(r.edited_iou),
                     f3(r.untouched_iou),
+                    pct(r.relation_accuracy),
+                    pct(r.size_plausibility),
+                    pct(r.feasible_accuracy),
+                    f3(r.mean_shortfall),
                     pct(r.collision_rate),
                     pct(r.out_of_room_rate),
                     ms(r.median_ms),
@@ -201,8 +223,15 @@ impl EvalReport {
               edited IOU: the edited object alone (remove: 1 when it is gone and nothing new \
               appeared). untouched IOU: the objects the op does not name, by id. collisions / out of \
               room: pairs whose output has a collision or an object outside the room that the target \
-              does not. ms/edit: median wall time of one edit. `identity` returns the source \
-              unchanged; `exact` applies the op geometrically with its true parameters.\n";
+              does not. relation: adds whose relation to the reference holds in the output's scene \
+              graph, translates that moved the stated way (within 45°, at least half the distance). \
+              size ok: added or replaced objects at a real piece's size or within their class's \
+              5th–95th size percentiles. within tol.: translate, rotate and scale pairs whose exact \
+              result is free, within 2 cm, 2° and 2 % of it. shortfall: what the output misses of a \
+              numeric request (translate m, rotate °, scale factor). ms/edit: median wall time of one edit. \
+              `identity` returns the source unchanged; `exact` applies the op geometrically with its \
+              true parameters; `placer` applies numeric ops exactly and places adds and replacements \
+              by a geometric rule at the class's median size.\n";
         s
     }
 

@@ -3,13 +3,14 @@
 //! retrieval of descriptions for new or replaced objects and a report after every denoising
 //! step.
 //!
-//! Two modes. `Regenerate` is the paper's: every target node and box is denoised from noise.
+//! Two modes. `Regenerate` is the paper's: every target box is denoised from noise (untouched
+//! nodes keep their class, codes and relations, so an object never turns into another).
 //! `Preserve` (the app's default) holds what the op does not touch: untouched objects keep
-//! their class, codes, mutual relations and boxes exactly; the edited object keeps the class
-//! the op names, and only the box dimensions the op changes are generated (a translate the
-//! coordinate along its direction, a rotate the yaw, a scale the size and height; add and
-//! replace the whole box). Several candidates are sampled in one batch and the first without collision or
-//! out-of-room parts is kept.
+//! their boxes exactly too. In both, the op's own contract is held (`model::placement`): a
+//! numeric op whose exact result is free is pinned there; one in conflict samples the box
+//! dimensions it changes beside geometric alternatives, and the free one closest to the request
+//! wins; an added or replacing object has the real size of the piece matching its description,
+//! and an add stands where the relation holds. Every op ends in a conflict report.
 
 use std::sync::Arc;
 
@@ -24,9 +25,10 @@ use super::encode::{op_target_slots, slot_anchors, slot_boxes, slot_graph, untou
 use super::graph_diffusion::{GraphDiffusion, GraphMode, GraphSampleOptions, GraphTensors, SlotGraph};
 use super::layout_diffusion::{boxes_tensor, BoxNormalizer, LayoutDiffusion, LayoutMeta, LayoutMode, LayoutSampleOptions, LayoutSamplerKind, BOX_DIM};
 use super::object_codes::ObjectCodes;
+use super::placement::{choose, Candidate, Pin, Plan};
 use super::{Condition, StepReport};
+use crate::ops::conflict::OpReport;
 use crate::ops::{template, wrap_degrees, Direction, EditOp, OpKind};
-use crate::scene::collision;
 use crate::scene::{Object, Scene};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
@@ -74,7 +76,8 @@ pub struct EditOptions {
     pub layout_steps: Option<usize>,
     /// DDPM instead of the default DDIM for the layout.
     pub ddpm: bool,
-    /// Candidates sampled in one batch; the first valid one is kept.
+    /// Candidates sampled for an op in conflict (in one batch), or in regenerate mode (one
+    /// first, the rest when it is not free); the free one closest to the request is kept.
     pub candidates: usize,
     /// An edited object that pokes out of the room or into a neighbour by a little (a shift of
     /// ≤ `SETTLE_MAX_SHIFT` fixes it) is moved by the smallest such shift before the candidate is
@@ -116,9 +119,30 @@ pub struct EditOutcome {
     pub changed: Option<String>,
     pub notes: Vec<String>,
     pub trace: Vec<TraceStep>,
-    /// Which candidate was kept, and whether it was free of collisions and inside the room.
+    /// Which candidate was kept (geometric alternatives first, then model samples), and
+    /// whether it was free of collisions and inside the room.
     pub candidate: usize,
     pub valid: bool,
+    /// What was asked, what was done, what stood in the way (`edit --report`).
+    pub report: OpReport,
+}
+
+/// The slot form of a scene and an op, as both models read it.
+struct Inputs {
+    op: EditOp,
+    /// Slots in use (the scene's objects plus one free slot) and source objects.
+    n: usize,
+    ns: usize,
+    text: String,
+    gopv: Vec<f32>,
+    lopv: Vec<f32>,
+    flags: Vec<f32>,
+    /// Slots the op leaves as they are.
+    keep: Vec<bool>,
+    src_graph: SlotGraph,
+    src_rows: Vec<Option<[f32; BOX_DIM]>>,
+    anchor_rows: Vec<Option<[f32; BOX_DIM]>>,
+    tslot: Option<usize>,
 }
 
 /// The two diffusion models of one room type, with their tokenizers and the object codes.
@@ -188,11 +212,54 @@ impl RoomEditor {
     }
 
     /// Edits `scene` with one op. Fails on an invalid op or a scene with more objects than the
-    /// model has slots; never changes `scene`.
+    /// model has slots; never changes `scene`. The outcome's report says what was asked, what
+    /// was done and what stood in the way; `valid` is false when no candidate was free.
     pub fn edit(&self, scene: &Scene, op: &EditOp, opts: &EditOptions, progress: &mut dyn FnMut(EditProgress)) -> Result<EditOutcome> {
+        let inputs = self.inputs(scene, op)?;
+        let plan = Plan::new(scene, op);
+        let c = opts.candidates.max(1);
+        let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+        // Preserve mode decides most ops with one sample: a free numeric result is pinned, a
+        // replacement stands on the old spot, an add that misses its relation is moved to the
+        // nearest spot where it holds (more samples bought nothing there: bedroom add edited
+        // IOU 0.239 with one, 0.237 with four, at twice the time). A numeric op in conflict
+        // samples every candidate at once beside the geometric alternatives. Regenerate mode
+        // samples one first and the others only when it is not free.
+        let rounds: Vec<usize> = match opts.mode {
+            _ if plan.in_conflict() => vec![c],
+            EditMode::Regenerate if c > 1 => vec![1, c - 1],
+            _ => vec![1],
+        };
+        let mut candidates: Vec<Candidate> = plan.geometric(scene);
+        // Per round: the index of its first candidate, and its graph and layout step reports.
+        let mut rounds_run: Vec<(usize, Vec<StepReport>, Vec<StepReport>)> = Vec::new();
+        let mut notes = Vec::new();
+        for rc in rounds {
+            let first = candidates.len();
+            let (graph_reports, layout_reports) = self.sample_round(scene, &inputs, &plan, opts, rc, &mut rng, &mut notes, &mut candidates, progress)?;
+            rounds_run.push((first, graph_reports, layout_reports));
+            if candidates[first..].iter().any(|c| c.rejected.is_none()) {
+                break;
+            }
+        }
+        let kept = choose(&candidates).expect("at least one candidate");
+        let report = plan.report(scene, &candidates, kept);
+        // The trace of the kept sample (of the first sample when a geometric alternative won).
+        let trace = match rounds_run.iter().rev().find(|r| kept >= r.0).or(rounds_run.first()) {
+            Some((first, g, l)) => self.trace(scene, g, l, kept.saturating_sub(*first), &inputs.src_rows, &self.layout_meta.normalizer),
+            None => Vec::new(),
+        };
+        if !report.feasible {
+            notes.push(format!("all {} candidates collide or leave the room: {}", candidates.len(), report.message));
+        }
+        let Candidate { scene: out, changed, .. } = candidates.swap_remove(kept);
+        Ok(EditOutcome { scene: out, changed, notes, trace, candidate: kept, valid: report.feasible, report })
+    }
+
+    /// The slot form of the scene and op that both models read.
+    fn inputs(&self, scene: &Scene, op: &EditOp) -> Result<Inputs> {
         op.validate(scene).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
-        let gcfg = self.graph.config();
-        let lcfg = self.layout.config();
+        let (gcfg, lcfg) = (self.graph.config(), self.layout.config());
         let room = scene.room.room_type;
         if room != gcfg.room_type {
             candle_core::bail!("this editor is for {} rooms, the scene is a {}", gcfg.room_type.name(), room.name());
@@ -205,126 +272,175 @@ impl RoomEditor {
         // One op changes at most one slot, and an add fills slot `ns`: the slots after it would
         // stay empty, so they are left out (attention and edges cost the square of the slots).
         let n = (ns + 1).min(max);
-        let dev = Device::Cpu;
-        let c = opts.candidates.max(1);
-        let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
         let slots: Vec<usize> = (0..ns).collect();
         let code_fn = |o: &Object| self.codes.codes(o);
         let src_graph = slot_graph(gcfg, scene, &slots, &code_fn).map_err(candle_core::Error::Msg)?.truncated(n);
-        let norm = &self.layout_meta.normalizer;
-        let src_rows = slot_boxes(n, scene, &slots, norm);
+        let src_rows = slot_boxes(n, scene, &slots, &self.layout_meta.normalizer);
         let anchor_rows = slot_anchors(&src_rows, op, scene, &slots);
-        let text = template(op, scene);
-        let (gopv, lopv) = (op_vector_for(gcfg, op), op_vector_for(lcfg, op));
         let (tslot, rslot) = op_target_slots(op, scene, &slots);
-        let flags = node_flags(n, tslot, rslot);
-        let preserve = opts.mode == EditMode::Preserve;
-        let keep = untouched_slots(n, scene, &slots, op);
-        let mut notes = Vec::new();
-        // One candidate first (the common case: it is valid); if it collides or leaves the
-        // room, the remaining candidates in one batch.
-        let rounds: Vec<usize> = if c == 1 { vec![1] } else { vec![1, c - 1] };
-        // (index over all candidates, index in its round, scene, changed id, problems, its round's reports)
-        type Best = (usize, usize, Scene, Option<String>, usize, Vec<StepReport>, Vec<StepReport>);
-        let mut best: Option<Best> = None;
-        let mut tried = 0;
-        let mut settled = 0;
-        for rc in rounds {
-            let source = GraphTensors::from_slots(&vec![src_graph.clone(); rc], &dev)?;
-            let source_boxes = boxes_tensor(&vec![src_rows.clone(); rc], &dev)?;
-            let anchors = boxes_tensor(&vec![anchor_rows.clone(); rc], &dev)?;
+        Ok(Inputs {
+            op: op.clone(),
+            n,
+            ns,
+            text: template(op, scene),
+            gopv: op_vector_for(gcfg, op),
+            lopv: op_vector_for(lcfg, op),
+            flags: node_flags(n, tslot, rslot),
+            keep: untouched_slots(n, scene, &slots, op),
+            src_graph,
+            src_rows,
+            anchor_rows,
+            tslot,
+        })
+    }
 
-            // 1. Target graph.
-            let mut graph_reports: Vec<StepReport> = Vec::new();
-            let gopts = GraphSampleOptions {
-                steps: opts.graph_steps.unwrap_or(gcfg.graph_sample_steps).clamp(1, gcfg.graph_steps),
-                ..GraphSampleOptions::from_config(gcfg)
-            };
-            let gcond = self.condition(&self.graph_tok, gcfg.op_conditioning, &text, &gopv, &flags, rc)?;
-            let keep_b = vec![keep.clone(); rc];
-            let gmode = if preserve { GraphMode::Preserve(&keep_b) } else { GraphMode::Regenerate };
-            let mut graphs = self.graph.sample(&source, &gcond, gmode, &gopts, &mut rng, &mut |r| {
-                progress(EditProgress { stage: "graph", report: r.clone() });
-                graph_reports.push(r);
-            })?;
-            if preserve {
-                let fixed = graphs.iter_mut().map(|g| self.project_op(g, &src_graph, op, tslot)).filter(|&f| f).count();
-                if fixed > 0 {
-                    notes.push(format!("graph: the op's class was imposed on {fixed} of {rc} candidates"));
-                }
-            }
+    /// One batch of `rc` candidates through both models; each becomes a [`Candidate`].
+    /// Returns the round's graph and layout step reports.
+    #[allow(clippy::too_many_arguments)]
+    fn sample_round(
+        &self,
+        scene: &Scene,
+        inputs: &Inputs,
+        plan: &Plan,
+        opts: &EditOptions,
+        rc: usize,
+        rng: &mut ChaCha8Rng,
+        notes: &mut Vec<String>,
+        out: &mut Vec<Candidate>,
+        progress: &mut dyn FnMut(EditProgress),
+    ) -> Result<(Vec<StepReport>, Vec<StepReport>)> {
+        let (graphs, graph_reports) = self.sample_graph(inputs, opts, rc, rng, notes, progress)?;
+        let k = self.graph.config().code_len;
+        let pins: Vec<Pin> = graphs
+            .iter()
+            .map(|g| {
+                let retrieved = inputs.tslot.and_then(|t| self.retrieved(g, t, k, plan));
+                plan.pin(scene, plan.new_object(scene, retrieved).as_ref())
+            })
+            .collect();
+        let (boxes, layout_reports) = self.sample_layout(inputs, opts, &graphs, &pins, rng, progress)?;
+        let norm = &self.layout_meta.normalizer;
+        let settle = opts.settle.then_some(SETTLE_MAX_SHIFT);
+        for (ci, g) in graphs.iter().enumerate() {
+            let rows: Vec<[f32; BOX_DIM]> = (0..inputs.n).map(|s| boxes[(ci * inputs.n + s) * BOX_DIM..][..BOX_DIM].try_into().unwrap()).collect();
+            let hold = self.assemble_hold(inputs, opts.mode, g, &pins[ci]);
+            let (assembled, changed) = self.assemble(scene, &plan.op, g, &rows, &hold, norm, inputs.tslot);
+            out.push(plan.finish(scene, assembled, changed, &pins[ci], settle, opts.mode == EditMode::Regenerate));
+        }
+        Ok((graph_reports, layout_reports))
+    }
 
-            // 2. Target layout.
-            let mut layout_reports: Vec<StepReport> = Vec::new();
-            let target = GraphTensors::from_slots(&graphs, &dev)?;
-            let hold: Vec<Vec<[bool; BOX_DIM]>> = graphs
-                .iter()
-                .map(|g| {
-                    (0..n)
-                        .map(|s| {
-                            let same_class = s < ns && g.classes[s] == src_graph.classes[s];
-                            if preserve && keep[s] && same_class {
-                                [true; BOX_DIM]
-                            } else if preserve && Some(s) == tslot && same_class {
-                                changed_dims(op).map(|ch| !ch)
-                            } else {
-                                [false; BOX_DIM]
-                            }
-                        })
-                        .collect()
-                })
-                .collect();
-            let boxes = if preserve && op.kind() == OpKind::Remove {
-                source_boxes.clone()
-            } else {
-                let lopts = LayoutSampleOptions {
-                    steps: opts.layout_steps.unwrap_or(lcfg.layout_sample_steps).clamp(1, lcfg.layout_train_steps),
-                    sampler: if opts.ddpm { LayoutSamplerKind::Ddpm } else { LayoutSamplerKind::Ddim },
-                    ..LayoutSampleOptions::from_config(lcfg)
-                };
-                let lcond = self.condition(&self.layout_tok, lcfg.op_conditioning, &text, &lopv, &flags, rc)?;
-                let lmode = if preserve { LayoutMode::PreserveDims(&hold) } else { LayoutMode::Regenerate };
-                self.layout.sample(&target, &source, &source_boxes, &anchors, &lcond, lmode, &lopts, &mut rng, &mut |r| {
-                    progress(EditProgress { stage: "layout", report: r.clone() });
-                    layout_reports.push(r);
-                })?
-            };
-            let boxes: Vec<f32> = boxes.flatten_all()?.to_vec1::<f32>()?;
+    /// What the graph model's codes retrieve for the op's target slot: a real description and
+    /// its size (used when the op gives no description).
+    fn retrieved(&self, g: &SlotGraph, t: usize, k: usize, plan: &Plan) -> Option<(String, [f32; 3])> {
+        let category = match &plan.op {
+            EditOp::Add { category, .. } | EditOp::Replace { category, .. } => *category,
+            _ => return None,
+        };
+        let hint = crate::data::sizes::sizes_of(category).map(|s| s.median).unwrap_or([0.5; 3]);
+        self.codes.retrieve(category, &g.codes[t * k..(t + 1) * k], hint).map(|o| (o.description.clone(), o.size))
+    }
 
-            // 3. Scenes; keep the first valid candidate, else the one with the fewest problems.
-            for (ci, g) in graphs.iter().enumerate() {
-                let rows: Vec<[f32; BOX_DIM]> = (0..n).map(|s| boxes[(ci * n + s) * BOX_DIM..][..BOX_DIM].try_into().unwrap()).collect();
-                let (mut out, changed) = self.assemble(scene, op, g, &rows, &hold[ci], norm, tslot);
-                if opts.settle {
-                    if let Some(i) = changed.as_deref().and_then(|id| out.index_of(id)) {
-                        if let Some(moved) = collision::settled(&out, i, SETTLE_MAX_SHIFT) {
-                            out.objects[i] = moved;
-                            settled += 1;
-                        }
-                    }
+    /// The target graph of `rc` candidates (preserve mode: the op's class imposed). Untouched
+    /// nodes keep their class, codes and relations in both modes: regenerate changes only the
+    /// layout of what the op does not name.
+    fn sample_graph(
+        &self,
+        inputs: &Inputs,
+        opts: &EditOptions,
+        rc: usize,
+        rng: &mut ChaCha8Rng,
+        notes: &mut Vec<String>,
+        progress: &mut dyn FnMut(EditProgress),
+    ) -> Result<(Vec<SlotGraph>, Vec<StepReport>)> {
+        let gcfg = self.graph.config();
+        let dev = Device::Cpu;
+        let source = GraphTensors::from_slots(&vec![inputs.src_graph.clone(); rc], &dev)?;
+        let gopts = GraphSampleOptions { steps: opts.graph_steps.unwrap_or(gcfg.graph_sample_steps).clamp(1, gcfg.graph_steps), ..GraphSampleOptions::from_config(gcfg) };
+        let gcond = self.condition(&self.graph_tok, gcfg.op_conditioning, &inputs.text, &inputs.gopv, &inputs.flags, rc)?;
+        let keep_b = vec![inputs.keep.clone(); rc];
+        let mut reports = Vec::new();
+        let mut graphs = self.graph.sample(&source, &gcond, GraphMode::Preserve(&keep_b), &gopts, rng, &mut |r| {
+            progress(EditProgress { stage: "graph", report: r.clone() });
+            reports.push(r);
+        })?;
+        let fixed = graphs.iter_mut().map(|g| self.project_op(g, &inputs.src_graph, &inputs.op, inputs.tslot)).filter(|&f| f).count();
+        if fixed > 0 {
+            notes.push(format!("graph: the op's class was imposed on {fixed} of {rc} candidates"));
+        }
+        Ok((graphs, reports))
+    }
+
+    /// The target layout of the candidates `graphs`, each held as its pin says (see
+    /// [`Self::layout_hold`]). Returns the flat boxes `[rc × n × 8]` and the step reports.
+    #[allow(clippy::too_many_arguments)]
+    fn sample_layout(
+        &self,
+        inputs: &Inputs,
+        opts: &EditOptions,
+        graphs: &[SlotGraph],
+        pins: &[Pin],
+        rng: &mut ChaCha8Rng,
+        progress: &mut dyn FnMut(EditProgress),
+    ) -> Result<(Vec<f32>, Vec<StepReport>)> {
+        let (rc, dev, lcfg) = (graphs.len(), Device::Cpu, self.layout.config());
+        let source_boxes = boxes_tensor(&vec![inputs.src_rows.clone(); rc], &dev)?;
+        if opts.mode == EditMode::Preserve && inputs.op.kind() == OpKind::Remove {
+            return Ok((source_boxes.flatten_all()?.to_vec1::<f32>()?, Vec::new()));
+        }
+        let source = GraphTensors::from_slots(&vec![inputs.src_graph.clone(); rc], &dev)?;
+        let anchors = boxes_tensor(&vec![inputs.anchor_rows.clone(); rc], &dev)?;
+        let target = GraphTensors::from_slots(graphs, &dev)?;
+        let (dims, values): (Vec<_>, Vec<_>) = graphs.iter().zip(pins).map(|(g, p)| self.layout_hold(inputs, opts.mode, g, p)).unzip();
+        let values = boxes_tensor(&values, &dev)?;
+        let lopts = LayoutSampleOptions {
+            steps: opts.layout_steps.unwrap_or(lcfg.layout_sample_steps).clamp(1, lcfg.layout_train_steps),
+            sampler: if opts.ddpm { LayoutSamplerKind::Ddpm } else { LayoutSamplerKind::Ddim },
+            ..LayoutSampleOptions::from_config(lcfg)
+        };
+        let lcond = self.condition(&self.layout_tok, lcfg.op_conditioning, &inputs.text, &inputs.lopv, &inputs.flags, rc)?;
+        let mut reports = Vec::new();
+        let mode = LayoutMode::Inpaint { dims: &dims, values: &values };
+        let boxes = self.layout.sample(&target, &source, &source_boxes, &anchors, &lcond, mode, &lopts, rng, &mut |r| {
+            progress(EditProgress { stage: "layout", report: r.clone() });
+            reports.push(r);
+        })?;
+        Ok((boxes.flatten_all()?.to_vec1::<f32>()?, reports))
+    }
+
+    /// Per slot, which box dimensions the layout holds and at what (normalised) values: in
+    /// preserve mode every untouched object at its source box; the op's target as its pin
+    /// says (the whole box, or a new object's size and height), or, unpinned, everything the
+    /// op does not change. Regenerate mode holds only the pin.
+    fn layout_hold(&self, inputs: &Inputs, mode: EditMode, g: &SlotGraph, pin: &Pin) -> (Vec<[bool; BOX_DIM]>, Vec<Option<[f32; BOX_DIM]>>) {
+        let norm = &self.layout_meta.normalizer;
+        let preserve = mode == EditMode::Preserve;
+        let mut dims = vec![[false; BOX_DIM]; inputs.n];
+        let mut values = inputs.src_rows.clone();
+        for s in 0..inputs.n {
+            let same_class = s < inputs.ns && g.classes[s] == inputs.src_graph.classes[s];
+            if Some(s) == inputs.tslot {
+                match pin {
+                    Pin::Whole(o) => (dims[s], values[s]) = ([true; BOX_DIM], Some(norm.normalize(&BoxNormalizer::raw_box(o)))),
+                    Pin::Size(o) => (dims[s], values[s]) = ([false, true, false, true, true, true, false, false], Some(norm.normalize(&BoxNormalizer::raw_box(o)))),
+                    Pin::Free if preserve && same_class => dims[s] = changed_dims(&inputs.op).map(|ch| !ch),
+                    Pin::Free => {}
                 }
-                let bad = problems(&out, changed.as_deref());
-                if best.as_ref().is_none_or(|b| bad < b.4) {
-                    best = Some((tried + ci, ci, out, changed, bad, graph_reports.clone(), layout_reports.clone()));
-                }
-                if bad == 0 {
-                    break;
-                }
-            }
-            tried += rc;
-            if best.as_ref().is_some_and(|b| b.4 == 0) {
-                break;
+            } else if preserve && inputs.keep[s] && same_class {
+                dims[s] = [true; BOX_DIM];
             }
         }
-        let (ci, local, out, changed, bad, graph_reports, layout_reports) = best.expect("at least one candidate");
-        if settled > 0 {
-            notes.push(format!("settle: {settled} candidate(s) moved clear of walls and furniture (≤ {SETTLE_MAX_SHIFT} m)"));
+        (dims, values)
+    }
+
+    /// Which dimensions assembly copies from the source object: the layout's held ones, but
+    /// none for a pinned target (its box comes from the pin when the candidate is finished).
+    fn assemble_hold(&self, inputs: &Inputs, mode: EditMode, g: &SlotGraph, pin: &Pin) -> Vec<[bool; BOX_DIM]> {
+        let (mut dims, _) = self.layout_hold(inputs, mode, g, pin);
+        if let (Some(t), Pin::Whole(_) | Pin::Size(_)) = (inputs.tslot, pin) {
+            dims[t] = [false; BOX_DIM];
         }
-        if bad > 0 {
-            notes.push(format!("all {tried} candidates collide or leave the room; kept the one with the fewest problems ({bad})"));
-        }
-        let trace = self.trace(scene, &graph_reports, &layout_reports, local, &src_rows, norm);
-        Ok(EditOutcome { scene: out, changed, notes, trace, candidate: ci, valid: bad == 0 })
+        dims
     }
 
     /// Makes a sampled graph agree with what the op states (preserve mode): the target slot's
@@ -507,16 +623,6 @@ impl RoomEditor {
     }
 }
 
-/// Collisions involving the changed object plus objects outside the room (0 = valid).
-fn problems(scene: &Scene, changed: Option<&str>) -> usize {
-    let outside = collision::out_of_room(scene).len();
-    let hits = match changed.and_then(|id| scene.index_of(id)) {
-        Some(i) => collision::colliders_of(scene, i).len(),
-        None => 0,
-    };
-    outside + hits
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -594,21 +700,24 @@ mod tests {
             assert!(steps.0 > 0 && steps.0 % 6 == 0, "{op:?}: a report per graph step of each round, got {}", steps.0);
             match &op {
                 EditOp::Translate { target, .. } => {
+                    // The chair stands in the way of the desk's exact move: the kept result
+                    // keeps size, yaw and height, moves left, and says what was in the way.
                     let (a, b) = (s.get(target).unwrap(), out.scene.get(target).unwrap());
-                    assert_eq!((a.size, a.yaw, a.position[1], a.position[2]), (b.size, b.yaw, b.position[1], b.position[2]), "a left move only changes x");
+                    assert_eq!((a.size, a.yaw, a.position[1]), (b.size, b.yaw, b.position[1]));
+                    assert_eq!(out.report.obstacles, vec!["chair-1".to_string()]);
+                    assert!(b.position[0] < a.position[0] - 0.01 && out.valid, "{}", out.report.message);
                 }
                 EditOp::Rotate { target, .. } => {
+                    // The wardrobe stands against the left wall: turned a quarter it pokes out,
+                    // so the exact result is not free and the kept one is shifted clear (≤ the
+                    // conflict shift) or turned less, inside the room, at the same size.
                     let (a, b) = (s.get(target).unwrap(), out.scene.get(target).unwrap());
-                    assert_eq!((a.size, a.position), (b.size, b.position), "a rotate only turns");
-                    // Settling on (it may also change which candidate wins): a rotate still keeps
-                    // the size and height, moves at most SETTLE_MAX_SHIFT, and a valid outcome is
-                    // inside the room.
-                    let r = ed.edit(&s, &op, &EditOptions { settle: true, ..opts.clone() }, &mut |_| {}).unwrap();
-                    let c = r.scene.get(target).unwrap();
-                    let shift = ((c.position[0] - a.position[0]).powi(2) + (c.position[2] - a.position[2]).powi(2)).sqrt();
-                    assert_eq!((c.size, c.position[1]), (a.size, a.position[1]));
-                    assert!(shift <= SETTLE_MAX_SHIFT + 1e-4, "{shift}");
-                    assert!(!r.valid || crate::scene::collision::inside_room(&r.scene.room, c));
+                    assert_eq!(out.report.obstacles, vec!["wall".to_string()]);
+                    assert_eq!((a.size, a.position[1]), (b.size, b.position[1]), "a rotate keeps size and height");
+                    let shift = ((b.position[0] - a.position[0]).powi(2) + (b.position[2] - a.position[2]).powi(2)).sqrt();
+                    assert!(shift <= crate::ops::conflict::MAX_CONFLICT_SHIFT + SETTLE_MAX_SHIFT + 1e-4, "{shift}");
+                    assert!(out.valid && crate::scene::collision::inside_room(&out.scene.room, b), "{}", out.report.message);
+                    assert!(out.report.candidates.iter().filter(|c| c.accepted).count() == 1);
                 }
                 EditOp::Remove { target } => {
                     assert!(out.scene.get(target).is_none());

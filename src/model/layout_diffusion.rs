@@ -213,6 +213,10 @@ pub enum LayoutMode<'a> {
     /// dimension at a time, so an op can regenerate only what it changes (a translate only the
     /// position, a rotate only the yaw).
     PreserveDims(&'a [Vec<[bool; BOX_DIM]>]),
+    /// Like `PreserveDims`, but held at `values` (`[B, N, 8]`, normalised absolute boxes)
+    /// instead of the source boxes: how the editor pins an edited object at the op's exact
+    /// result, or a new one at its real size, while the rest is denoised around it.
+    Inpaint { dims: &'a [Vec<[bool; BOX_DIM]>], values: &'a Tensor },
 }
 
 /// The target-layout denoiser.
@@ -470,10 +474,14 @@ impl LayoutDiffusion {
                 check_mask(p, b, n)?;
                 Some(p.iter().flat_map(|r| r.iter().flat_map(|&x| [u8::from(x); BOX_DIM])).collect())
             }
-            LayoutMode::PreserveDims(p) => {
+            LayoutMode::PreserveDims(p) | LayoutMode::Inpaint { dims: p, .. } => {
                 check_mask(p, b, n)?;
                 Some(p.iter().flat_map(|r| r.iter().flat_map(|d| d.map(u8::from))).collect())
             }
+        };
+        let held_values = match mode {
+            LayoutMode::Inpaint { values, .. } => values,
+            _ => source_boxes,
         };
         let preserve = flags.map(|v| Tensor::from_vec(v, shape, &dev)).transpose()?;
         let hold = |x: &Tensor, value: &Tensor| -> Result<Tensor> {
@@ -485,8 +493,8 @@ impl LayoutDiffusion {
         // Diffused values are relative to the offset; held boxes are the source boxes in that
         // space, and the output is put back in absolute terms with held values copied exactly.
         let offset = self.offset(anchors, target)?;
-        let held = self.to_diffused(source_boxes, offset.as_ref())?;
-        let absolute = |v: &Tensor| -> Result<Tensor> { hold(&self.from_diffused(v, offset.as_ref())?.broadcast_mul(&mask)?, source_boxes) };
+        let held = self.to_diffused(held_values, offset.as_ref())?;
+        let absolute = |v: &Tensor| -> Result<Tensor> { hold(&self.from_diffused(v, offset.as_ref())?.broadcast_mul(&mask)?, held_values) };
         let randn = |rng: &mut dyn rand::RngCore| Tensor::from_vec(randn_vec(rng, b * n * BOX_DIM), shape, &dev);
         let mut x = randn(rng)?.broadcast_mul(&mask)?;
         let total = sampler.timesteps().len();

@@ -34,6 +34,7 @@ pub mod graph_transformer;
 pub mod layers;
 pub mod layout_diffusion;
 pub mod object_codes;
+pub mod placement;
 pub mod minilm;
 pub mod schedule;
 pub mod vqvae;

@@ -1,0 +1,309 @@
+//! From the models' proposals to the object the editor writes (preserve mode), so that an edit
+//! does what the designer said:
+//!
+//! * a translate, rotate or scale whose exact result is free is pinned there (the layout
+//!   diffusion holds the target at the exact box while it denoises the rest); one whose exact
+//!   result collides or leaves the room lets the model propose, beside the geometric
+//!   alternatives (stop short, slide, shift clear, do less), and the free one closest to the
+//!   request wins;
+//! * an added or replacing object gets the real size of the piece of its class that matches the
+//!   description; an add stands where the model proposes when the relation holds there and it
+//!   is free, else at the nearest spot on the relation's side; a replacement stands at the old
+//!   spot (or the nearest free one).
+//!
+//! Every op ends in an [`OpReport`](crate::ops::conflict::OpReport).
+
+use crate::data::sizes::{best_piece, sizes_of};
+use crate::ops::conflict::{self, alternatives, cost, exact_numeric, is_free, obstacles, rejection, CandidateReport, OpReport};
+use crate::ops::place::{place_in_relation, relation_holds, replacement_spot, sensible_yaw, standing_y};
+use crate::ops::{EditOp, OpKind};
+use crate::scene::collision;
+use crate::scene::{Category, Object, Scene};
+
+/// What the layout diffusion holds the op's target at.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Pin {
+    /// Nothing beyond what the op does not change (the op's own dimensions are sampled).
+    Free,
+    /// The whole box: a numeric op's free exact result, a replacement's spot.
+    Whole(Object),
+    /// A new object's real size and standing height; position and yaw are sampled.
+    Size(Object),
+}
+
+/// One candidate result of an op, with where it came from and how far from the request.
+#[derive(Debug, Clone)]
+pub struct Candidate {
+    pub scene: Scene,
+    pub changed: Option<String>,
+    pub source: &'static str,
+    pub cost: f32,
+    /// Why it is not acceptable (collides, outside, relation not met); `None` when it is.
+    pub rejected: Option<String>,
+    /// The shift settling applied, if any.
+    pub settled: Option<[f32; 2]>,
+}
+
+/// What one op asks for, worked out on the source scene before any sampling.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub op: EditOp,
+    /// Index of the op's target in the source scene.
+    pub target: Option<usize>,
+    /// A numeric op's exact result.
+    pub exact: Option<Object>,
+    /// What is in the way of the exact result.
+    pub obstacles: Vec<String>,
+}
+
+impl Plan {
+    pub fn new(scene: &Scene, op: &EditOp) -> Plan {
+        let target = op.target().and_then(|t| scene.index_of(t));
+        let exact = exact_numeric(scene, op);
+        let obstacles = exact.as_ref().map(|e| obstacles(scene, e, target)).unwrap_or_default();
+        Plan { op: op.clone(), target, exact, obstacles }
+    }
+
+    /// A numeric op whose exact result is taken by something.
+    pub fn in_conflict(&self) -> bool {
+        self.exact.is_some() && !self.obstacles.is_empty()
+    }
+
+    /// The new object an add or replace makes, sized as the real piece of its class that best
+    /// matches the op's description (or, without one, `retrieved`: the description and size
+    /// the graph model's codes retrieve), standing on the floor (lamps: hung).
+    pub fn new_object(&self, scene: &Scene, retrieved: Option<(String, [f32; 3])>) -> Option<Object> {
+        let (category, description) = match &self.op {
+            EditOp::Add { category, description, .. } | EditOp::Replace { category, description, .. } => (*category, description.trim()),
+            _ => return None,
+        };
+        let (desc, size) = match (description.is_empty(), retrieved) {
+            (true, Some((d, s))) => (d, s),
+            _ => {
+                let piece = best_piece(category, description);
+                let size = piece.map(|p| p.size_m).or_else(|| sizes_of(category).map(|s| s.median)).unwrap_or([0.5; 3]);
+                let desc = if description.is_empty() { piece.map(|p| p.description.clone()).unwrap_or_default() } else { description.to_string() };
+                (desc, size)
+            }
+        };
+        let id = self.new_id(scene, category);
+        Some(Object { id, category, description: desc, asset: None, position: [0.0, standing_y(scene, category, size), 0.0], size, yaw: 0.0 })
+    }
+
+    fn new_id(&self, scene: &Scene, category: Category) -> String {
+        match (&self.op, self.target) {
+            (EditOp::Replace { .. }, Some(i)) if scene.objects[i].category == category => scene.objects[i].id.clone(),
+            _ => scene.next_id(category),
+        }
+    }
+
+    /// What the layout holds the target at, given the new object (add, replace).
+    pub fn pin(&self, scene: &Scene, new: Option<&Object>) -> Pin {
+        match (&self.op, &self.exact, new) {
+            (_, Some(e), _) if !self.in_conflict() => Pin::Whole(e.clone()),
+            (EditOp::Replace { .. }, _, Some(n)) => match replacement_spot(scene, self.target.expect("validated"), n) {
+                Some(spot) => Pin::Whole(spot),
+                None => Pin::Size(n.clone()),
+            },
+            (EditOp::Add { .. }, _, Some(n)) => Pin::Size(n.clone()),
+            _ => Pin::Free,
+        }
+    }
+
+    /// The candidate a model sample gives: `out` is the assembled scene with the changed
+    /// object `changed` as the layout model left it.
+    ///
+    /// `regenerated`: the untouched objects were denoised too (regenerate mode); those that
+    /// poke out of the room or into the edited object are settled (the model moved them, we
+    /// nudge them clear by at most `settle`).
+    pub fn finish(&self, source: &Scene, mut out: Scene, changed: Option<String>, pin: &Pin, settle: Option<f32>, regenerated: bool) -> Candidate {
+        let Some(i) = changed.as_deref().and_then(|id| out.index_of(id)) else {
+            // A remove: nothing placed.
+            if regenerated {
+                settle_others(&mut out, None, settle.unwrap_or(0.0));
+            }
+            let outside = collision::out_of_room(&out).len();
+            let rejected = (outside > 0).then(|| format!("{outside} object(s) outside the room"));
+            return Candidate { scene: out, changed, source: "model", cost: 0.0, rejected, settled: None };
+        };
+        let proposal = out.objects[i].clone();
+        let (object, source_name, cost_pts, mut settled) = match (&self.op, pin) {
+            (_, Pin::Whole(o)) => {
+                let mut o = o.clone();
+                o.id = proposal.id.clone();
+                let moved = self.target.map_or(0.0, |t| xz_dist(&source.objects[t], &o));
+                let name = if self.exact.is_some() { "exact" } else { "old-spot" };
+                (o, name, if self.exact.is_some() { 0.0 } else { moved * 100.0 }, None)
+            }
+            (EditOp::Add { relation, reference, .. }, Pin::Size(n)) => {
+                let reference = source.get(reference).expect("validated").clone();
+                let mut o = n.clone();
+                o.id = proposal.id.clone();
+                o.position = [proposal.position[0], n.position[1], proposal.position[2]];
+                o.yaw = sensible_yaw(source, o.category, [o.position[0], o.position[2]], Some(&reference));
+                if relation_holds(&o, &reference, *relation) && is_free(source, &o, None) {
+                    (o, "model", 0.0, None)
+                } else if let Some(p) = place_in_relation(source, &o, *relation, &reference, Some([o.position[0], o.position[2]]), None) {
+                    let d = xz_dist(&p, &o);
+                    (p, "relation", d * 100.0, None)
+                } else {
+                    (o, "model", 0.0, None)
+                }
+            }
+            (EditOp::Replace { .. }, Pin::Size(n)) => {
+                let mut o = n.clone();
+                o.id = proposal.id.clone();
+                o.position = [proposal.position[0], n.position[1], proposal.position[2]];
+                o.yaw = proposal.yaw;
+                (o, "model", 0.0, None)
+            }
+            _ => {
+                let (want, src) = (self.exact.as_ref().unwrap_or(&proposal), self.target.map(|t| &source.objects[t]).unwrap_or(&proposal));
+                (proposal.clone(), "model", cost(&self.op, src, want, &proposal), None)
+            }
+        };
+        out.objects[i] = object;
+        if let Some(max) = settle.filter(|_| source_name == "model") {
+            if let Some(moved) = collision::settled(&out, i, max) {
+                settled = Some([moved.position[0] - out.objects[i].position[0], moved.position[2] - out.objects[i].position[2]]);
+                out.objects[i] = moved;
+            }
+        }
+        if regenerated {
+            settle_others(&mut out, Some(i), settle.unwrap_or(0.0));
+        }
+        let cost_pts = match (&self.exact, self.target) {
+            (Some(want), Some(t)) if source_name == "model" => cost(&self.op, &source.objects[t], want, &out.objects[i]),
+            _ => cost_pts,
+        };
+        let rejected = self.rejection(source, &out, i);
+        Candidate { scene: out, changed, source: source_name, cost: cost_pts, rejected, settled }
+    }
+
+    /// Why the changed object `i` of `out` is not acceptable.
+    fn rejection(&self, source: &Scene, out: &Scene, i: usize) -> Option<String> {
+        let o = &out.objects[i];
+        if let (Some(t), Some(_)) = (self.target, &self.exact) {
+            if !conflict::does_some_of(&self.op, &source.objects[t], o) {
+                return Some("does not do any of the op".into());
+            }
+        }
+        if let EditOp::Add { relation, reference, .. } = &self.op {
+            if let Some(r) = out.get(reference).filter(|r| !relation_holds(o, r, *relation)) {
+                let got = crate::scene::graph::relation(o, r).map_or("no relation".to_string(), |g| g.name().to_string());
+                return Some(format!("relation not met ({got} instead of {})", relation.name()));
+            }
+        }
+        let mut others = out.clone();
+        others.objects.remove(i);
+        rejection(&others, o, None).or_else(|| {
+            let outside = collision::out_of_room(out).len();
+            (outside > 0).then(|| format!("{outside} other object(s) outside the room"))
+        })
+    }
+
+    /// The geometric alternatives of a numeric op in conflict, as candidates.
+    pub fn geometric(&self, source: &Scene) -> Vec<Candidate> {
+        let (Some(exact), Some(i)) = (&self.exact, self.target) else { return Vec::new() };
+        if !self.in_conflict() {
+            return Vec::new();
+        }
+        alternatives(source, i, &self.op, exact)
+            .into_iter()
+            .map(|a| {
+                let mut scene = source.clone();
+                let c = cost(&self.op, &source.objects[i], exact, &a.object);
+                scene.objects[i] = a.object;
+                Candidate { scene, changed: Some(source.objects[i].id.clone()), source: a.source, cost: c, rejected: None, settled: None }
+            })
+            .collect()
+    }
+
+    /// The report of the kept candidate among all tried ones.
+    pub fn report(&self, source: &Scene, tried: &[Candidate], kept: usize) -> OpReport {
+        let kept_c = &tried[kept];
+        let achieved = kept_c.changed.as_deref().and_then(|id| kept_c.scene.get(id));
+        let feasible = kept_c.rejected.is_none();
+        let src = self.target.map(|t| &source.objects[t]);
+        let shortfall = match (src, achieved, &self.op) {
+            (Some(s), Some(a), EditOp::Translate { .. } | EditOp::Rotate { .. } | EditOp::Scale { .. }) => conflict::shortfall(&self.op, s, a),
+            (Some(s), Some(a), EditOp::Replace { .. }) => xz_dist(s, a),
+            _ => 0.0,
+        };
+        let candidates: Vec<CandidateReport> = tried
+            .iter()
+            .enumerate()
+            .map(|(k, c)| CandidateReport {
+                source: c.source.to_string(),
+                accepted: k == kept,
+                rejected: if k == kept { None } else { Some(c.rejected.clone().unwrap_or_else(|| "farther from the request".into())) },
+                cost: Some(c.cost),
+            })
+            .collect();
+        let message = self.message(source, kept_c, achieved, feasible);
+        OpReport {
+            requested: self.op.clone(),
+            achieved: achieved.map(conflict::BoxReport::of),
+            shortfall,
+            obstacles: self.obstacles.clone(),
+            candidates,
+            settled: kept_c.settled,
+            feasible,
+            message,
+        }
+    }
+
+    fn message(&self, source: &Scene, kept: &Candidate, achieved: Option<&Object>, feasible: bool) -> String {
+        if !feasible {
+            let why = kept.rejected.clone().unwrap_or_else(|| "objects outside the room".into());
+            let who = if self.obstacles.is_empty() { String::new() } else { format!(" ({} in the way)", self.obstacles.join(", ")) };
+            return format!("no free result found{who}: the best candidate {why}");
+        }
+        match (self.target.map(|t| &source.objects[t]), achieved, &self.exact) {
+            (Some(s), Some(a), Some(e)) => conflict::numeric_message(&self.op, s, e, a, &self.obstacles, if self.in_conflict() { kept.source } else { "exact" }),
+            (_, Some(a), None) => match (&self.op, kept.source) {
+                (EditOp::Add { relation, reference, .. }, "relation") => {
+                    format!("added {} {} {reference} (moved {:.2} m from the model's proposal to make it hold)", a.id, relation.name(), kept.cost / 100.0)
+                }
+                (EditOp::Add { relation, reference, .. }, _) => format!("added {} {} {reference}", a.id, relation.name()),
+                (EditOp::Replace { target, .. }, "old-spot") if kept.cost > 0.0 => {
+                    format!("replaced {target} with {}, moved {:.2} m to fit its real size", a.id, kept.cost / 100.0)
+                }
+                (EditOp::Replace { target, .. }, _) => format!("replaced {target} with {}", a.id),
+                _ => format!("{} done", a.id),
+            },
+            _ if self.op.kind() == OpKind::Remove => format!("removed {}", self.op.target().unwrap_or_default()),
+            _ => "done".into(),
+        }
+    }
+}
+
+/// Every object but `edited` that is outside the room or in the edited object's way, moved
+/// clear by the smallest shift of at most `max` (when one exists).
+fn settle_others(out: &mut Scene, edited: Option<usize>, max: f32) {
+    if max <= 0.0 {
+        return;
+    }
+    for j in 0..out.objects.len() {
+        if Some(j) == edited {
+            continue;
+        }
+        let in_the_way = edited.is_some_and(|i| collision::collides(&out.objects[i], &out.objects[j]));
+        if in_the_way || !collision::inside_room(&out.room, &out.objects[j]) {
+            if let Some(moved) = collision::settled(out, j, max) {
+                out.objects[j] = moved;
+            }
+        }
+    }
+}
+
+fn xz_dist(a: &Object, b: &Object) -> f32 {
+    ((a.position[0] - b.position[0]).powi(2) + (a.position[2] - b.position[2]).powi(2)).sqrt()
+}
+
+/// The best of `candidates`: the acceptable one closest to the request (first on ties), else
+/// the first.
+pub fn choose(candidates: &[Candidate]) -> Option<usize> {
+    let ok = candidates.iter().enumerate().filter(|(_, c)| c.rejected.is_none()).min_by(|a, b| a.1.cost.total_cmp(&b.1.cost)).map(|(i, _)| i);
+    ok.or(if candidates.is_empty() { None } else { Some(0) })
+}

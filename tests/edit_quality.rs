@@ -1,0 +1,170 @@
+//! The editor judged as a designer judges an edit, with the shipped models: numbers honoured
+//! where the exact result is free, adds in the requested relation at a real size, replacements
+//! on the old spot, conflicts resolved and reported (never silently), exit 3 when nothing is
+//! free. On the bundled rooms and on the hand-made rooms of `tests/data/rooms` (not from our
+//! generator).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use editroom::eval::metrics::{changed_object, within_tolerance};
+use editroom::eval::splits;
+use editroom::model::bundle::{models_dir, Models};
+use editroom::model::editor::EditOptions;
+use editroom::ops::conflict::is_free;
+use editroom::ops::place::relation_holds;
+use editroom::ops::{EditOp, OpKind};
+use editroom::scene::{Category, RoomType, Scene};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn bundled(room: &str) -> Scene {
+    editroom::scene::load(&root().join(format!("assets/scenes/{room}.room.json"))).unwrap()
+}
+
+fn edit(models: &mut Models, scene: &Scene, op: &EditOp) -> editroom::model::editor::EditOutcome {
+    let editor = models.editor(scene.room.room_type).unwrap();
+    editor.edit(scene, op, &EditOptions { seed: 3, ..Default::default() }, &mut |_| {}).unwrap()
+}
+
+#[test]
+fn numeric_ops_on_hand_made_rooms_are_within_tolerance() {
+    let mut models = Models::load(&models_dir()).unwrap();
+    let mut n = 0;
+    for room in RoomType::ALL {
+        let pairs = splits::handmade(&root().join("tests/data/rooms"), room, 11).unwrap();
+        // Every third op (a dozen per room type) keeps the test short in debug builds.
+        for p in pairs.iter().filter(|p| matches!(p.op.kind(), OpKind::Translate | OpKind::Rotate | OpKind::Scale)).step_by(3).take(12) {
+            let out = edit(&mut models, &p.source, &p.op);
+            let want = p.target.get(p.op.target().unwrap()).unwrap();
+            let got = changed_object(&p.source, &p.op, &out.scene).unwrap();
+            assert!(within_tolerance(got, want), "{}: {:?}\nwant {want:?}\ngot  {got:?}", p.id, p.op);
+            assert!(out.valid && out.report.feasible && out.report.obstacles.is_empty(), "{}: {}", p.id, out.report.message);
+            for o in p.source.objects.iter().filter(|o| o.id != want.id) {
+                assert_eq!(out.scene.get(&o.id), Some(o), "{}: {} moved", p.id, o.id);
+            }
+            n += 1;
+        }
+    }
+    assert!(n >= 24, "only {n} numeric ops");
+}
+
+#[test]
+fn adds_on_hand_made_rooms_hold_their_relation_at_a_real_size() {
+    let mut models = Models::load(&models_dir()).unwrap();
+    let (mut n, mut held) = (0, 0);
+    for room in RoomType::ALL {
+        for p in splits::handmade(&root().join("tests/data/rooms"), room, 11).unwrap().iter().filter(|p| p.op.kind() == OpKind::Add) {
+            let EditOp::Add { category, relation, reference, description } = &p.op else { unreachable!() };
+            let out = edit(&mut models, &p.source, &p.op);
+            let new = changed_object(&p.source, &p.op, &out.scene).unwrap();
+            assert_eq!(new.category, *category);
+            assert!(editroom::data::sizes::plausible_size(new.category, new.size), "{}: {:?}", p.id, new.size);
+            assert_eq!(&new.description, description);
+            let i = out.scene.index_of(&new.id).unwrap();
+            assert!(is_free(&out.scene, new, Some(i)), "{}: the new {} collides or is outside", p.id, new.id);
+            n += 1;
+            held += usize::from(relation_holds(new, out.scene.get(reference).unwrap(), *relation));
+        }
+    }
+    assert!(n >= 16, "only {n} adds");
+    assert!(held as f64 >= 0.95 * n as f64, "relation held for {held} of {n} adds");
+}
+
+#[test]
+fn the_issue_examples() {
+    let mut models = Models::load(&models_dir()).unwrap();
+    // "scale the coffee table by 1.3": ×1.3 on all three extents.
+    let living = bundled("living_room");
+    let table = living.objects.iter().find(|o| o.category == Category::CoffeeTable).unwrap().clone();
+    let out = edit(&mut models, &living, &EditOp::Scale { target: table.id.clone(), factor: 1.3 });
+    let got = out.scene.get(&table.id).unwrap();
+    if out.report.obstacles.is_empty() {
+        for k in 0..3 {
+            let f = got.size[k] / table.size[k];
+            assert!((f - 1.3).abs() <= 0.026, "extent {k}: ×{f}");
+        }
+    }
+    // "add a small round wooden stool in front of the armchair" (living room).
+    let arm = living.objects.iter().find(|o| o.category == Category::Armchair).unwrap().id.clone();
+    for (scene, relation, reference) in [
+        (&living, editroom::scene::graph::Relation::InFrontOf, arm),
+        (&bundled("dining_room"), editroom::scene::graph::Relation::CloselyLeftOf, "console_table-1".to_string()),
+    ] {
+        let op = EditOp::Add { category: Category::Stool, description: "a small round wooden stool".into(), relation, reference: reference.clone() };
+        let out = edit(&mut models, scene, &op);
+        let stool = changed_object(scene, &op, &out.scene).unwrap();
+        let s = editroom::data::sizes::sizes_of(Category::Stool).unwrap();
+        assert!(stool.size[0] <= s.p95[0] && stool.size[1] <= s.p95[1], "a real stool, not {:?}", stool.size);
+        if out.valid {
+            assert!(relation_holds(stool, out.scene.get(&reference).unwrap(), relation), "{:?} {relation:?} {reference}", stool.position);
+        }
+    }
+    // A replacement keeps the spot and takes the real size of the described piece.
+    let bedroom = bundled("bedroom");
+    let old = bedroom.get("desk-1").unwrap().clone();
+    let op = EditOp::Replace { target: "desk-1".into(), category: Category::Desk, description: String::new() };
+    let out = edit(&mut models, &bedroom, &op);
+    let new = out.scene.get("desk-1").unwrap();
+    assert!(out.valid, "{}", out.report.message);
+    assert_eq!(new.yaw, old.yaw);
+    let real = editroom::data::FurnitureDb::embedded().unwrap().get(Category::Desk).iter().any(|it| it.size_m == new.size && it.description == new.description);
+    assert!(real, "a real desk's size and description: {new:?}");
+    let moved = ((new.position[0] - old.position[0]).powi(2) + (new.position[2] - old.position[2]).powi(2)).sqrt();
+    let at_old_spot_free = {
+        let mut o = new.clone();
+        o.position = [old.position[0], new.size[1] / 2.0, old.position[2]];
+        is_free(&bedroom, &o, bedroom.index_of("desk-1"))
+    };
+    assert!(if at_old_spot_free { moved < 1e-6 } else { moved <= 1.5 }, "moved {moved} m");
+}
+
+fn editroom(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_editroom")).args(args).output().unwrap()
+}
+
+fn read_json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+#[test]
+fn a_blocked_move_stops_short_names_the_obstacle_and_an_impossible_one_exits_3() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = root().join("assets/scenes/bedroom.room.json");
+    let (out, report) = (dir.path().join("out.room.json"), dir.path().join("report.json"));
+    let run = |command: &str, extra: &[&str]| {
+        let mut args = vec!["edit", "--scene", scene.to_str().unwrap(), "--command", command, "--out", out.to_str().unwrap(), "--report", report.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        editroom(&args)
+    };
+    // The stool stands 0.15 m left of where the TV stand's left end can go.
+    let o = run("move the TV stand 0.4 m left", &[]);
+    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{stderr}");
+    assert!(stderr.contains("stool-1") && stderr.contains("short"), "{stderr}");
+    let r = read_json(&report);
+    let op = &r["ops"][0];
+    assert_eq!(r["feasible"], true);
+    assert_eq!(op["obstacles"], serde_json::json!(["stool-1"]));
+    let short = op["shortfall"].as_f64().unwrap();
+    assert!((short - 0.15).abs() <= 0.03, "shortfall {short}");
+    assert!(op["candidates"].as_array().unwrap().iter().any(|c| c["accepted"] == true));
+    assert_eq!(op["requested"]["op"], "translate");
+    let x = op["achieved"]["position"][0].as_f64().unwrap();
+    assert!((-0.27..=-0.2).contains(&x), "achieved x {x}");
+    let edited = editroom::scene::load(&out).unwrap();
+    assert!(editroom::scene::collision::collisions(&edited).is_empty() && editroom::scene::collision::out_of_room(&edited).is_empty());
+
+    // The nightstand already touches the back wall: nothing of "1 m back" is free.
+    std::fs::remove_file(&out).unwrap();
+    let o = run("move the left nightstand 1 m back", &[]);
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!out.exists(), "nothing written on exit 3");
+    let r = read_json(&report);
+    assert_eq!(r["feasible"], false);
+    assert!(r["ops"][0]["obstacles"].as_array().unwrap().contains(&serde_json::json!("wall")));
+    let o = run("move the left nightstand 1 m back", &["--allow-collisions"]);
+    assert!(o.status.success() && out.exists(), "{}", String::from_utf8_lossy(&o.stderr));
+}
