@@ -12,6 +12,7 @@
 //! wins; an added or replacing object has the real size of the piece matching its description,
 //! and an add stands where the relation holds. Every op ends in a conflict report.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use candle_core::{Device, Result};
@@ -84,6 +85,21 @@ pub struct EditOptions {
     /// checked: a designer expects a wardrobe turned against a wall to stay in the room, not to
     /// fail on 2 cm.
     pub settle: bool,
+    /// Set from another thread to stop the edit within one denoising step (the edit then
+    /// fails with "cancelled" and changes nothing).
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// The message of an edit stopped through `EditOptions::cancel`.
+pub const CANCELLED: &str = "cancelled";
+
+impl EditOptions {
+    fn check_cancel(&self) -> Result<()> {
+        match &self.cancel {
+            Some(c) if c.load(Ordering::Relaxed) => Err(candle_core::Error::Msg(CANCELLED.into())),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// The largest shift `EditOptions::settle` makes (metres).
@@ -91,18 +107,24 @@ pub const SETTLE_MAX_SHIFT: f32 = 0.25;
 
 impl Default for EditOptions {
     fn default() -> Self {
-        EditOptions { mode: EditMode::Preserve, seed: 0, graph_steps: None, layout_steps: None, ddpm: false, candidates: 4, settle: true }
+        EditOptions { mode: EditMode::Preserve, seed: 0, graph_steps: None, layout_steps: None, ddpm: false, candidates: 4, settle: true, cancel: None }
     }
 }
 
-/// One denoising step of the chosen candidate, as a scene (graph steps: the source boxes with
-/// the current classes, masked slots left out; layout steps: the current boxes).
+/// One denoising step of the chosen candidate, as scenes: graph steps show the source boxes
+/// with the current classes (slots still masked are listed in `masked`); layout steps show
+/// the current boxes x_t (`scene`) and the model's clean estimate x̂0 (`predicted`).
 #[derive(Debug, Clone)]
 pub struct TraceStep {
     pub stage: &'static str,
     pub step: usize,
     pub total: usize,
+    /// The step's noise level (see `StepReport::noise`).
+    pub noise: f32,
     pub scene: Scene,
+    pub predicted: Option<Scene>,
+    /// Graph steps: the ids of objects whose class is still masked (drawn at their source box).
+    pub masked: Vec<String>,
 }
 
 /// Progress for a live view: the stage, the step, and every candidate's state.
@@ -363,6 +385,7 @@ impl RoomEditor {
         let mut graphs = self.graph.sample(&source, &gcond, GraphMode::Preserve(&keep_b), &gopts, rng, &mut |r| {
             progress(EditProgress { stage: "graph", report: r.clone() });
             reports.push(r);
+            opts.check_cancel()
         })?;
         let fixed = graphs.iter_mut().map(|g| self.project_op(g, &inputs.src_graph, &inputs.op, inputs.tslot)).filter(|&f| f).count();
         if fixed > 0 {
@@ -404,6 +427,7 @@ impl RoomEditor {
         let boxes = self.layout.sample(&target, &source, &source_boxes, &anchors, &lcond, mode, &lopts, rng, &mut |r| {
             progress(EditProgress { stage: "layout", report: r.clone() });
             reports.push(r);
+            opts.check_cancel()
         })?;
         Ok((boxes.flatten_all()?.to_vec1::<f32>()?, reports))
     }
@@ -597,26 +621,25 @@ impl RoomEditor {
         };
         for r in graph {
             if let super::StepState::Graph { classes } = &r.state {
-                let objects = classes[ci]
-                    .iter()
-                    .enumerate()
-                    .filter_map(|(s, c)| c.and_then(|c| placeholder(s, c, src_rows.get(s).copied().flatten().unwrap_or([0.0; BOX_DIM]))))
-                    .collect();
-                out.push(TraceStep { stage: "graph", step: r.step, total: r.total, scene: Scene { objects, ..scene.clone() } });
+                let src_box = |s: usize| src_rows.get(s).copied().flatten().unwrap_or([0.0; BOX_DIM]);
+                let objects = classes[ci].iter().enumerate().filter_map(|(s, c)| c.and_then(|c| placeholder(s, c, src_box(s)))).collect();
+                let masked = classes[ci].iter().enumerate().filter(|(s, c)| c.is_none() && *s < scene.objects.len()).map(|(s, _)| scene.objects[s].id.clone()).collect();
+                let scene = Scene { objects, ..scene.clone() };
+                out.push(TraceStep { stage: "graph", step: r.step, total: r.total, noise: r.noise, scene, predicted: None, masked });
             }
         }
         let last_classes: Vec<Option<u32>> = match graph.last().map(|r| &r.state) {
             Some(super::StepState::Graph { classes }) => classes[ci].clone(),
             _ => vec![None; src_rows.len()],
         };
+        let scene_of = |rows: &[[f32; BOX_DIM]]| -> Scene {
+            let objects = rows.iter().enumerate().filter_map(|(s, b)| last_classes.get(s).copied().flatten().and_then(|c| placeholder(s, c, *b))).collect();
+            Scene { objects, ..scene.clone() }
+        };
         for r in layout {
-            if let super::StepState::Layout { boxes, .. } = &r.state {
-                let objects = boxes[ci]
-                    .iter()
-                    .enumerate()
-                    .filter_map(|(s, b)| last_classes.get(s).copied().flatten().and_then(|c| placeholder(s, c, *b)))
-                    .collect();
-                out.push(TraceStep { stage: "layout", step: r.step, total: r.total, scene: Scene { objects, ..scene.clone() } });
+            if let super::StepState::Layout { boxes, predicted } = &r.state {
+                let (now, clean) = (scene_of(&boxes[ci]), Some(scene_of(&predicted[ci])));
+                out.push(TraceStep { stage: "layout", step: r.step, total: r.total, noise: r.noise, scene: now, predicted: clean, masked: Vec::new() });
             }
         }
         out
@@ -740,6 +763,29 @@ mod tests {
             }
             assert!(out.trace.len() >= 6);
         }
+    }
+
+    #[test]
+    fn cancel_stops_within_one_step_and_traces_carry_both_estimates() {
+        let ed = tiny_editor();
+        let s = bedroom();
+        let flag = Arc::new(AtomicBool::new(false));
+        let opts = EditOptions { seed: 1, cancel: Some(flag.clone()), ..Default::default() };
+        let mut steps = 0;
+        let r = ed.edit(&s, &ops()[2], &opts, &mut |_| {
+            steps += 1;
+            flag.store(true, Ordering::Relaxed);
+        });
+        assert_eq!(steps, 1, "stopped after the step that saw the flag");
+        assert_eq!(r.err().map(|e| e.to_string()).as_deref(), Some(CANCELLED));
+        // Uncancelled: graph steps lose noise toward 0, layout steps carry x_t and x̂0.
+        let out = ed.edit(&s, &ops()[4], &EditOptions { seed: 1, ..Default::default() }, &mut |_| {}).unwrap();
+        let graph: Vec<&TraceStep> = out.trace.iter().filter(|t| t.stage == "graph").collect();
+        let layout: Vec<&TraceStep> = out.trace.iter().filter(|t| t.stage == "layout").collect();
+        assert!(!graph.is_empty() && !layout.is_empty());
+        assert!(graph.windows(2).all(|w| w[0].noise >= w[1].noise) && graph.last().unwrap().noise == 0.0);
+        assert!(layout.iter().all(|t| t.predicted.as_ref().is_some_and(|p| p.objects.len() == t.scene.objects.len())));
+        assert!(layout.first().unwrap().noise > layout.last().unwrap().noise);
     }
 
     #[test]

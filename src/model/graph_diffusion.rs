@@ -543,7 +543,7 @@ impl GraphDiffusion {
         mode: GraphMode,
         opts: &GraphSampleOptions,
         rng: &mut dyn rand::RngCore,
-        report: &mut dyn FnMut(StepReport),
+        report: &mut dyn FnMut(StepReport) -> Result<()>,
     ) -> Result<Vec<SlotGraph>> {
         let cfg = &self.cfg;
         let (b, n) = source.classes.dims2()?;
@@ -601,7 +601,8 @@ impl GraphDiffusion {
                 .iter()
                 .map(|g| g.classes.iter().map(|&c| if c == cfg.node_mask() { None } else { Some(c) }).collect())
                 .collect();
-            report(StepReport { step: step + 1, total, state: StepState::Graph { classes } });
+            let noise = s as f32 / cfg.graph_steps.max(1) as f32;
+            report(StepReport { step: step + 1, total, noise, state: StepState::Graph { classes } })?;
         }
         for g in &mut state {
             g.clear_empty_nodes(cfg);
@@ -879,7 +880,11 @@ pub(crate) mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let mut reports = Vec::new();
         let opts = GraphSampleOptions { steps: 5, ..GraphSampleOptions::from_config(&cfg) };
-        let out = m.sample(&batch.source, &batch.cond, GraphMode::Regenerate, &opts, &mut rng, &mut |r| reports.push(r)).unwrap();
+        let out = m.sample(&batch.source, &batch.cond, GraphMode::Regenerate, &opts, &mut rng, &mut |r| {
+            reports.push(r);
+            Ok(())
+        })
+        .unwrap();
         assert_eq!(reports.len(), 5);
         assert_eq!((reports[0].step, reports[0].total), (1, 5));
         let StepState::Graph { classes } = &reports[4].state else { panic!("graph report") };
@@ -899,7 +904,11 @@ pub(crate) mod tests {
             SlotGraph { n: 4, k: 4, classes: c, codes: o, edges: e }
         });
         let mut reports = Vec::new();
-        let out = m.sample(&batch.source, &batch.cond, GraphMode::Preserve(&keep), &opts, &mut rng, &mut |r| reports.push(r)).unwrap();
+        let out = m.sample(&batch.source, &batch.cond, GraphMode::Preserve(&keep), &opts, &mut rng, &mut |r| {
+            reports.push(r);
+            Ok(())
+        })
+        .unwrap();
         let StepState::Graph { classes } = &reports[0].state else { panic!("graph report") };
         for bi in 0..2 {
             for i in 0..4 {

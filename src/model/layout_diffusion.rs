@@ -453,7 +453,7 @@ impl LayoutDiffusion {
         mode: LayoutMode,
         opts: &LayoutSampleOptions,
         rng: &mut dyn rand::RngCore,
-        report: &mut dyn FnMut(StepReport),
+        report: &mut dyn FnMut(StepReport) -> Result<()>,
     ) -> Result<Tensor> {
         let (b, n) = target.classes.dims2()?;
         let dev = target.classes.device().clone();
@@ -512,7 +512,8 @@ impl LayoutDiffusion {
                 let v = absolute(v)?.flatten_all()?.to_vec1::<f32>()?;
                 Ok(v.chunks(n * BOX_DIM).map(|r| r.chunks(BOX_DIM).map(|c| c.try_into().unwrap()).collect()).collect())
             };
-            report(StepReport { step: k + 1, total, state: StepState::Layout { boxes: to_rows(&x)?, predicted: to_rows(&x0)? } });
+            let noise = (1.0 - self.schedule.alpha_bar(Some(t))).max(0.0).sqrt() as f32;
+            report(StepReport { step: k + 1, total, noise, state: StepState::Layout { boxes: to_rows(&x)?, predicted: to_rows(&x0)? } })?;
         }
         absolute(&x)
     }
@@ -734,7 +735,8 @@ mod tests {
             let mut reports = Vec::new();
             let out = m
                 .sample(&batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &batch.cond, LayoutMode::Preserve(&preserve), &opts, &mut rng, &mut |r| {
-                    reports.push(r)
+                    reports.push(r);
+                    Ok(())
                 })
                 .unwrap();
             assert_eq!(reports.len(), 8);
@@ -757,7 +759,7 @@ mod tests {
             // Regenerate mode samples everything.
             let mut rng = ChaCha8Rng::seed_from_u64(7);
             let r = m
-                .sample(&batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &batch.cond, LayoutMode::Regenerate, &opts, &mut rng, &mut |_| {})
+                .sample(&batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &batch.cond, LayoutMode::Regenerate, &opts, &mut rng, &mut |_| Ok(()))
                 .unwrap()
                 .to_vec3::<f32>()
                 .unwrap();

@@ -66,6 +66,9 @@ pub struct StepReport {
     /// 1-based step index and the number of steps.
     pub step: usize,
     pub total: usize,
+    /// The noise level of the step: the share of the schedule still masked (graph), or
+    /// √(1 − ᾱ_t) (layout); 1 is pure noise, 0 clean.
+    pub noise: f32,
     pub state: StepState,
 }
 
@@ -179,11 +182,11 @@ mod tests {
             ] {
                 let gopts = GraphSampleOptions { steps: gsteps, ..GraphSampleOptions::from_config(&cfg) };
                 let t0 = Instant::now();
-                let out = g.sample(&st, &cond, GraphMode::Preserve(&preserve), &gopts, &mut rng, &mut |_| {}).unwrap();
+                let out = g.sample(&st, &cond, GraphMode::Preserve(&preserve), &gopts, &mut rng, &mut |_| Ok(())).unwrap();
                 let gs = t0.elapsed().as_secs_f64();
                 let tt = GraphTensors::from_slots(&out, &dev).unwrap();
                 let t0 = Instant::now();
-                l.sample(&tt, &st, &boxes, &boxes, &cond, LayoutMode::Preserve(&preserve), &lopts, &mut rng, &mut |_| {}).unwrap();
+                l.sample(&tt, &st, &boxes, &boxes, &cond, LayoutMode::Preserve(&preserve), &lopts, &mut rng, &mut |_| Ok(())).unwrap();
                 let ls = t0.elapsed().as_secs_f64();
                 println!("shipped bedroom edit, {name}: graph {gs:.3} s + layout {ls:.3} s = {:.3} s", gs + ls);
             }
