@@ -169,3 +169,123 @@ fn a_model_imported_while_frames_are_drawn_shows_up_in_the_catalog_browser() {
     let added = h.state().state.selection.clone().expect("the new object is selected");
     assert_eq!(h.state().state.scene.get(&added).unwrap().asset.as_deref(), Some("import/test_crate"));
 }
+
+/// Runs frames until the chat's job has ended (bounded).
+fn wait_for_job(h: &mut Harness<'_, EditRoomApp>) {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(180);
+    h.run_steps(2);
+    while h.state().edits.busy() {
+        assert!(std::time::Instant::now() < deadline, "the chat job did not end");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
+    h.run_steps(2);
+}
+
+fn type_command(h: &mut Harness<'_, EditRoomApp>, text: &str) {
+    h.event(Event::Text(text.into()));
+    h.run_steps(1);
+    h.key_press(Key::Enter);
+    h.run_steps(1);
+}
+
+fn chat_text(h: &Harness<'_, EditRoomApp>) -> String {
+    h.state().edits.chat.entries().iter().map(|e| e.text()).collect::<Vec<_>>().join("\n")
+}
+
+#[test]
+fn a_chat_command_edits_the_room_and_undo_brings_it_back() {
+    let mut h = harness();
+    // The chat input has keyboard focus from the start: typing goes there.
+    let focused = h.state().edits.chat.entries().is_empty() && h.ctx.memory(|m| m.focused()) == Some(egui::Id::unique(editroom::app::chat::INPUT_ID));
+    assert!(focused, "the chat input has focus at start");
+    let before = h.state().state.scene.clone();
+    type_command(&mut h, "move the desk 20 cm back");
+    assert!(h.state().edits.busy() || !h.state().edits.chat.entries().is_empty());
+    wait_for_job(&mut h);
+    let text = chat_text(&h);
+    assert!(text.contains("translate desk-1 back 0.20 m") && text.contains("desk-1 moved 0.20 m back") && text.contains("seed"), "{text}");
+    let desk = h.state().state.scene.get("desk-1").unwrap().clone();
+    let was = before.get("desk-1").unwrap();
+    assert!((desk.position[2] - (was.position[2] - 0.2)).abs() < 1e-5 && desk.position[0] == was.position[0], "{desk:?}");
+    for o in before.objects.iter().filter(|o| o.id != "desk-1") {
+        assert_eq!(h.state().state.scene.get(&o.id), Some(o));
+    }
+    // The timeline holds the edit's steps; the view is back on the real room.
+    assert!(h.state().edits.timeline.len() >= 20, "{} steps", h.state().edits.timeline.len());
+    assert!(h.state().state.overlay.is_none());
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().state.scene, before);
+}
+
+#[test]
+fn an_ambiguous_command_is_answered_by_clicking_a_candidate() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    type_command(&mut h, "remove the nightstand");
+    wait_for_job(&mut h);
+    assert!(chat_text(&h).contains("which the nightstand? nightstand-1 / nightstand-2"), "{}", chat_text(&h));
+    assert!(h.state().state.scene.get("nightstand-2").is_some());
+    h.get_by_label("nightstand-2").click();
+    wait_for_job(&mut h);
+    assert!(h.state().state.scene.get("nightstand-2").is_none(), "{}", chat_text(&h));
+    assert!(h.state().state.scene.get("nightstand-1").is_some());
+}
+
+#[test]
+fn a_blocked_move_offers_to_apply_it_exactly() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    let before = h.state().state.scene.clone();
+    type_command(&mut h, "move the TV stand 0.4 m left");
+    wait_for_job(&mut h);
+    let text = chat_text(&h);
+    assert!(text.contains("stopped 0.15 m short: stool-1 in the way"), "{text}");
+    // The kept result is free; the designer may still want it exactly as said.
+    let kept = h.state().state.scene.get("tv_stand-1").unwrap().position[0];
+    assert!((kept + 0.25).abs() < 0.011 && h.state().state.issues.is_empty(), "{kept}");
+    assert!(h.query_by_label("keep this result").is_some());
+    h.get_by_label("apply exactly as asked (overlapping)").click();
+    h.run_steps(3);
+    let exact = h.state().state.scene.get("tv_stand-1").unwrap().position[0];
+    assert!((exact + 0.4).abs() < 1e-5, "{exact}");
+    assert!(h.state().state.issues.collisions.iter().any(|(a, b)| (a, b) == (&"tv_stand-1".to_string(), &"stool-1".to_string()) || (b, a) == (&"tv_stand-1".to_string(), &"stool-1".to_string())), "{:?}", h.state().state.issues);
+    assert!(h.query_by_label("keep this result").is_none(), "the choices are gone once made");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().state.scene, before, "one undo step back to the room as it was");
+}
+
+#[test]
+fn scrubbing_the_finished_edit_redraws_a_denoising_step() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    type_command(&mut h, "add a nightstand closely right of the wardrobe");
+    wait_for_job(&mut h);
+    let n = h.state().edits.timeline.len();
+    assert!(n >= 20, "{n} steps recorded");
+    assert!(h.state().state.overlay.is_none(), "real meshes once the edit is done");
+    // Back to the first step, then forward into the layout stage.
+    h.get_by_label("|<").click();
+    h.run_steps(2);
+    let overlay = h.state().state.overlay.clone().expect("a graph step is shown");
+    assert!(overlay.scene.objects.is_empty() && !overlay.ghosts.is_empty(), "graph steps: every node a translucent box");
+    for _ in 0..(n / 2 + 2) {
+        h.get_by_label(">").click();
+        h.run_steps(1);
+    }
+    let (stage, step, total, noise) = h.state().edits.timeline.position().unwrap();
+    assert_eq!(stage, "layout");
+    assert!(step < total && noise > 0.0, "a noisy step: {step}/{total} noise {noise}");
+    let overlay = h.state().state.overlay.clone().expect("a layout step is shown");
+    assert!(!overlay.scene.objects.is_empty(), "untouched objects drawn normally");
+    assert!(overlay.ghosts.len() >= 2, "the new nightstand as x̂0 and x_t boxes");
+    h.run_steps(2);
+    if let Some(dir) = std::env::var_os("EDITROOM_TEST_SHOTS") {
+        h.render().unwrap().save(std::path::Path::new(&dir).join("app-mid-edit.png")).unwrap();
+    }
+    h.get_by_label("back to the room").click();
+    h.run_steps(2);
+    assert!(h.state().state.overlay.is_none());
+}

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Real-window test: start the app under Xvfb on lavapipe (Vulkan), click objects with xdotool
 # at the window pixels the app reports, and check the selection through its status file.
-# Then Delete removes the selection and Ctrl+Z brings it back.
+# Then Delete removes the selection and Ctrl+Z brings it back; then a command typed into the
+# chat (Ctrl+L focuses it) runs on the worker and its result arrives, and the UI keeps drawing
+# frames while it runs (fps from the status file).
 #
 #   tests/xvfb_select.sh [path/to/editroom]      (default: target/debug/editroom)
 #
@@ -78,5 +80,20 @@ xvfb-run -a -s "-screen 0 1280x800x24" bash -euo pipefail -c '
   xdotool key ctrl+z
   wait_for 30 "\"objects\": $N,"
   log "Ctrl+Z restored it"
+
+  # The chat: focus it, type a command, Enter; the worker plans and edits; the result message
+  # and the moved desk arrive in the status file.
+  xdotool key ctrl+l
+  wait_for 30 "\"focus\": \"chat\""
+  xdotool type --delay 20 "move the desk 20 cm back"
+  xdotool key Return
+  wait_for 30 "\"state\": \"running\"\|desk-1 moved 0.20 m back"
+  FPS_RUNNING=$(grep -o "\"fps\": [0-9]*" "$EDITROOM_STATUS_FILE" | grep -o "[0-9]*$" || echo 0)
+  wait_for 240 "desk-1 moved 0.20 m back"
+  wait_for 30 "\"state\": \"idle\""
+  log "chat edit done (UI fps while running: $FPS_RUNNING)"
+  grep -q "\"current\": 1" "$EDITROOM_STATUS_FILE" || { log "expected the chat edit as history entry 1"; cat "$EDITROOM_STATUS_FILE" >&2; exit 1; }
+  sleep 1.5
+  log "idle: $(grep -o "\"fps\": [0-9]*\|\"view_fps\": [0-9]*" "$EDITROOM_STATUS_FILE" | tr "\n" " ")"
   log "PASS"
 '

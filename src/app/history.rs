@@ -44,6 +44,11 @@ impl History {
         true
     }
 
+    /// The index of the current entry (0 = as opened).
+    pub fn cursor(&self) -> usize {
+        self.cursor
+    }
+
     pub fn can_undo(&self) -> bool {
         self.cursor > 0
     }

@@ -1,15 +1,20 @@
 //! The desktop app (eframe 0.37 on wgpu). One state struct ([`state::AppState`]); one small
-//! file per panel (viewport, inspector, catalog, status); data flows one way: UI → [`edit::Edit`]
-//! → new scene → [`history::History`] → renderer. Chat, timeline and history-tree panels come
-//! in later issues beside these.
+//! file per panel (viewport, inspector, catalog, chat, timeline, status); data flows one way:
+//! UI → [`edit::Edit`] or a chat command → [`worker`] (planner and models on their own thread)
+//! → new scene → [`history::History`] → renderer. [`edit_loop`] joins the chat, the worker and
+//! the timeline.
 
 pub mod catalog_panel;
+pub mod chat;
 pub mod edit;
+pub mod edit_loop;
 pub mod history;
 pub mod inspector;
 pub mod state;
 pub mod status;
+pub mod timeline;
 pub mod viewport;
+pub mod worker;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -28,6 +33,15 @@ pub struct EditRoomApp {
     inspector: inspector::Inspector,
     catalog_panel: catalog_panel::CatalogPanel,
     status_file: status::StatusFile,
+    /// The chat, the worker and the timeline.
+    pub edits: edit_loop::EditLoop,
+    /// The left panel shows the inspector (true) or the catalog.
+    inspector_tab: bool,
+    last_selection: Option<String>,
+    /// When the 3D view last took a new denoising step.
+    last_overlay: std::time::Instant,
+    ctx_repaint_soon: bool,
+    fps: edit_loop::FrameRate,
     frame: u64,
     last_title: String,
     /// Smoothed time spent building the UI (CPU), for the status bar.
@@ -67,6 +81,15 @@ impl EditRoomApp {
             inspector: inspector::Inspector::default(),
             catalog_panel: catalog_panel::CatalogPanel::default(),
             status_file: status::StatusFile::from_env(),
+            edits: {
+                let ctx = cc.egui_ctx.clone();
+                edit_loop::EditLoop::new(Arc::new(move || ctx.request_repaint()))
+            },
+            inspector_tab: false,
+            last_selection: None,
+            last_overlay: std::time::Instant::now(),
+            ctx_repaint_soon: false,
+            fps: edit_loop::FrameRate::default(),
             frame: 0,
             last_title: String::new(),
             frame_ms: 0.0,
@@ -152,17 +175,29 @@ impl EditRoomApp {
         {
             let _ = self.state.execute(edit::Edit::Duplicate { id });
         }
+        if pressed(cmd, Key::L) {
+            self.edits.chat.focus();
+        }
+        if self.edits.busy() && ctx.input(|i| i.key_pressed(Key::Escape)) {
+            self.edits.cancel();
+        }
+        let key = |k: Key| ctx.input(|i| i.key_pressed(k) && !i.modifiers.command);
         // Plain keys only when no text field has focus.
         if ctx.egui_wants_keyboard_input() {
             return;
         }
-        let key = |k: Key| ctx.input(|i| i.key_pressed(k) && !i.modifiers.command);
+        if key(Key::Comma) {
+            self.edits.timeline.step_by(-1);
+        }
+        if key(Key::Period) {
+            self.edits.timeline.step_by(1);
+        }
         if (key(Key::Delete) || key(Key::Backspace))
             && let Some(id) = self.state.selection.clone()
         {
             let _ = self.state.execute(edit::Edit::Delete { id });
         }
-        if key(Key::Escape) {
+        if key(Key::Escape) && !self.edits.busy() {
             self.state.select(None);
         }
         for (k, v) in [(Key::T, ViewPreset::Top), (Key::Num7, ViewPreset::Top), (Key::F, ViewPreset::Front), (Key::Num1, ViewPreset::Front), (Key::I, ViewPreset::Iso), (Key::Num3, ViewPreset::Iso)] {
@@ -254,6 +289,65 @@ impl EditRoomApp {
         });
     }
 
+    /// What the 3D view shows of the denoising: every scrubbed step at once; live steps at
+    /// most every `LIVE_REDRAW_S` on a software rasterizer, where one 3D frame costs ~0.1 s
+    /// and the UI must keep its frame rate (steps in between are skipped).
+    fn update_overlay(&mut self) {
+        const LIVE_REDRAW_S: f32 = 0.25;
+        let live = self.edits.busy();
+        let due = self.last_overlay.elapsed().as_secs_f32() >= LIVE_REDRAW_S;
+        if !live || !self.state.software_renderer || due {
+            let shown = self.edits.timeline.shown();
+            if shown != self.state.overlay {
+                self.state.overlay = shown;
+                self.last_overlay = std::time::Instant::now();
+            }
+        }
+        if live {
+            // The spinner and progress text animate while the worker runs.
+            self.ctx_repaint_soon = true;
+        }
+    }
+
+    /// The left panel: the inspector or the catalog browser, as tabs; selecting an object
+    /// brings the inspector up.
+    fn tools(&mut self, ui: &mut egui::Ui) {
+        if self.state.selection.is_some() && self.state.selection != self.last_selection {
+            self.inspector_tab = true;
+        }
+        self.last_selection = self.state.selection.clone();
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.inspector_tab, true, "Inspector");
+            ui.selectable_value(&mut self.inspector_tab, false, "Catalog");
+        });
+        ui.separator();
+        if self.inspector_tab {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                self.inspector.ui(ui, &mut self.state);
+                ui.separator();
+                status::problems(ui, &mut self.state);
+            });
+        } else {
+            self.catalog_panel.ui(ui, &mut self.state);
+        }
+    }
+
+    /// The editing loop's part of the status file.
+    fn live_status(&self, ctx: &egui::Context) -> status::LiveStatus {
+        let (state, stage, step, total) = self.edits.job_state();
+        let focus = ctx.memory(|m| m.focused()).map(|id| if id == egui::Id::unique(chat::INPUT_ID) { "chat".to_string() } else { format!("{id:?}") });
+        let chat = self.edits.chat.entries().iter().rev().take(12).rev().map(|e| e.text()).collect();
+        status::LiveStatus {
+            scene: crate::scene::io::to_value(&self.state.scene),
+            job: status::JobStatus { state: state.into(), stage: stage.into(), step, total },
+            chat,
+            history: status::HistoryStatus { entries: self.state.history.len(), current: self.state.history.cursor() },
+            fps: self.fps.ui_fps(),
+            view_fps: self.fps.view_fps(),
+            focus,
+        }
+    }
+
     fn confirm_dialog(&mut self, ctx: &egui::Context) {
         let Some(after) = self.state.confirm.clone() else { return };
         let mut choice = None;
@@ -313,15 +407,16 @@ impl eframe::App for EditRoomApp {
             .wgpu_render_state()
             .and_then(|rs| rs.renderer.read().callback_resources.get::<ViewportResources>().map(|r| r.last_stats.triangles))
             .unwrap_or(0);
+        self.edits.pump(&mut self.state);
         egui::Panel::bottom("status").show(ui, |ui| status::status_bar(ui, &self.state, self.frame_ms, tris));
-        egui::Panel::left("catalog").default_size(300.0).resizable(true).show(ui, |ui| self.catalog_panel.ui(ui, &mut self.state));
-        egui::Panel::right("inspector").default_size(290.0).resizable(true).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                self.inspector.ui(ui, &mut self.state);
-                ui.separator();
-                status::problems(ui, &mut self.state);
-            });
-        });
+        egui::Panel::bottom("timeline").resizable(false).show(ui, |ui| self.edits.timeline.ui(ui));
+        egui::Panel::left("tools").default_size(290.0).resizable(true).show(ui, |ui| self.tools(ui));
+        let room = self.state.scene.room.room_type;
+        let busy = self.edits.busy();
+        let actions = egui::Panel::right("chat").default_size(300.0).resizable(true).show(ui, |ui| self.edits.chat.ui(ui, room, busy)).inner;
+        self.edits.act(&mut self.state, actions);
+        self.state.highlight = self.edits.chat.hovered.clone();
+        self.update_overlay();
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.viewport.ui(ui, &mut self.state));
         self.confirm_dialog(&ctx);
 
@@ -330,8 +425,17 @@ impl eframe::App for EditRoomApp {
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
             self.last_title = title;
         }
+        let rendered = frame
+            .wgpu_render_state()
+            .and_then(|rs| rs.renderer.read().callback_resources.get::<ViewportResources>().map(|r| r.rendered_frames))
+            .unwrap_or(0);
+        self.fps.tick(rendered);
         if self.status_file.enabled() {
-            self.status_file.update(&self.state, &self.viewport, self.frame);
+            let live = self.live_status(&ctx);
+            self.status_file.update(&self.state, &self.viewport, self.frame, live);
+        }
+        if std::mem::take(&mut self.ctx_repaint_soon) {
+            ctx.request_repaint();
         }
         let ms = started.elapsed().as_secs_f32() * 1000.0;
         self.frame_ms = if self.frame_ms == 0.0 { ms } else { self.frame_ms * 0.8 + ms * 0.2 };

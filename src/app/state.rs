@@ -81,6 +81,10 @@ pub struct AppState {
     pub quit_requested: bool,
     /// The 3D view runs on a software rasterizer: render at half resolution while dragging.
     pub software_renderer: bool,
+    /// What the 3D view shows instead of the scene: a denoising step (live or scrubbed).
+    pub overlay: Option<super::timeline::Overlay>,
+    /// An object to highlight (a chat chip under the pointer).
+    pub highlight: Option<String>,
 }
 
 impl AppState {
@@ -106,6 +110,8 @@ impl AppState {
             allow_close: false,
             quit_requested: false,
             software_renderer: false,
+            overlay: None,
+            highlight: None,
         }
     }
 
@@ -165,6 +171,18 @@ impl AppState {
                 self.status = format!("cannot: {msg}");
                 Err(msg)
             }
+        }
+    }
+
+    /// Records a scene made elsewhere (a chat edit) as one history step, selecting `select`.
+    pub fn apply_scene(&mut self, scene: Scene, label: String, select: Option<String>) {
+        if self.history.commit(scene.clone(), label.clone()) {
+            self.scene = scene;
+            if select.is_some() {
+                self.selection = select;
+            }
+            self.status = label;
+            self.refresh();
         }
     }
 

@@ -1,6 +1,7 @@
 //! The status bar, the problems list, and the machine-readable status file
-//! (`EDITROOM_STATUS_FILE`) that window tests read: selection, counts, and the window pixel
-//! where each object can be clicked.
+//! (`EDITROOM_STATUS_FILE`) that window tests read: selection, counts, the window pixel
+//! where each object can be clicked, and the editing loop's state (scene, job, chat, history,
+//! frame rates, focus).
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -75,6 +76,39 @@ pub struct StatusReport {
     pub viewport: [f32; 4],
     /// For each object, a window pixel `"x y"` where a click selects it (checked by picking).
     pub targets: BTreeMap<String, String>,
+    #[serde(flatten)]
+    pub live: LiveStatus,
+}
+
+/// The editing loop's part of the status file.
+#[derive(Serialize, PartialEq, Clone, Debug, Default)]
+pub struct LiveStatus {
+    /// The current scene, in the scene file format.
+    pub scene: serde_json::Value,
+    pub job: JobStatus,
+    /// The last chat messages, as text.
+    pub chat: Vec<String>,
+    pub history: HistoryStatus,
+    /// UI frames in the last second.
+    pub fps: usize,
+    /// 3D-view redraws in the last second.
+    pub view_fps: u64,
+    /// Which widget has keyboard focus (`chat` for the chat input), if any.
+    pub focus: Option<String>,
+}
+
+#[derive(Serialize, PartialEq, Clone, Debug, Default)]
+pub struct JobStatus {
+    pub state: String,
+    pub stage: String,
+    pub step: usize,
+    pub total: usize,
+}
+
+#[derive(Serialize, PartialEq, Clone, Debug, Default)]
+pub struct HistoryStatus {
+    pub entries: usize,
+    pub current: usize,
 }
 
 /// Writes the status file when `EDITROOM_STATUS_FILE` is set and something changed.
@@ -95,7 +129,7 @@ impl StatusFile {
         self.path.is_some()
     }
 
-    pub fn update(&mut self, state: &AppState, viewport: &Viewport, frame: u64) {
+    pub fn update(&mut self, state: &AppState, viewport: &Viewport, frame: u64, live: LiveStatus) {
         let Some(path) = self.path.clone() else { return };
         let Some(rect) = viewport.rect else { return };
         let ppp = viewport.pixels_per_point;
@@ -121,6 +155,7 @@ impl StatusFile {
             pixels_per_point: ppp,
             viewport: [rect.min.x * ppp, rect.min.y * ppp, rect.width() * ppp, rect.height() * ppp],
             targets: self.targets.iter().map(|(k, v)| (k.clone(), format!("{} {}", v[0].round() as i64, v[1].round() as i64))).collect(),
+            live,
         };
         if self.last.as_ref() == Some(&report) {
             return;

@@ -180,12 +180,18 @@ impl Viewport {
         }
 
         // The scene itself.
+        // A denoising step (live or scrubbed) replaces the scene: real meshes for what it
+        // leaves as it was, translucent boxes for the rest.
+        let (scene, ghosts) = match &state.overlay {
+            Some(o) => (o.scene.clone(), o.ghosts.clone()),
+            None => (state.scene.clone(), Vec::new()),
+        };
         let input = FrameInput {
-            scene: state.scene.clone(),
+            scene,
             camera: state.camera,
-            selected: state.selection.clone(),
-            flagged: state.issues.flagged(),
-            ghosts: Vec::new(),
+            selected: state.highlight.clone().or_else(|| state.selection.clone()),
+            flagged: if state.overlay.is_some() { Vec::new() } else { state.issues.flagged() },
+            ghosts,
             options: state.render,
         };
         // On a software rasterizer, drags render at half resolution (4× fewer pixels) and the
@@ -194,8 +200,13 @@ impl Viewport {
         let size = [(rect.width() * scale).round().max(1.0) as u32, (rect.height() * scale).round().max(1.0) as u32];
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, SceneCallback { input, catalog: state.catalog.clone(), size }));
 
-        // Handles of the selection.
+        // Handles of the selection, and the step's labels ("?" on a masked node).
         let painter = ui.painter_at(rect);
+        for (p, text) in state.overlay.iter().flat_map(|o| o.labels.iter()) {
+            if let Some(at) = self.to_screen(&state.camera, *p) {
+                painter.text(at, egui::Align2::CENTER_CENTER, text, egui::FontId::proportional(18.0), Color32::WHITE);
+            }
+        }
         let hover_handle = response.hover_pos().and_then(|p| self.handle_at(state, p));
         for (h, p) in self.handles(state) {
             let hot = hover_handle == Some(h);

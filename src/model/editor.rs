@@ -132,6 +132,8 @@ pub struct TraceStep {
 pub struct EditProgress {
     pub stage: &'static str,
     pub report: StepReport,
+    /// The step as scenes, for the first candidate of the first round (the live view).
+    pub live: Option<TraceStep>,
 }
 
 #[derive(Debug, Clone)]
@@ -268,7 +270,7 @@ impl RoomEditor {
         let report = plan.report(scene, &candidates, kept);
         // The trace of the kept sample (of the first sample when a geometric alternative won).
         let trace = match rounds_run.iter().rev().find(|r| kept >= r.0).or(rounds_run.first()) {
-            Some((first, g, l)) => self.trace(scene, g, l, kept.saturating_sub(*first), &inputs.src_rows, &self.layout_meta.normalizer),
+            Some((first, g, l)) => self.trace(scene, g, l, kept.saturating_sub(*first), &inputs.src_rows),
             None => Vec::new(),
         };
         if !report.feasible {
@@ -331,7 +333,8 @@ impl RoomEditor {
         out: &mut Vec<Candidate>,
         progress: &mut dyn FnMut(EditProgress),
     ) -> Result<(Vec<StepReport>, Vec<StepReport>)> {
-        let (graphs, graph_reports) = self.sample_graph(inputs, opts, rc, rng, notes, progress)?;
+        let live = out.is_empty() || out.iter().all(|c| c.source != "model");
+        let (graphs, graph_reports) = self.sample_graph(scene, inputs, opts, rc, rng, notes, live, progress)?;
         let k = self.graph.config().code_len;
         let pins: Vec<Pin> = graphs
             .iter()
@@ -340,7 +343,7 @@ impl RoomEditor {
                 plan.pin(scene, plan.new_object(scene, retrieved).as_ref())
             })
             .collect();
-        let (boxes, layout_reports) = self.sample_layout(inputs, opts, &graphs, &pins, rng, progress)?;
+        let (boxes, layout_reports) = self.sample_layout(scene, inputs, opts, &graphs, &pins, rng, live, progress)?;
         let norm = &self.layout_meta.normalizer;
         let settle = opts.settle.then_some(SETTLE_MAX_SHIFT);
         for (ci, g) in graphs.iter().enumerate() {
@@ -366,13 +369,16 @@ impl RoomEditor {
     /// The target graph of `rc` candidates (preserve mode: the op's class imposed). Untouched
     /// nodes keep their class, codes and relations in both modes: regenerate changes only the
     /// layout of what the op does not name.
+    #[allow(clippy::too_many_arguments)]
     fn sample_graph(
         &self,
+        scene: &Scene,
         inputs: &Inputs,
         opts: &EditOptions,
         rc: usize,
         rng: &mut ChaCha8Rng,
         notes: &mut Vec<String>,
+        live: bool,
         progress: &mut dyn FnMut(EditProgress),
     ) -> Result<(Vec<SlotGraph>, Vec<StepReport>)> {
         let gcfg = self.graph.config();
@@ -382,8 +388,10 @@ impl RoomEditor {
         let gcond = self.condition(&self.graph_tok, gcfg.op_conditioning, &inputs.text, &inputs.gopv, &inputs.flags, rc)?;
         let keep_b = vec![inputs.keep.clone(); rc];
         let mut reports = Vec::new();
+        let no_classes = vec![None; inputs.n];
         let mut graphs = self.graph.sample(&source, &gcond, GraphMode::Preserve(&keep_b), &gopts, rng, &mut |r| {
-            progress(EditProgress { stage: "graph", report: r.clone() });
+            let live = live.then(|| self.trace_step(scene, &r, 0, &inputs.src_rows, &no_classes)).flatten();
+            progress(EditProgress { stage: "graph", report: r.clone(), live });
             reports.push(r);
             opts.check_cancel()
         })?;
@@ -399,11 +407,13 @@ impl RoomEditor {
     #[allow(clippy::too_many_arguments)]
     fn sample_layout(
         &self,
+        scene: &Scene,
         inputs: &Inputs,
         opts: &EditOptions,
         graphs: &[SlotGraph],
         pins: &[Pin],
         rng: &mut ChaCha8Rng,
+        live: bool,
         progress: &mut dyn FnMut(EditProgress),
     ) -> Result<(Vec<f32>, Vec<StepReport>)> {
         let (rc, dev, lcfg) = (graphs.len(), Device::Cpu, self.layout.config());
@@ -424,8 +434,10 @@ impl RoomEditor {
         let lcond = self.condition(&self.layout_tok, lcfg.op_conditioning, &inputs.text, &inputs.lopv, &inputs.flags, rc)?;
         let mut reports = Vec::new();
         let mode = LayoutMode::Inpaint { dims: &dims, values: &values };
+        let classes: Vec<Option<u32>> = graphs[0].classes.iter().map(|&c| (c < self.graph.config().node_empty()).then_some(c)).collect();
         let boxes = self.layout.sample(&target, &source, &source_boxes, &anchors, &lcond, mode, &lopts, rng, &mut |r| {
-            progress(EditProgress { stage: "layout", report: r.clone() });
+            let live = live.then(|| self.trace_step(scene, &r, 0, &inputs.src_rows, &classes)).flatten();
+            progress(EditProgress { stage: "layout", report: r.clone(), live });
             reports.push(r);
             opts.check_cancel()
         })?;
@@ -596,14 +608,26 @@ impl RoomEditor {
         (out, changed)
     }
 
-    fn trace(&self, scene: &Scene, graph: &[StepReport], layout: &[StepReport], ci: usize, src_rows: &[Option<[f32; BOX_DIM]>], norm: &BoxNormalizer) -> Vec<TraceStep> {
+    /// The trace of candidate `ci`: every graph step, then every layout step, as scenes.
+    fn trace(&self, scene: &Scene, graph: &[StepReport], layout: &[StepReport], ci: usize, src_rows: &[Option<[f32; BOX_DIM]>]) -> Vec<TraceStep> {
+        let last_classes: Vec<Option<u32>> = match graph.last().map(|r| &r.state) {
+            Some(super::StepState::Graph { classes }) => classes[ci].clone(),
+            _ => vec![None; src_rows.len()],
+        };
+        graph.iter().chain(layout).filter_map(|r| self.trace_step(scene, r, ci, src_rows, &last_classes)).collect()
+    }
+
+    /// One step of candidate `ci` as scenes: a graph step shows the source boxes with the
+    /// current classes (masked slots listed apart); a layout step the boxes x_t and the
+    /// estimate x̂0 of the slots whose class the graph gave (`classes`).
+    fn trace_step(&self, scene: &Scene, r: &StepReport, ci: usize, src_rows: &[Option<[f32; BOX_DIM]>], classes: &[Option<u32>]) -> Option<TraceStep> {
         let cats = self.graph.config().room_type.categories();
-        let mut out = Vec::new();
+        let norm = &self.layout_meta.normalizer;
         let placeholder = |s: usize, class: u32, b: [f32; BOX_DIM]| -> Option<Object> {
             let cat = *cats.get(class as usize)?;
             let raw = norm.denormalize(&b);
             let mut o = scene.objects.get(s).cloned().unwrap_or(Object {
-                id: format!("slot-{s}"),
+                id: format!("new-{}", cat.name()),
                 category: cat,
                 description: String::new(),
                 asset: None,
@@ -619,30 +643,21 @@ impl RoomEditor {
             }
             Some(o)
         };
-        for r in graph {
-            if let super::StepState::Graph { classes } = &r.state {
+        let with = |objects: Vec<Object>| Scene { objects, ..scene.clone() };
+        match &r.state {
+            super::StepState::Graph { classes } => {
                 let src_box = |s: usize| src_rows.get(s).copied().flatten().unwrap_or([0.0; BOX_DIM]);
-                let objects = classes[ci].iter().enumerate().filter_map(|(s, c)| c.and_then(|c| placeholder(s, c, src_box(s)))).collect();
-                let masked = classes[ci].iter().enumerate().filter(|(s, c)| c.is_none() && *s < scene.objects.len()).map(|(s, _)| scene.objects[s].id.clone()).collect();
-                let scene = Scene { objects, ..scene.clone() };
-                out.push(TraceStep { stage: "graph", step: r.step, total: r.total, noise: r.noise, scene, predicted: None, masked });
+                let row = classes.get(ci)?;
+                let objects = row.iter().enumerate().filter_map(|(s, c)| c.and_then(|c| placeholder(s, c, src_box(s)))).collect();
+                let masked = row.iter().enumerate().filter(|(s, c)| c.is_none() && *s < scene.objects.len()).map(|(s, _)| scene.objects[s].id.clone()).collect();
+                Some(TraceStep { stage: "graph", step: r.step, total: r.total, noise: r.noise, scene: with(objects), predicted: None, masked })
+            }
+            super::StepState::Layout { boxes, predicted } => {
+                let scene_of = |rows: &[[f32; BOX_DIM]]| with(rows.iter().enumerate().filter_map(|(s, b)| classes.get(s).copied().flatten().and_then(|c| placeholder(s, c, *b))).collect());
+                let (now, clean) = (scene_of(boxes.get(ci)?), scene_of(predicted.get(ci)?));
+                Some(TraceStep { stage: "layout", step: r.step, total: r.total, noise: r.noise, scene: now, predicted: Some(clean), masked: Vec::new() })
             }
         }
-        let last_classes: Vec<Option<u32>> = match graph.last().map(|r| &r.state) {
-            Some(super::StepState::Graph { classes }) => classes[ci].clone(),
-            _ => vec![None; src_rows.len()],
-        };
-        let scene_of = |rows: &[[f32; BOX_DIM]]| -> Scene {
-            let objects = rows.iter().enumerate().filter_map(|(s, b)| last_classes.get(s).copied().flatten().and_then(|c| placeholder(s, c, *b))).collect();
-            Scene { objects, ..scene.clone() }
-        };
-        for r in layout {
-            if let super::StepState::Layout { boxes, predicted } = &r.state {
-                let (now, clean) = (scene_of(&boxes[ci]), Some(scene_of(&predicted[ci])));
-                out.push(TraceStep { stage: "layout", step: r.step, total: r.total, noise: r.noise, scene: now, predicted: clean, masked: Vec::new() });
-            }
-        }
-        out
     }
 }
 

@@ -285,7 +285,10 @@ pub fn numeric_message(op: &EditOp, source: &Object, exact: &Object, got: &Objec
     let who = if obstacles.is_empty() { String::new() } else { format!(": {} in the way", obstacles.join(", ")) };
     let moved = xz_shift(got, source);
     match (op, kept) {
-        (_, "exact") => format!("{} done exactly as asked", source.id),
+        (EditOp::Translate { direction, distance, .. }, "exact") => format!("{} moved {distance:.2} m {}", source.id, direction.name()),
+        (EditOp::Rotate { angle, .. }, "exact") => format!("{} turned {angle:.0}°", source.id),
+        (EditOp::Scale { factor, .. }, "exact") => format!("{} scaled ×{factor:.2}", source.id),
+        (_, "exact") => format!("{} done as asked", source.id),
         (EditOp::Translate { .. }, "stop-short") => format!("stopped {:.2} m short{who}", shortfall(op, source, got)),
         (EditOp::Translate { .. }, _) => {
             format!("moved {:.2} m instead (slid along the obstacle, {:.2} m short){who}", moved, shortfall(op, source, got))

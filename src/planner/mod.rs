@@ -7,6 +7,7 @@
 //! answering badly. Both only ever return ops that validate against the scene they were given.
 
 pub mod cli;
+pub mod deixis;
 pub mod grounding;
 pub mod lexicon;
 pub mod llm;

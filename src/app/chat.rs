@@ -1,0 +1,269 @@
+//! The chat panel: the designer types a command; the panel shows it, the plan as chips (hover
+//! highlights the target in 3D, click selects it), the progress, and one result message with
+//! what changed, the time and the seed. An ambiguous mention is a question whose candidates
+//! are chips; a result that could not be carried out as said offers choices. The panel owns
+//! its state and only returns [`ChatAction`]s; the app carries them out.
+
+use egui::{Key, Modifiers, RichText};
+
+/// What the designer asked for in the chat this frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ChatAction {
+    Send(String),
+    /// The answer to a question: `mention` in `command` means object `id`.
+    Pick { command: String, mention: String, id: String },
+    Select(String),
+    Cancel,
+    /// A conflict choice of result message `message`.
+    Choose { message: usize, choice: Choice },
+}
+
+/// The choices a result that was not carried out as said offers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Choice {
+    /// Keep what the model did (the default; already applied).
+    Keep,
+    /// Apply the op exactly as asked, overlapping (shown tinted).
+    Exact,
+    /// Also move what was in the way by the same amount.
+    MoveObstacle,
+    /// A result for a room that changed meanwhile: apply it anyway.
+    ApplyStale,
+    /// Use variant `n` of the result.
+    Variant(usize),
+}
+
+/// One op of a plan, as a chip: its label and the object it names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chip {
+    pub label: String,
+    pub target: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Entry {
+    User(String),
+    Plan { chips: Vec<Chip>, planner: String, notes: Vec<String> },
+    Working(String),
+    Result { lines: Vec<String>, footer: String, choices: Vec<(Choice, String)>, decided: bool },
+    Question { command: String, mention: String, candidates: Vec<String> },
+    Error(String),
+}
+
+impl Entry {
+    /// The entry as one line of text (the status file's `chat`).
+    pub fn text(&self) -> String {
+        match self {
+            Entry::User(t) => format!("> {t}"),
+            Entry::Plan { chips, planner, .. } => format!("plan ({planner}): {}", chips.iter().map(|c| c.label.as_str()).collect::<Vec<_>>().join("; ")),
+            Entry::Working(t) => t.clone(),
+            Entry::Result { lines, footer, .. } => format!("{} ({footer})", lines.join("; ")),
+            Entry::Question { mention, candidates, .. } => format!("which {mention}? {}", candidates.join(" / ")),
+            Entry::Error(t) => format!("error: {t}"),
+        }
+    }
+}
+
+/// The id of the chat input (focus checks, tests).
+pub const INPUT_ID: &str = "chat-input";
+
+pub struct ChatPanel {
+    input: String,
+    sent: Vec<String>,
+    recall: Option<usize>,
+    entries: Vec<Entry>,
+    focus_next: bool,
+    /// The object a chip under the pointer names (highlighted in 3D).
+    pub hovered: Option<String>,
+}
+
+impl Default for ChatPanel {
+    fn default() -> Self {
+        ChatPanel { input: String::new(), sent: Vec::new(), recall: None, entries: Vec::new(), focus_next: true, hovered: None }
+    }
+}
+
+fn examples(room: crate::scene::RoomType) -> &'static [&'static str] {
+    use crate::scene::RoomType::*;
+    match room {
+        Bedroom => &["move the bed 30 cm left", "rotate the desk 90 degrees", "add a nightstand closely right of the wardrobe", "make the wardrobe 10% smaller"],
+        LivingRoom => &["move the coffee table 30 cm back", "rotate the tv stand 90 degrees", "add a stool in front of the sofa", "remove the lounge chair"],
+        DiningRoom => &["move the dining table 20 cm left", "add a stool closely left of the console table", "rotate the wine cabinet 90 degrees", "make the dining table bigger"],
+    }
+}
+
+impl ChatPanel {
+    pub fn entries(&self) -> &[Entry] {
+        &self.entries
+    }
+
+    pub fn push(&mut self, e: Entry) -> usize {
+        self.entries.push(e);
+        self.entries.len() - 1
+    }
+
+    /// Replaces the last "working" line (progress) or adds one.
+    pub fn working(&mut self, text: String) {
+        match self.entries.last_mut() {
+            Some(Entry::Working(t)) => *t = text,
+            _ => self.entries.push(Entry::Working(text)),
+        }
+    }
+
+    /// Drops the progress line (the job ended).
+    pub fn end_working(&mut self) {
+        if matches!(self.entries.last(), Some(Entry::Working(_))) {
+            self.entries.pop();
+        }
+    }
+
+    /// Marks result `i`'s choices as made.
+    pub fn decide(&mut self, i: usize) {
+        if let Some(Entry::Result { decided, .. }) = self.entries.get_mut(i) {
+            *decided = true;
+        }
+    }
+
+    pub fn focus(&mut self) {
+        self.focus_next = true;
+    }
+
+    pub fn ui(&mut self, ui: &mut egui::Ui, room: crate::scene::RoomType, busy: bool) -> Vec<ChatAction> {
+        let mut actions = Vec::new();
+        self.hovered = None;
+        ui.heading("Chat");
+        let input_height = 86.0;
+        egui::ScrollArea::vertical().max_height((ui.available_height() - input_height).max(60.0)).stick_to_bottom(true).show(ui, |ui| {
+            if self.entries.is_empty() {
+                ui.label(RichText::new("Type an edit, or try one of these:").weak());
+                for ex in examples(room) {
+                    if ui.link(*ex).clicked() {
+                        self.input = ex.to_string();
+                        self.focus_next = true;
+                    }
+                }
+            }
+            for i in 0..self.entries.len() {
+                self.entry_ui(ui, i, &mut actions);
+            }
+        });
+        ui.separator();
+        self.input_ui(ui, busy, &mut actions);
+        actions
+    }
+
+    fn entry_ui(&mut self, ui: &mut egui::Ui, i: usize, actions: &mut Vec<ChatAction>) {
+        let entry = self.entries[i].clone();
+        match entry {
+            Entry::User(t) => {
+                ui.label(RichText::new(t).strong());
+            }
+            Entry::Plan { chips, planner, notes } => {
+                ui.horizontal_wrapped(|ui| {
+                    for c in &chips {
+                        let r = ui.button(RichText::new(&c.label).small());
+                        if r.hovered() {
+                            self.hovered = c.target.clone();
+                        }
+                        if r.clicked()
+                            && let Some(t) = &c.target
+                        {
+                            actions.push(ChatAction::Select(t.clone()));
+                        }
+                    }
+                });
+                ui.label(RichText::new(format!("planner: {planner}")).small().weak());
+                for n in notes {
+                    ui.label(RichText::new(n).small().weak());
+                }
+            }
+            Entry::Working(t) => {
+                ui.horizontal(|ui| {
+                    ui.spinner();
+                    ui.label(t);
+                });
+            }
+            Entry::Result { lines, footer, choices, decided } => {
+                for l in lines {
+                    ui.label(l);
+                }
+                ui.label(RichText::new(footer).small().weak());
+                if !decided && !choices.is_empty() {
+                    ui.horizontal_wrapped(|ui| {
+                        for (choice, label) in choices {
+                            if ui.button(label).clicked() {
+                                actions.push(ChatAction::Choose { message: i, choice });
+                            }
+                        }
+                    });
+                }
+            }
+            Entry::Question { command, mention, candidates } => {
+                ui.label(format!("Which {mention} do you mean?"));
+                ui.horizontal_wrapped(|ui| {
+                    for id in candidates {
+                        let r = ui.button(&id);
+                        if r.hovered() {
+                            self.hovered = Some(id.clone());
+                        }
+                        if r.clicked() {
+                            actions.push(ChatAction::Pick { command: command.clone(), mention: mention.clone(), id: id.clone() });
+                        }
+                    }
+                });
+            }
+            Entry::Error(t) => {
+                ui.colored_label(egui::Color32::from_rgb(230, 90, 70), t);
+            }
+        }
+        ui.add_space(4.0);
+    }
+
+    fn input_ui(&mut self, ui: &mut egui::Ui, busy: bool, actions: &mut Vec<ChatAction>) {
+        let id = egui::Id::unique(INPUT_ID);
+        // Shift+Enter is the new line; plain Enter sends, read after the field took this
+        // frame's typing (so the last letters typed before Enter are part of the command).
+        let edit = egui::TextEdit::multiline(&mut self.input)
+            .id(id)
+            .return_key(Some(egui::KeyboardShortcut::new(Modifiers::SHIFT, Key::Enter)))
+            .desired_rows(2)
+            .desired_width(f32::INFINITY)
+            .hint_text("move the bed 30 cm left…  (Enter sends, Ctrl+L here)");
+        let r = ui.add(edit);
+        if self.focus_next {
+            r.request_focus();
+            self.focus_next = false;
+        }
+        if r.has_focus() && ui.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Enter)) {
+            let text = self.input.trim().to_string();
+            if !text.is_empty() && !busy {
+                self.sent.push(text.clone());
+                self.recall = None;
+                self.input.clear();
+                actions.push(ChatAction::Send(text));
+            }
+            self.focus_next = true;
+        }
+        // Up recalls the previous command (when the field is empty or already recalling).
+        if r.has_focus() && (self.input.is_empty() || self.recall.is_some()) && ui.input_mut(|i| i.consume_key(Modifiers::NONE, Key::ArrowUp)) {
+            let k = self.recall.map_or(self.sent.len(), |k| k).saturating_sub(1);
+            if let Some(prev) = self.sent.get(k) {
+                self.input = prev.clone();
+                self.recall = Some(k);
+            }
+        }
+        ui.horizontal(|ui| {
+            if busy {
+                if ui.button("Cancel  (Esc)").clicked() {
+                    actions.push(ChatAction::Cancel);
+                }
+            } else if ui.add_enabled(!self.input.trim().is_empty(), egui::Button::new("Send")).clicked() {
+                let text = self.input.trim().to_string();
+                self.sent.push(text.clone());
+                self.input.clear();
+                actions.push(ChatAction::Send(text));
+                self.focus_next = true;
+            }
+        });
+    }
+}

@@ -1,0 +1,340 @@
+//! The editing loop: chat actions become worker jobs; worker events become chat messages,
+//! timeline steps and, for a finished edit, one history step. A result for a document
+//! revision that is no longer current is offered, not applied; a result that collides is never
+//! applied without the designer's say-so.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::time::Instant;
+
+use super::chat::{ChatAction, ChatPanel, Chip, Choice, Entry};
+use super::state::AppState;
+use super::timeline::Timeline;
+use super::worker::{Event, Job, JobInput, ModelRunner, Variant, Worker};
+use crate::ops::conflict::{exact_numeric, is_free, WALL};
+use crate::ops::EditOp;
+use crate::scene::Scene;
+
+/// A job on the worker, as the app tracks it.
+struct Running {
+    id: u64,
+    command: String,
+    source: Scene,
+    ops: Vec<EditOp>,
+    /// "op 2/3 · layout step 9/15", for the status bar and the status file.
+    stage: &'static str,
+    step: usize,
+    total: usize,
+}
+
+/// A finished edit whose result message still offers choices.
+struct Finished {
+    source: Scene,
+    ops: Vec<EditOp>,
+    variants: Vec<Variant>,
+    command: String,
+}
+
+pub struct EditLoop {
+    worker: Worker,
+    pub chat: ChatPanel,
+    pub timeline: Timeline,
+    running: Option<Running>,
+    finished: HashMap<usize, Finished>,
+    next_seed: u64,
+    /// Results to sample per command (1–4).
+    pub variants: usize,
+}
+
+/// One line per op plan: "translate double_bed-1 left 0.50 m".
+fn chip(op: &EditOp) -> Chip {
+    let label = match op {
+        EditOp::Translate { target, direction, distance } => format!("translate {target} {} {distance:.2} m", direction.name()),
+        EditOp::Rotate { target, angle } => format!("rotate {target} {angle:.0}°"),
+        EditOp::Scale { target, factor } => format!("scale {target} ×{factor:.2}"),
+        EditOp::Replace { target, category, .. } => format!("replace {target} with a {}", category.label()),
+        EditOp::Add { category, relation, reference, .. } => format!("add a {} {} {reference}", category.label(), relation.name()),
+        EditOp::Remove { target } => format!("remove {target}"),
+    };
+    let target = match op {
+        EditOp::Add { reference, .. } => Some(reference.clone()),
+        _ => op.target().map(str::to_string),
+    };
+    Chip { label, target }
+}
+
+/// `command` with the first occurrence of `mention` (case-insensitive) replaced by `id`.
+pub fn answer(command: &str, mention: &str, id: &str) -> String {
+    let lower = command.to_lowercase();
+    match lower.find(&mention.to_lowercase()) {
+        Some(i) if command.is_char_boundary(i) && command.is_char_boundary(i + mention.len()) => format!("{}{id}{}", &command[..i], &command[i + mention.len()..]),
+        _ => format!("{command} ({id})"),
+    }
+}
+
+impl EditLoop {
+    pub fn new(wake: Arc<dyn Fn() + Send + Sync>) -> EditLoop {
+        let runner = Box::new(ModelRunner::new(crate::model::bundle::models_dir()));
+        EditLoop { worker: Worker::spawn(runner, wake), chat: ChatPanel::default(), timeline: Timeline::default(), running: None, finished: HashMap::new(), next_seed: 1, variants: 1 }
+    }
+
+    pub fn busy(&self) -> bool {
+        self.running.is_some()
+    }
+
+    /// `(state, stage, step, total)` of the running job, for the status file.
+    pub fn job_state(&self) -> (&'static str, &'static str, usize, usize) {
+        match &self.running {
+            Some(r) => ("running", r.stage, r.step, r.total),
+            None => ("idle", "", 0, 0),
+        }
+    }
+
+    pub fn cancel(&mut self) {
+        self.worker.cancel();
+    }
+
+    fn submit(&mut self, state: &mut AppState, command: String) {
+        let job = Job {
+            id: 0,
+            revision: state.history.revision(),
+            scene: state.history.current().clone(),
+            input: JobInput::Command { text: command.clone(), selection: state.selection.clone() },
+            seed: self.next_seed,
+            variants: self.variants,
+        };
+        self.next_seed += 1;
+        let source = job.scene.clone();
+        match self.worker.submit(job) {
+            Ok(id) => {
+                self.running = Some(Running { id, command, source, ops: Vec::new(), stage: "planning", step: 0, total: 0 });
+                self.chat.working("planning…".into());
+            }
+            Err(e) => {
+                self.chat.push(Entry::Error(e));
+            }
+        }
+    }
+
+    /// Carries out what the chat asked for.
+    pub fn act(&mut self, state: &mut AppState, actions: Vec<ChatAction>) {
+        for a in actions {
+            match a {
+                ChatAction::Send(text) => {
+                    self.chat.push(Entry::User(text.clone()));
+                    self.submit(state, text);
+                }
+                ChatAction::Pick { command, mention, id } => {
+                    let text = answer(&command, &mention, &id);
+                    self.chat.push(Entry::User(text.clone()));
+                    self.submit(state, text);
+                }
+                ChatAction::Select(id) => state.select(Some(id)),
+                ChatAction::Cancel => self.cancel(),
+                ChatAction::Choose { message, choice } => self.choose(state, message, choice),
+            }
+        }
+    }
+
+    /// Reads the worker's events (never waits).
+    pub fn pump(&mut self, state: &mut AppState) {
+        for e in self.worker.poll() {
+            let Some(r) = self.running.as_mut().filter(|r| r.id == e.job()) else { continue };
+            match e {
+                Event::Planned { ops, planner, notes, .. } => {
+                    self.chat.end_working();
+                    self.chat.push(Entry::Plan { chips: ops.iter().map(chip).collect(), planner, notes });
+                    r.ops = ops;
+                    self.timeline.start(r.source.clone());
+                }
+                Event::Progress { variant, variants, op, ops, stage, step, total, .. } => {
+                    (r.stage, r.step, r.total) = (stage, step, total);
+                    let v = if variants > 1 { format!("variant {}/{variants} · ", variant + 1) } else { String::new() };
+                    let text = format!("{v}op {}/{ops} · {stage} step {step}/{total}", op + 1);
+                    state.status = text.clone();
+                    self.chat.working(text);
+                }
+                Event::Step { op, step, .. } => self.timeline.live_step(op, *step),
+                Event::Done { revision, variants, ms, .. } => {
+                    let r = self.running.take().expect("matched above");
+                    self.done(state, r, revision, variants, ms);
+                }
+                Event::Ambiguous { mention, candidates, .. } => {
+                    let r = self.running.take().expect("matched above");
+                    self.chat.end_working();
+                    self.timeline.abandon();
+                    self.chat.push(Entry::Question { command: r.command, mention, candidates });
+                }
+                Event::Failed { error, .. } => {
+                    self.running = None;
+                    self.chat.end_working();
+                    self.timeline.abandon();
+                    self.chat.push(Entry::Error(error));
+                }
+                Event::Cancelled { .. } => {
+                    self.running = None;
+                    self.chat.end_working();
+                    self.timeline.abandon();
+                    self.chat.push(Entry::Error("cancelled; the room is as it was".into()));
+                    state.status = "edit cancelled".into();
+                }
+            }
+        }
+    }
+
+    fn done(&mut self, state: &mut AppState, r: Running, revision: u64, variants: Vec<Variant>, ms: f64) {
+        self.chat.end_working();
+        let Some(first) = variants.first() else { return };
+        self.timeline.finish(first.trace.clone());
+        let current = revision == state.history.revision() && state.scene == *state.history.current();
+        let lines: Vec<String> = first.reports.iter().map(|x| x.message.clone()).collect();
+        let footer = format!("{:.2} s · seed {}{}", ms / 1e3, first.seed, if variants.len() > 1 { format!(" · {} variants", variants.len()) } else { String::new() });
+        let mut choices = Vec::new();
+        if !current {
+            choices.push((Choice::ApplyStale, "the room changed meanwhile: apply anyway".to_string()));
+        } else if first.feasible() {
+            state.apply_scene(first.scene.clone(), format!("chat: {}", r.command), first.changed.iter().flatten().last().cloned());
+        }
+        let conflicted = first.reports.iter().any(|x| !x.obstacles.is_empty());
+        if conflicted && current {
+            if first.feasible() {
+                choices.push((Choice::Keep, "keep this result".into()));
+            }
+            if exact_scene(&r.source, &r.ops).is_some() {
+                choices.push((Choice::Exact, "apply exactly as asked (overlapping)".into()));
+            }
+            if moved_with_obstacle(&r.source, &r.ops, first).is_some() {
+                choices.push((Choice::MoveObstacle, "also move what is in the way".into()));
+            }
+        }
+        if variants.len() > 1 && current {
+            for (k, v) in variants.iter().enumerate() {
+                choices.push((Choice::Variant(k), format!("variant {} (seed {})", k + 1, v.seed)));
+            }
+        }
+        let i = self.chat.push(Entry::Result { lines, footer, choices, decided: false });
+        self.finished.insert(i, Finished { source: r.source, ops: r.ops, variants, command: r.command });
+        self.chat.focus();
+    }
+
+    fn choose(&mut self, state: &mut AppState, message: usize, choice: Choice) {
+        let Some(f) = self.finished.get(&message) else { return };
+        let label = format!("chat: {}", f.command);
+        let scene = match choice {
+            Choice::Keep => None,
+            Choice::Exact => exact_scene(&f.source, &f.ops),
+            Choice::MoveObstacle => f.variants.first().and_then(|v| moved_with_obstacle(&f.source, &f.ops, v)),
+            Choice::ApplyStale => f.variants.first().map(|v| v.scene.clone()),
+            Choice::Variant(k) => f.variants.get(k).map(|v| v.scene.clone()),
+        };
+        if let Some(s) = scene {
+            // Replace the applied result (if it is the current step) rather than stack on it.
+            if state.history.undo_label() == Some(label.as_str()) {
+                state.undo();
+            }
+            state.apply_scene(s, label, None);
+        }
+        self.chat.decide(message);
+    }
+}
+
+/// The ops applied exactly (numeric ops only: adds and replaces need a placement), collisions
+/// and all.
+fn exact_scene(source: &Scene, ops: &[EditOp]) -> Option<Scene> {
+    let mut s = source.clone();
+    for op in ops {
+        exact_numeric(&s, op)?;
+        s = crate::ops::apply(&s, op, None).ok()?.scene;
+    }
+    Some(s)
+}
+
+/// For a single translate in conflict: the exact result with every object in the way moved by
+/// the same amount, when everything then stands free.
+fn moved_with_obstacle(source: &Scene, ops: &[EditOp], v: &Variant) -> Option<Scene> {
+    let [op @ EditOp::Translate { direction, distance, .. }] = ops else { return None };
+    let report = v.reports.first()?;
+    if report.obstacles.is_empty() || report.obstacles.iter().any(|o| o == WALL) {
+        return None;
+    }
+    let mut s = crate::ops::apply(source, op, None).ok()?.scene;
+    let d = direction.vector();
+    for id in &report.obstacles {
+        let o = s.get_mut(id)?;
+        o.position[0] += d[0] * distance;
+        o.position[2] += d[1] * distance;
+    }
+    let moved: Vec<&str> = report.obstacles.iter().map(String::as_str).chain(op.target()).collect();
+    let all_free = moved.iter().all(|id| s.index_of(id).is_some_and(|i| is_free(&s, &s.objects[i], Some(i))));
+    all_free.then_some(s)
+}
+
+/// UI and 3D-view frame counters over the last second.
+#[derive(Default)]
+pub struct FrameRate {
+    ui: Vec<Instant>,
+    view: Vec<(Instant, u64)>,
+}
+
+impl FrameRate {
+    /// Records a UI frame and the renderer's count of 3D redraws so far.
+    pub fn tick(&mut self, rendered: u64) {
+        let now = Instant::now();
+        self.ui.push(now);
+        self.view.push((now, rendered));
+        let cut = |t: &Instant| now.duration_since(*t).as_secs_f32() <= 1.0;
+        self.ui.retain(cut);
+        self.view.retain(|(t, _)| cut(t));
+    }
+
+    /// UI frames in the last second.
+    pub fn ui_fps(&self) -> usize {
+        self.ui.len()
+    }
+
+    /// 3D-view redraws in the last second.
+    pub fn view_fps(&self) -> u64 {
+        match (self.view.first(), self.view.last()) {
+            (Some(a), Some(b)) => b.1.saturating_sub(a.1),
+            _ => 0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_answer_replaces_the_mention() {
+        assert_eq!(answer("remove the nightstand", "the nightstand", "nightstand-2"), "remove nightstand-2");
+        assert_eq!(answer("Move The Nightstand left", "the nightstand", "nightstand-1"), "Move nightstand-1 left");
+        assert_eq!(answer("remove it", "the chair", "chair-1"), "remove it (chair-1)");
+    }
+
+    #[test]
+    fn moving_the_obstacle_too_only_when_everything_is_then_free() {
+        let s = crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap();
+        let op = EditOp::Translate { target: "tv_stand-1".into(), direction: crate::ops::Direction::Left, distance: 0.4 };
+        let report = crate::ops::conflict::OpReport {
+            requested: op.clone(),
+            achieved: None,
+            shortfall: 0.15,
+            obstacles: vec!["stool-1".into()],
+            candidates: Vec::new(),
+            settled: None,
+            feasible: true,
+            message: String::new(),
+        };
+        let v = Variant { seed: 1, scene: s.clone(), reports: vec![report], changed: vec![None], trace: Vec::new() };
+        // The stool 0.4 m further left would stand in the wardrobe.
+        assert!(moved_with_obstacle(&s, std::slice::from_ref(&op), &v).is_none());
+        let mut s = s;
+        s.objects.retain(|o| o.id != "wardrobe-1");
+        let moved = moved_with_obstacle(&s, std::slice::from_ref(&op), &v).expect("without the wardrobe the stool can move too");
+        assert!((moved.get("stool-1").unwrap().position[0] - (s.get("stool-1").unwrap().position[0] - 0.4)).abs() < 1e-5);
+        assert!((moved.get("tv_stand-1").unwrap().position[0] + 0.4).abs() < 1e-5);
+        let exact = exact_scene(&s, std::slice::from_ref(&op)).unwrap();
+        assert!(!crate::scene::collision::collisions(&exact).is_empty(), "exactly as asked overlaps");
+    }
+}

@@ -1,0 +1,384 @@
+//! The editing worker: one background thread that owns the planner and the models. The UI
+//! sends it jobs (a command, or ops, on a copy of the scene at a document revision) and reads
+//! its events once per frame; it never waits on it. Events of one job arrive in order:
+//! `Planned`, `Progress`…, then exactly one of `Done`, `Ambiguous`, `Failed`, `Cancelled`.
+//! A job that fails or panics is reported and the worker goes on with the next one.
+
+use std::panic::AssertUnwindSafe;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, Receiver, Sender};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::Instant;
+
+use crate::model::editor::{EditOptions, TraceStep, CANCELLED};
+use crate::ops::conflict::OpReport;
+use crate::ops::EditOp;
+use crate::planner::PlanError;
+use crate::scene::Scene;
+
+/// What to do: a command in words (planned on the worker) or ops as they are.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JobInput {
+    Command { text: String, selection: Option<String> },
+    Ops(Vec<EditOp>),
+}
+
+/// One job: the input, the scene and revision it starts from, and how to sample.
+#[derive(Debug, Clone)]
+pub struct Job {
+    pub id: u64,
+    pub revision: u64,
+    pub scene: Scene,
+    pub input: JobInput,
+    pub seed: u64,
+    /// Seeds `seed, seed + 1, …`: that many results to choose from (1–4).
+    pub variants: usize,
+}
+
+/// One result of a job: the edited scene, per op its report and changed id, and the trace of
+/// every denoising step (op index, step).
+#[derive(Debug, Clone)]
+pub struct Variant {
+    pub seed: u64,
+    pub scene: Scene,
+    pub reports: Vec<OpReport>,
+    pub changed: Vec<Option<String>>,
+    pub trace: Vec<(usize, TraceStep)>,
+}
+
+impl Variant {
+    /// Every op found a free result.
+    pub fn feasible(&self) -> bool {
+        self.reports.iter().all(|r| r.feasible)
+    }
+}
+
+#[derive(Debug, Clone)]
+pub enum Event {
+    Planned { job: u64, ops: Vec<EditOp>, planner: String, notes: Vec<String> },
+    Progress { job: u64, variant: usize, variants: usize, op: usize, ops: usize, stage: &'static str, step: usize, total: usize },
+    /// A denoising step of the first variant as it happens, for the live view.
+    Step { job: u64, op: usize, step: Box<TraceStep> },
+    Done { job: u64, revision: u64, variants: Vec<Variant>, ms: f64 },
+    /// A mention fits several objects: the designer picks one (`candidates`: ids).
+    Ambiguous { job: u64, mention: String, candidates: Vec<String>, message: String },
+    Failed { job: u64, error: String },
+    Cancelled { job: u64 },
+}
+
+impl Event {
+    pub fn job(&self) -> u64 {
+        match self {
+            Event::Planned { job, .. }
+            | Event::Progress { job, .. }
+            | Event::Step { job, .. }
+            | Event::Done { job, .. }
+            | Event::Ambiguous { job, .. }
+            | Event::Failed { job, .. }
+            | Event::Cancelled { job } => *job,
+        }
+    }
+
+    /// The job's last event.
+    pub fn is_final(&self) -> bool {
+        matches!(self, Event::Done { .. } | Event::Ambiguous { .. } | Event::Failed { .. } | Event::Cancelled { .. })
+    }
+}
+
+/// How a job's output reaches the UI thread (and wakes it).
+pub struct Outbox {
+    tx: Sender<Event>,
+    wake: Arc<dyn Fn() + Send + Sync>,
+}
+
+impl Outbox {
+    pub fn send(&self, e: Event) {
+        let _ = self.tx.send(e);
+        (self.wake)();
+    }
+}
+
+/// What runs a job on the worker thread: the real one plans and edits with the models; tests
+/// plug in others (one that fails, one that panics).
+pub trait Runner: Send {
+    fn run(&mut self, job: &Job, cancel: &AtomicBool, out: &Outbox) -> Result<Event, String>;
+}
+
+/// The product's runner: the offline planner and the bundled (or given) models, loaded on the
+/// first job.
+pub struct ModelRunner {
+    dir: PathBuf,
+    models: Option<crate::model::bundle::Models>,
+}
+
+impl ModelRunner {
+    pub fn new(dir: PathBuf) -> ModelRunner {
+        ModelRunner { dir, models: None }
+    }
+
+    fn plan(&self, job: &Job, text: &str, selection: Option<&str>, out: &Outbox) -> Result<Result<Vec<EditOp>, Event>, String> {
+        let planner: Box<dyn crate::planner::Planner> = Box::new(crate::planner::RulesPlanner::new());
+        let text = match crate::planner::deixis::with_selection(text, selection) {
+            Ok(t) => t,
+            Err(e) => return Err(e.to_string()),
+        };
+        match planner.plan(&job.scene, &text) {
+            Ok(plan) => {
+                out.send(Event::Planned { job: job.id, ops: plan.ops.clone(), planner: planner.name().into(), notes: plan.notes });
+                Ok(Ok(plan.ops))
+            }
+            Err(PlanError::Ambiguous { mention, candidates, .. }) if !candidates.is_empty() => {
+                let message = format!("which {mention}?");
+                Ok(Err(Event::Ambiguous { job: job.id, mention, candidates, message }))
+            }
+            Err(e) => Err(e.to_string()),
+        }
+    }
+}
+
+impl Runner for ModelRunner {
+    fn run(&mut self, job: &Job, cancel: &AtomicBool, out: &Outbox) -> Result<Event, String> {
+        let start = Instant::now();
+        let ops = match &job.input {
+            JobInput::Ops(ops) => {
+                out.send(Event::Planned { job: job.id, ops: ops.clone(), planner: "ops".into(), notes: Vec::new() });
+                ops.clone()
+            }
+            JobInput::Command { text, selection } => match self.plan(job, text, selection.as_deref(), out)? {
+                Ok(ops) => ops,
+                Err(question) => return Ok(question),
+            },
+        };
+        if self.models.is_none() {
+            self.models = Some(crate::model::bundle::Models::load(&self.dir).map_err(|e| e.to_string())?);
+        }
+        let models = self.models.as_mut().expect("loaded above");
+        let flag = Arc::new(AtomicBool::new(false));
+        let variants = job.variants.clamp(1, 4);
+        let mut results = Vec::with_capacity(variants);
+        for v in 0..variants {
+            let seed = job.seed.wrapping_add(v as u64 * 1000);
+            let opts = EditOptions { seed, cancel: Some(flag.clone()), ..Default::default() };
+            let n = ops.len();
+            let outcomes = models.edit_all(&job.scene, &ops, &opts, &mut |p| {
+                if cancel.load(Ordering::Relaxed) {
+                    flag.store(true, Ordering::Relaxed);
+                }
+                let r = &p.step.report;
+                out.send(Event::Progress { job: job.id, variant: v, variants, op: p.op, ops: n, stage: p.step.stage, step: r.step, total: r.total });
+                if let (0, Some(live)) = (v, &p.step.live) {
+                    out.send(Event::Step { job: job.id, op: p.op, step: Box::new(live.clone()) });
+                }
+            });
+            let outcomes = match outcomes {
+                Ok(o) => o,
+                Err(e) if e.to_string().contains(CANCELLED) => return Ok(Event::Cancelled { job: job.id }),
+                Err(e) => return Err(e.to_string()),
+            };
+            let trace: Vec<(usize, TraceStep)> = outcomes.iter().enumerate().flat_map(|(i, o)| o.trace.iter().cloned().map(move |t| (i, t))).collect();
+            let scene = outcomes.last().map(|o| o.scene.clone()).unwrap_or_else(|| job.scene.clone());
+            let reports = outcomes.iter().map(|o| o.report.clone()).collect();
+            let changed = outcomes.iter().map(|o| o.changed.clone()).collect();
+            results.push(Variant { seed, scene, reports, changed, trace });
+        }
+        Ok(Event::Done { job: job.id, revision: job.revision, variants: results, ms: start.elapsed().as_secs_f64() * 1e3 })
+    }
+}
+
+/// The UI's handle on the worker thread.
+pub struct Worker {
+    jobs: Option<Sender<Job>>,
+    events: Receiver<Event>,
+    cancel: Arc<AtomicBool>,
+    busy: Option<u64>,
+    next_id: u64,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Worker {
+    /// Starts the thread; `wake` is called after every event (egui's `request_repaint`).
+    pub fn spawn(mut runner: Box<dyn Runner>, wake: Arc<dyn Fn() + Send + Sync>) -> Worker {
+        let (job_tx, job_rx) = mpsc::channel::<Job>();
+        let (ev_tx, ev_rx) = mpsc::channel::<Event>();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let flag = cancel.clone();
+        let thread = std::thread::Builder::new()
+            .name("editroom-worker".into())
+            .spawn(move || {
+                let out = Outbox { tx: ev_tx, wake };
+                for job in job_rx {
+                    let result = std::panic::catch_unwind(AssertUnwindSafe(|| runner.run(&job, &flag, &out)));
+                    let last = match result {
+                        Ok(Ok(e)) => e,
+                        Ok(Err(error)) => Event::Failed { job: job.id, error },
+                        Err(p) => Event::Failed { job: job.id, error: format!("the edit crashed ({}); the app and the worker go on", panic_text(&p)) },
+                    };
+                    flag.store(false, Ordering::Relaxed);
+                    out.send(last);
+                }
+            })
+            .ok();
+        Worker { jobs: Some(job_tx), events: ev_rx, cancel, busy: None, next_id: 1, thread }
+    }
+
+    /// Queues a job (its `id` is assigned here) and returns the id.
+    pub fn submit(&mut self, mut job: Job) -> Result<u64, String> {
+        job.id = self.next_id;
+        self.next_id += 1;
+        let id = job.id;
+        self.cancel.store(false, Ordering::Relaxed);
+        self.jobs.as_ref().ok_or("the worker has stopped")?.send(job).map_err(|_| "the worker has stopped".to_string())?;
+        self.busy = Some(id);
+        Ok(id)
+    }
+
+    /// Asks the running job to stop within one denoising step.
+    pub fn cancel(&self) {
+        if self.busy.is_some() {
+            self.cancel.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// The job running now, if any.
+    pub fn busy(&self) -> Option<u64> {
+        self.busy
+    }
+
+    /// Every event that arrived since the last call (never blocks).
+    pub fn poll(&mut self) -> Vec<Event> {
+        let events: Vec<Event> = self.events.try_iter().collect();
+        if events.iter().any(|e| e.is_final() && Some(e.job()) == self.busy) {
+            self.busy = None;
+        }
+        events
+    }
+}
+
+impl Drop for Worker {
+    fn drop(&mut self) {
+        self.cancel.store(true, Ordering::Relaxed);
+        self.jobs = None;
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_else(|| "panic".into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    fn bedroom() -> Scene {
+        crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap()
+    }
+
+    fn job(input: JobInput) -> Job {
+        Job { id: 0, revision: 7, scene: bedroom(), input, seed: 3, variants: 1 }
+    }
+
+    /// Events of job `id` until its final one (bounded wait).
+    fn events_of(w: &mut Worker, id: u64) -> Vec<Event> {
+        let mut got = Vec::new();
+        let deadline = Instant::now() + Duration::from_secs(120);
+        while Instant::now() < deadline {
+            for e in w.poll() {
+                assert_eq!(e.job(), id, "an event of another job: {e:?}");
+                let last = e.is_final();
+                got.push(e);
+                if last {
+                    return got;
+                }
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        panic!("job {id} did not finish: {got:?}");
+    }
+
+    fn worker(runner: Box<dyn Runner>) -> Worker {
+        Worker::spawn(runner, Arc::new(|| {}))
+    }
+
+    struct Panics;
+    impl Runner for Panics {
+        fn run(&mut self, job: &Job, _: &AtomicBool, _: &Outbox) -> Result<Event, String> {
+            if job.seed == 99 {
+                panic!("a bug in the runner");
+            }
+            Err("no models here".into())
+        }
+    }
+
+    #[test]
+    fn a_failing_and_a_panicking_job_report_and_the_next_one_runs() {
+        let mut w = worker(Box::new(Panics));
+        let id = w.submit(job(JobInput::Ops(Vec::new()))).unwrap();
+        let ev = events_of(&mut w, id);
+        assert!(matches!(ev.as_slice(), [Event::Failed { error, .. }] if error == "no models here"), "{ev:?}");
+        let id = w.submit(Job { seed: 99, ..job(JobInput::Ops(Vec::new())) }).unwrap();
+        let ev = events_of(&mut w, id);
+        assert!(matches!(ev.as_slice(), [Event::Failed { error, .. }] if error.contains("a bug in the runner")), "{ev:?}");
+        assert_eq!(w.busy(), None);
+        let id = w.submit(job(JobInput::Ops(Vec::new()))).unwrap();
+        assert!(matches!(events_of(&mut w, id).last(), Some(Event::Failed { .. })), "the worker still answers");
+    }
+
+    #[test]
+    fn progress_arrives_in_order_and_ends_with_one_result_on_the_real_models() {
+        let mut w = worker(Box::new(ModelRunner::new(crate::model::bundle::models_dir())));
+        let id = w.submit(job(JobInput::Command { text: "move the desk 20 cm back".into(), selection: None })).unwrap();
+        let ev = events_of(&mut w, id);
+        assert!(matches!(ev.first(), Some(Event::Planned { planner, ops, .. }) if planner == "rules" && ops.len() == 1), "{:?}", ev.first());
+        let progress: Vec<(&str, usize)> = ev.iter().filter_map(|e| if let Event::Progress { stage, step, .. } = e { Some((*stage, *step)) } else { None }).collect();
+        assert!(!progress.is_empty());
+        for w2 in progress.windows(2) {
+            let ok = (w2[0].0 == w2[1].0 && w2[1].1 == w2[0].1 + 1) || (w2[0].0 == "graph" && w2[1].0 == "layout" && w2[1].1 == 1);
+            assert!(ok, "out of order: {w2:?}");
+        }
+        assert_eq!(ev.iter().filter(|e| e.is_final()).count(), 1);
+        let Some(Event::Done { revision, variants, .. }) = ev.last() else { panic!("{:?}", ev.last()) };
+        assert_eq!(*revision, 7, "the result carries the revision it started from");
+        let v = &variants[0];
+        let desk = v.scene.get("desk-1").unwrap();
+        assert!((desk.position[2] - (bedroom().get("desk-1").unwrap().position[2] - 0.2)).abs() < 1e-4, "{desk:?}");
+        assert!(v.feasible() && !v.trace.is_empty());
+    }
+
+    #[test]
+    fn cancel_stops_within_a_step_and_an_ambiguous_command_asks() {
+        let mut w = worker(Box::new(ModelRunner::new(crate::model::bundle::models_dir())));
+        let id = w.submit(job(JobInput::Command { text: "remove the nightstand".into(), selection: None })).unwrap();
+        let ev = events_of(&mut w, id);
+        let Some(Event::Ambiguous { candidates, .. }) = ev.last() else { panic!("{ev:?}") };
+        assert_eq!(candidates, &["nightstand-1".to_string(), "nightstand-2".to_string()]);
+        // "it" with nothing selected is a clear failure, not a guess.
+        let id = w.submit(job(JobInput::Command { text: "move it 30 cm left".into(), selection: None })).unwrap();
+        assert!(matches!(events_of(&mut w, id).last(), Some(Event::Failed { error, .. }) if error.contains("nothing is selected")));
+        // Cancel as soon as the first step is reported.
+        let id = w.submit(job(JobInput::Command { text: "move it 30 cm left".into(), selection: Some("stool-1".into()) })).unwrap();
+        let mut steps = 0;
+        let deadline = Instant::now() + Duration::from_secs(120);
+        let last = 'outer: loop {
+            assert!(Instant::now() < deadline, "no end");
+            for e in w.poll() {
+                if matches!(e, Event::Progress { .. }) {
+                    steps += 1;
+                    w.cancel();
+                }
+                if e.is_final() {
+                    break 'outer e;
+                }
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        };
+        assert_eq!(last.job(), id);
+        assert!(matches!(last, Event::Cancelled { .. }), "{last:?}");
+        assert!(steps <= 3, "stopped within a step or two of the request: {steps} steps");
+    }
+}

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Frame rates of the real window under Xvfb on lavapipe, from the app's status file: UI frames
+# and 3D-view redraws per second, while the pointer moves over the chat (no 3D change) and
+# while a five-op chat command is denoised on the worker. A measurement, not a test: prints the
+# samples' medians and exits 0 when both phases were sampled.
+#
+#   tests/xvfb_fps.sh [path/to/editroom]      (default: target/release/editroom)
+set -euo pipefail
+BIN=${1:-${CARGO_TARGET_DIR:-target}/release/editroom}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+export EDITROOM_STATUS_FILE="$WORK/status.json" EDITROOM_CONFIG_DIR="$WORK/config" EDITROOM_FURNITURE_DIR="$WORK/none"
+export WGPU_BACKEND=vulkan XDG_RUNTIME_DIR="$WORK/xdg" BIN WORK SCENE="$ROOT/assets/scenes/bedroom.room.json"
+mkdir -p -m 700 "$XDG_RUNTIME_DIR"
+xvfb-run -a -s "-screen 0 1280x800x24" bash -euo pipefail -c '
+  "$BIN" open "$SCENE" >"$WORK/app.log" 2>&1 &
+  APP=$!
+  trap "kill $APP 2>/dev/null || true" EXIT
+  for _ in $(seq 1 900); do grep -q "\"double_bed-1\": \"" "$EDITROOM_STATUS_FILE" 2>/dev/null && break; sleep 0.2; done
+  WID=""
+  for _ in $(seq 1 100); do
+    WID=$(xdotool search --onlyvisible --name "EditRoom" 2>/dev/null | head -1 || true)
+    if [ -n "$WID" ]; then break; fi
+    sleep 0.2
+  done
+  xdotool windowfocus "$WID" 2>/dev/null || true
+  field() { grep -o "\"$1\": [0-9]*" "$EDITROOM_STATUS_FILE" | head -1 | grep -o "[0-9]*$" || echo 0; }
+  median() { sort -n | awk "{a[NR]=\$1} END {print (NR ? a[int((NR+1)/2)] : \"-\")}"; }
+  : >"$WORK/hover"
+  for i in $(seq 1 25); do
+    xdotool mousemove --window "$WID" $((1000 + (i % 2) * 150)) $((300 + i * 8)); sleep 0.2
+    if [ $i -gt 5 ]; then echo "$(field fps) $(field view_fps)" >>"$WORK/hover"; fi
+  done
+  xdotool key ctrl+l; sleep 0.5
+  xdotool type --delay 15 "move the desk 20 cm back, rotate the chair 90 degrees, move the stool 10 cm right, make the wardrobe 10% smaller and move the bed 10 cm front"
+  xdotool key Return
+  : >"$WORK/run"
+  for _ in $(seq 1 600); do
+    sleep 0.2
+    if grep -q "\"state\": \"running\"" "$EDITROOM_STATUS_FILE"; then echo "$(field fps) $(field view_fps)" >>"$WORK/run"; fi
+    if grep -q "\"state\": \"idle\"" "$EDITROOM_STATUS_FILE" && [ -s "$WORK/run" ]; then break; fi
+  done
+  echo "pointer over the chat: UI fps median $(cut -d" " -f1 "$WORK/hover" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/hover" | median) ($(wc -l <"$WORK/hover") samples)"
+  echo "while denoising:       UI fps median $(cut -d" " -f1 "$WORK/run" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/run" | median) ($(wc -l <"$WORK/run") samples)"
+  [ -s "$WORK/hover" ] && [ -s "$WORK/run" ]
+'
