@@ -286,8 +286,12 @@ enum DataCommand {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     // The editor's tensors are small (bedroom: 24 nodes): one thread beats two (519 vs 711 ms
-    // per edit in `bench edit`), so editing commands use one unless RAYON_NUM_THREADS says.
-    if matches!(cli.command, Some(Command::Edit { .. } | Command::Eval { .. } | Command::Bench { what: Bench::Edit { .. } }))
+    // per edit in `bench edit`), so editing commands use one unless RAYON_NUM_THREADS says; in
+    // the app that also leaves the other core to the UI while the worker denoises.
+    let app = cfg!(feature = "gui") && matches!(cli.command, None);
+    #[cfg(feature = "gui")]
+    let app = app || matches!(cli.command, Some(Command::Open { .. }));
+    if (app || matches!(cli.command, Some(Command::Edit { .. } | Command::Eval { .. } | Command::Bench { what: Bench::Edit { .. } })))
         && std::env::var_os("RAYON_NUM_THREADS").is_none()
     {
         // SAFETY: set at the start of main, before any thread exists.

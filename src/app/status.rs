@@ -163,7 +163,8 @@ impl StatusFile {
         self.last = Some(report.clone());
         report.frame = frame;
         if let Ok(json) = serde_json::to_string_pretty(&report) {
-            let _ = crate::atomic_file::write_atomic(&path, json.as_bytes());
+            // Rewritten many times a second while a job runs: atomic, not fsynced.
+            let _ = crate::atomic_file::write_atomic_volatile(&path, json.as_bytes());
         }
     }
 }
