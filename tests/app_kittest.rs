@@ -289,3 +289,20 @@ fn scrubbing_the_finished_edit_redraws_a_denoising_step() {
     h.run_steps(2);
     assert!(h.state().state.overlay.is_none());
 }
+
+#[test]
+fn a_result_for_a_room_that_changed_meanwhile_is_offered_not_applied() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    type_command(&mut h, "move the desk 20 cm back");
+    // While the worker edits, the designer deletes the stool by hand.
+    assert!(h.state().edits.busy());
+    h.state_mut().state.execute(editroom::app::edit::Edit::Delete { id: "stool-1".into() }).unwrap();
+    let after_delete = h.state().state.scene.clone();
+    wait_for_job(&mut h);
+    assert_eq!(h.state().state.scene, after_delete, "the stale result is not applied");
+    h.get_by_label("the room changed meanwhile: apply anyway").click();
+    h.run_steps(2);
+    let desk = h.state().state.scene.get("desk-1").unwrap().position[2];
+    assert!((desk - (after_delete.get("desk-1").unwrap().position[2] - 0.2)).abs() < 1e-5);
+}
