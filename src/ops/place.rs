@@ -10,8 +10,10 @@ use crate::scene::{Category, Object, Scene};
 
 /// A replacement that collides at the old spot is moved at most this far (metres).
 pub const MAX_REPLACE_SHIFT: f32 = 1.5;
-/// Spots are this far apart (metres) along and across the relation's direction.
+/// Spots are this far apart (metres) along and across the relation's direction; when none of
+/// them is free, the search runs again at the finer step (tight spots between furniture).
 const SPOT_STEP: f32 = 0.05;
+const FINE_SPOT_STEP: f32 = 0.02;
 /// An object whose centre is nearer a wall than this faces away from it.
 const WALL_FACING_DISTANCE: f32 = 0.8;
 
@@ -96,7 +98,7 @@ pub fn standing_y(scene: &Scene, category: Category, size: [f32; 3]) -> f32 {
 /// The room-frame direction "subject REL reference" puts the subject in, and the band of
 /// centre distances it allows; `None` for above / below.
 fn side_of(rel: Relation) -> Option<([f32; 2], f32, f32)> {
-    let close = (SPOT_STEP, CLOSE_DISTANCE - 0.01);
+    let close = (FINE_SPOT_STEP, CLOSE_DISTANCE - 0.005);
     let far = (CLOSE_DISTANCE, MAX_EDGE_DISTANCE);
     let (v, (lo, hi)) = match rel {
         Relation::LeftOf => ([-1.0, 0.0], far),
@@ -120,27 +122,36 @@ pub fn relation_holds(new: &Object, reference: &Object, rel: Relation) -> bool {
 /// Candidate centres `[x, z]` for "new REL reference": on the relation's side, within its band
 /// of distances, across it within the 45° sector; nearest to `near` first when given, else
 /// nearest the reference first (then straight across first).
-fn relation_centres(rel: Relation, reference: &Object, near: Option<[f32; 2]>) -> Vec<[f32; 2]> {
+fn relation_centres(rel: Relation, reference: &Object, near: Option<[f32; 2]>, step: f32) -> Vec<[f32; 2]> {
     let c = [reference.position[0], reference.position[2]];
     let Some((v, lo, hi)) = side_of(rel) else {
-        return vec![c];
+        return over_footprint(reference, step);
     };
     let perp = [v[1], -v[0]];
     let mut spots = Vec::new();
     let mut along = lo;
     while along <= hi + 1e-4 {
-        let n_lat = (along * 0.95 / SPOT_STEP).floor() as i32;
+        let n_lat = (along * 0.95 / step).floor() as i32;
         for k in -n_lat..=n_lat {
-            let lat = k as f32 * SPOT_STEP;
+            let lat = k as f32 * step;
             spots.push(([c[0] + v[0] * along + perp[0] * lat, c[1] + v[1] * along + perp[1] * lat], along, lat.abs()));
         }
-        along += SPOT_STEP;
+        along += step;
     }
     match near {
         Some(p) => spots.sort_by(|a, b| dist2(a.0, p).total_cmp(&dist2(b.0, p))),
         None => spots.sort_by(|a, b| (a.1, a.2).partial_cmp(&(b.1, b.2)).unwrap_or(std::cmp::Ordering::Equal)),
     }
     spots.into_iter().map(|s| s.0).collect()
+}
+
+/// Points over the reference's footprint (above / below it), its centre first, then outward.
+fn over_footprint(reference: &Object, step: f32) -> Vec<[f32; 2]> {
+    let (hx, hz) = (reference.size[0] / 2.0, reference.size[2] / 2.0);
+    let (nx, nz) = ((hx / step).floor() as i32, (hz / step).floor() as i32);
+    let mut local: Vec<[f32; 2]> = (-nx..=nx).flat_map(|i| (-nz..=nz).map(move |k| [i as f32 * step, k as f32 * step])).collect();
+    local.sort_by(|a, b| dist2(*a, [0.0, 0.0]).total_cmp(&dist2(*b, [0.0, 0.0])));
+    local.into_iter().map(|l| reference.local_to_world_xz(l)).collect()
 }
 
 fn dist2(a: [f32; 2], b: [f32; 2]) -> f32 {
@@ -150,18 +161,24 @@ fn dist2(a: [f32; 2], b: [f32; 2]) -> f32 {
 /// `proto` (category, size, description and id of the new object) placed so that "new REL
 /// reference" holds, it is inside the room and clear of everything: the first such spot,
 /// nearest `near` when given. Its yaw is `yaw` when given, else [`sensible_yaw`] at the spot.
-/// For above (a lamp over a table, say) the spot is the reference's centre.
+/// For above (a lamp over a table, say) the spots lie over the reference, its centre first.
 pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference: &Object, near: Option<[f32; 2]>, yaw: Option<f32>) -> Option<Object> {
     let y = match rel {
         Relation::Above if !proto.category.is_lamp() => reference.top() + proto.size[1] / 2.0,
         _ => standing_y(scene, proto.category, proto.size),
     };
-    relation_centres(rel, reference, near).into_iter().find_map(|p| {
+    // The sensible facing first, then a quarter turn from it (a long table that fits only the
+    // other way round between chairs).
+    let at = |p: [f32; 2], turn: f32| {
         let mut o = proto.clone();
         o.position = [p[0], y, p[1]];
-        o.yaw = yaw.unwrap_or_else(|| sensible_yaw(scene, proto.category, p, Some(reference)));
+        o.yaw = yaw.unwrap_or_else(|| super::wrap_degrees(sensible_yaw(scene, proto.category, p, Some(reference)) + turn));
         (relation_holds(&o, reference, rel) && is_free(scene, &o, None)).then_some(o)
-    })
+    };
+    let turns: &[f32] = if yaw.is_some() { &[0.0] } else { &[0.0, 90.0] };
+    [SPOT_STEP, FINE_SPOT_STEP]
+        .into_iter()
+        .find_map(|step| turns.iter().find_map(|&turn| relation_centres(rel, reference, near, step).into_iter().find_map(|p| at(p, turn))))
 }
 
 /// `new` (with its real size) at the spot of object `i`: the old centre and yaw, standing as
