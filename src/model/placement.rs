@@ -127,41 +127,8 @@ impl Plan {
             return Candidate { scene: out, changed, source: "model", cost: 0.0, rejected, settled: None };
         };
         let proposal = out.objects[i].clone();
-        let (object, source_name, cost_pts, mut settled) = match (&self.op, pin) {
-            (_, Pin::Whole(o)) => {
-                let mut o = o.clone();
-                o.id = proposal.id.clone();
-                let moved = self.target.map_or(0.0, |t| xz_dist(&source.objects[t], &o));
-                let name = if self.exact.is_some() { "exact" } else { "old-spot" };
-                (o, name, if self.exact.is_some() { 0.0 } else { moved * 100.0 }, None)
-            }
-            (EditOp::Add { relation, reference, .. }, Pin::Size(n)) => {
-                let reference = source.get(reference).expect("validated").clone();
-                let mut o = n.clone();
-                o.id = proposal.id.clone();
-                o.position = [proposal.position[0], n.position[1], proposal.position[2]];
-                o.yaw = sensible_yaw(source, o.category, [o.position[0], o.position[2]], Some(&reference));
-                if relation_holds(&o, &reference, *relation) && is_free(source, &o, None) {
-                    (o, "model", 0.0, None)
-                } else if let Some(p) = place_in_relation(source, &o, *relation, &reference, Some([o.position[0], o.position[2]]), None) {
-                    let d = xz_dist(&p, &o);
-                    (p, "relation", d * 100.0, None)
-                } else {
-                    (o, "model", 0.0, None)
-                }
-            }
-            (EditOp::Replace { .. }, Pin::Size(n)) => {
-                let mut o = n.clone();
-                o.id = proposal.id.clone();
-                o.position = [proposal.position[0], n.position[1], proposal.position[2]];
-                o.yaw = proposal.yaw;
-                (o, "model", 0.0, None)
-            }
-            _ => {
-                let (want, src) = (self.exact.as_ref().unwrap_or(&proposal), self.target.map(|t| &source.objects[t]).unwrap_or(&proposal));
-                (proposal.clone(), "model", cost(&self.op, src, want, &proposal), None)
-            }
-        };
+        let (object, source_name, cost_pts) = self.placed(source, &proposal, pin);
+        let mut settled = None;
         out.objects[i] = object;
         if let Some(max) = settle.filter(|_| source_name == "model") {
             if let Some(moved) = collision::settled(&out, i, max) {
@@ -178,6 +145,47 @@ impl Plan {
         };
         let rejected = self.rejection(source, &out, i);
         Candidate { scene: out, changed, source: source_name, cost: cost_pts, rejected, settled }
+    }
+
+    /// Where the changed object goes for one sample: the pin's box, an add's proposal (or the
+    /// nearest spot where its relation holds), a replacement's proposal at its real size, or
+    /// the sample as it is; with where that came from and its cost.
+    fn placed(&self, source: &Scene, proposal: &Object, pin: &Pin) -> (Object, &'static str, f32) {
+        match (&self.op, pin) {
+            (_, Pin::Whole(o)) => {
+                let mut o = o.clone();
+                o.id = proposal.id.clone();
+                let moved = self.target.map_or(0.0, |t| xz_dist(&source.objects[t], &o));
+                let name = if self.exact.is_some() { "exact" } else { "old-spot" };
+                (o, name, if self.exact.is_some() { 0.0 } else { moved * 100.0 })
+            }
+            (EditOp::Add { relation, reference, .. }, Pin::Size(n)) => {
+                let reference = source.get(reference).expect("validated").clone();
+                let mut o = n.clone();
+                o.id = proposal.id.clone();
+                o.position = [proposal.position[0], n.position[1], proposal.position[2]];
+                o.yaw = sensible_yaw(source, o.category, [o.position[0], o.position[2]], Some(&reference));
+                if relation_holds(&o, &reference, *relation) && is_free(source, &o, None) {
+                    (o, "model", 0.0)
+                } else if let Some(p) = place_in_relation(source, &o, *relation, &reference, Some([o.position[0], o.position[2]]), None) {
+                    let d = xz_dist(&p, &o);
+                    (p, "relation", d * 100.0)
+                } else {
+                    (o, "model", 0.0)
+                }
+            }
+            (EditOp::Replace { .. }, Pin::Size(n)) => {
+                let mut o = n.clone();
+                o.id = proposal.id.clone();
+                o.position = [proposal.position[0], n.position[1], proposal.position[2]];
+                o.yaw = proposal.yaw;
+                (o, "model", 0.0)
+            }
+            _ => {
+                let (want, src) = (self.exact.as_ref().unwrap_or(proposal), self.target.map(|t| &source.objects[t]).unwrap_or(proposal));
+                (proposal.clone(), "model", cost(&self.op, src, want, proposal))
+            }
+        }
     }
 
     /// Why the changed object `i` of `out` is not acceptable.
