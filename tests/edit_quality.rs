@@ -81,11 +81,10 @@ fn the_issue_examples() {
     let table = living.objects.iter().find(|o| o.category == Category::CoffeeTable).unwrap().clone();
     let out = edit(&mut models, &living, &EditOp::Scale { target: table.id.clone(), factor: 1.3 });
     let got = out.scene.get(&table.id).unwrap();
-    if out.report.obstacles.is_empty() {
-        for k in 0..3 {
-            let f = got.size[k] / table.size[k];
-            assert!((f - 1.3).abs() <= 0.026, "extent {k}: ×{f}");
-        }
+    assert!(out.report.obstacles.is_empty() && out.valid, "{}", out.report.message);
+    for k in 0..3 {
+        let f = got.size[k] / table.size[k];
+        assert!((f - 1.3).abs() <= 0.026, "extent {k}: ×{f}");
     }
     // "add a small round wooden stool in front of the armchair" (living room).
     let arm = living.objects.iter().find(|o| o.category == Category::Armchair).unwrap().id.clone();
@@ -98,9 +97,8 @@ fn the_issue_examples() {
         let stool = changed_object(scene, &op, &out.scene).unwrap();
         let s = editroom::data::sizes::sizes_of(Category::Stool).unwrap();
         assert!(stool.size[0] <= s.p95[0] && stool.size[1] <= s.p95[1], "a real stool, not {:?}", stool.size);
-        if out.valid {
-            assert!(relation_holds(stool, out.scene.get(&reference).unwrap(), relation), "{:?} {relation:?} {reference}", stool.position);
-        }
+        assert!(out.valid, "{}", out.report.message);
+        assert!(relation_holds(stool, out.scene.get(&reference).unwrap(), relation), "{:?} {relation:?} {reference}", stool.position);
     }
     // A replacement keeps the spot and takes the real size of the described piece.
     let bedroom = bundled("bedroom");
