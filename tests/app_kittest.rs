@@ -3,15 +3,27 @@
 //! the title shows the unsaved marker. Also renders one frame of the whole window.
 #![cfg(feature = "gui")]
 
+mod common;
+
 use std::sync::Arc;
 
-use editroom::app::status::click_targets;
+use common::llm_server::{Reply, Server};
+use editroom::app::chat::Entry;
+use editroom::app::worker::PlannerSetting;
+use editroom::planner::LlmSettings;
+
+use editroom::app::command::Command;
 use editroom::app::{EditRoomApp, Startup};
 use editroom::catalog::Catalog;
 use egui::{Event, Key, Modifiers, PointerButton, Pos2};
 use egui_kittest::Harness;
 
+/// The app on the demo bedroom with the offline rules planner.
 fn harness() -> Harness<'static, EditRoomApp> {
+    harness_with(PlannerSetting::Rules)
+}
+
+fn harness_with(planner: PlannerSetting) -> Harness<'static, EditRoomApp> {
     // Keep the tests away from the user's recent files (set once, before any app starts).
     static CONFIG: std::sync::Once = std::sync::Once::new();
     CONFIG.call_once(|| {
@@ -19,7 +31,7 @@ fn harness() -> Harness<'static, EditRoomApp> {
         unsafe { std::env::set_var("EDITROOM_CONFIG_DIR", &cfg) };
     });
     let catalog = Arc::new(Catalog::bundled());
-    let mut h = Harness::builder().with_size([1280.0, 800.0]).wgpu().build_eframe(move |cc| EditRoomApp::new(cc, Startup::Demo, catalog));
+    let mut h = Harness::builder().with_size([1280.0, 800.0]).wgpu().build_eframe(move |cc| EditRoomApp::with_planner(cc, Startup::Demo, catalog, planner, None));
     h.run_steps(3);
     h
 }
@@ -35,53 +47,53 @@ fn click(h: &mut Harness<'_, EditRoomApp>, pos: Pos2, modifiers: Modifiers) {
 
 fn target(h: &Harness<'_, EditRoomApp>, id: &str) -> Pos2 {
     let app = h.state();
-    let t = click_targets(&app.state, &app.viewport);
+    let t = app.click_targets();
     let p = t.get(id).unwrap_or_else(|| panic!("no click target for {id}: {t:?}"));
-    let ppp = app.viewport.pixels_per_point;
+    let ppp = app.viewport().pixels_per_point;
     Pos2::new(p[0] / ppp, p[1] / ppp)
 }
 
 #[test]
 fn click_selects_delete_undo_redo_and_drag() {
     let mut h = harness();
-    assert!(h.state().viewport.rect.is_some());
-    assert_eq!(h.state().state.selection, None);
-    let n = h.state().state.scene.objects.len();
+    assert!(h.state().viewport().rect.is_some());
+    assert_eq!(h.state().view().selection(), None);
+    let n = h.state().doc().scene().objects.len();
 
     let bed = target(&h, "double_bed-1");
     click(&mut h, bed, Modifiers::NONE);
-    assert_eq!(h.state().state.selection.as_deref(), Some("double_bed-1"));
+    assert_eq!(h.state().view().selection(), Some("double_bed-1"));
 
     let wardrobe = target(&h, "wardrobe-1");
     click(&mut h, wardrobe, Modifiers::NONE);
-    assert_eq!(h.state().state.selection.as_deref(), Some("wardrobe-1"));
+    assert_eq!(h.state().view().selection(), Some("wardrobe-1"));
 
     h.key_press(Key::Delete);
     h.run_steps(2);
-    assert_eq!(h.state().state.scene.objects.len(), n - 1);
-    assert!(h.state().state.scene.get("wardrobe-1").is_none());
-    assert!(h.state().state.title().contains('●'), "title shows unsaved: {}", h.state().state.title());
+    assert_eq!(h.state().doc().scene().objects.len(), n - 1);
+    assert!(h.state().doc().scene().get("wardrobe-1").is_none());
+    assert!(h.state().doc().title().contains('●'), "title shows unsaved: {}", h.state().doc().title());
 
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
-    assert_eq!(h.state().state.scene.objects.len(), n);
-    assert!(!h.state().state.dirty());
+    assert_eq!(h.state().doc().scene().objects.len(), n);
+    assert!(!h.state().doc().dirty());
     h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
     h.run_steps(2);
-    assert_eq!(h.state().state.scene.objects.len(), n - 1);
+    assert_eq!(h.state().doc().scene().objects.len(), n - 1);
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
 
     // Drag the desk half a metre: one history step, undone in one go.
-    let before = h.state().state.scene.get("desk-1").unwrap().position;
-    let steps_before = h.state().state.history.len();
+    let before = h.state().doc().scene().get("desk-1").unwrap().position;
+    let steps_before = h.state().doc().history().len();
     let start = target(&h, "desk-1");
-    let cam = h.state().state.camera;
-    let [w, hh] = h.state().viewport.size_px();
-    let rect = h.state().viewport.rect.unwrap();
-    let grab = h.state().viewport.pick_at(&h.state().state, start).expect("the desk is under its target").point;
+    let cam = *h.state().view().camera();
+    let [w, hh] = h.state().viewport().size_px();
+    let rect = h.state().viewport().rect.unwrap();
+    let grab = h.state().viewport().pick_at(h.state().doc().scene(), h.state().view().camera(), h.state().catalog(), start).expect("the desk is under its target").point;
     let to = cam.project([grab.x + 0.5, grab.y, grab.z], w, hh).unwrap();
-    let ppp = h.state().viewport.pixels_per_point;
+    let ppp = h.state().viewport().pixels_per_point;
     let end = Pos2::new(rect.min.x + to[0] / ppp, rect.min.y + to[1] / ppp);
     let delta = end - start;
     h.event(Event::PointerMoved(start));
@@ -94,13 +106,13 @@ fn click_selects_delete_undo_redo_and_drag() {
     }
     h.event(Event::PointerButton { pos: end, button: PointerButton::Primary, pressed: false, modifiers: Modifiers::NONE });
     h.run_steps(2);
-    let after = h.state().state.scene.get("desk-1").unwrap().position;
+    let after = h.state().doc().scene().get("desk-1").unwrap().position;
     assert!((after[0] - before[0] - 0.5).abs() < 0.11, "moved from {before:?} to {after:?}");
-    assert_eq!(h.state().state.history.undo_label(), Some("move desk-1"), "one step per completed drag");
-    assert!(h.state().state.history.len() <= steps_before + 1);
+    assert_eq!(h.state().doc().history().undo_label(), Some("move desk-1"), "one step per completed drag");
+    assert!(h.state().doc().history().len() <= steps_before + 1);
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
-    assert_eq!(h.state().state.scene.get("desk-1").unwrap().position, before);
+    assert_eq!(h.state().doc().scene().get("desk-1").unwrap().position, before);
 
     let bed = target(&h, "double_bed-1");
     click(&mut h, bed, Modifiers::NONE);
@@ -110,12 +122,12 @@ fn click_selects_delete_undo_redo_and_drag() {
     // Top view key, then a frame of the whole window renders (3D view included).
     h.key_press(Key::T);
     h.run_steps(2);
-    assert!((h.state().state.camera.pitch - std::f32::consts::FRAC_PI_2).abs() < 1e-5);
+    assert!((h.state().view().camera().pitch - std::f32::consts::FRAC_PI_2).abs() < 1e-5);
     let img = h.render().expect("render the window");
     if let Some(dir) = std::env::var_os("EDITROOM_TEST_SHOTS") {
         img.save(std::path::Path::new(&dir).join("app-top.png")).unwrap();
     }
-    let rect = h.state().viewport.rect.unwrap();
+    let rect = h.state().viewport().rect.unwrap();
     let c = img.get_pixel(rect.center().x as u32, rect.center().y as u32).0;
     assert!(c[0] > 40 || c[1] > 40 || c[2] > 40, "the 3D view is black: {c:?}");
 }
@@ -124,27 +136,27 @@ fn click_selects_delete_undo_redo_and_drag() {
 fn add_from_catalog_and_unsaved_changes_ask_before_opening() {
     use egui_kittest::kittest::Queryable;
     let mut h = harness();
-    let n = h.state().state.scene.objects.len();
+    let n = h.state().doc().scene().objects.len();
     // The first "Add" button of the catalog browser adds its item and selects it.
     h.get_all_by_label("Add").next().expect("catalog rows").click();
     h.run_steps(3);
-    assert_eq!(h.state().state.scene.objects.len(), n + 1);
-    let added = h.state().state.selection.clone().expect("the new object is selected");
-    assert!(h.state().state.scene.get(&added).unwrap().asset.is_some());
-    assert!(h.state().state.dirty());
+    assert_eq!(h.state().doc().scene().objects.len(), n + 1);
+    let added = h.state().view().selection().map(str::to_string).expect("the new object is selected");
+    assert!(h.state().doc().scene().get(&added).unwrap().asset.is_some());
+    assert!(h.state().doc().dirty());
 
     // Opening another file now asks first; "Discard" goes ahead.
     let living = editroom::catalog::paths::assets_dir().join("scenes/living_room.room.json");
-    h.state_mut().request_open(Some(living.clone()));
+    h.state().send(Command::Open(Some(living.clone())));
     h.run_steps(3);
     assert!(h.query_by_label("Unsaved changes").is_some(), "the question is shown");
-    assert_eq!(h.state().state.scene.objects.len(), n + 1, "nothing opened yet");
+    assert_eq!(h.state().doc().scene().objects.len(), n + 1, "nothing opened yet");
     h.get_by_label("Discard").click();
     h.run_steps(3);
-    assert_eq!(h.state().state.path.as_deref(), Some(living.as_path()));
-    assert_eq!(h.state().state.scene.room.room_type, editroom::scene::RoomType::LivingRoom);
-    assert!(!h.state().state.dirty());
-    assert!(h.state().state.title().starts_with("living_room.room.json — EditRoom"), "{}", h.state().state.title());
+    assert_eq!(h.state().doc().path(), Some(living.as_path()));
+    assert_eq!(h.state().doc().scene().room.room_type, editroom::scene::RoomType::LivingRoom);
+    assert!(!h.state().doc().dirty());
+    assert!(h.state().doc().title().starts_with("living_room.room.json — EditRoom"), "{}", h.state().doc().title());
 }
 
 #[test]
@@ -156,25 +168,27 @@ fn a_model_imported_while_frames_are_drawn_shows_up_in_the_catalog_browser() {
     let obj = dir.path().join("test_crate.obj");
     std::fs::write(&obj, "v 0 0 0\nv 40 0 0\nv 40 30 0\nv 0 30 0\nv 0 0 20\nv 40 0 20\nf 1 2 3 4\nf 1 5 6 2\n").unwrap();
     let mut h = harness();
-    let id = editroom::app::catalog_panel::import_file(&mut h.state_mut().state, &obj, editroom::scene::Category::Cabinet);
-    assert_eq!(id.as_deref(), Some("import/test_crate"), "{}", h.state().state.status);
-    h.state_mut().state.catalog_filter.text = "test crate".into();
+    h.state().send(Command::ImportModel { path: obj.clone(), category: editroom::scene::Category::Cabinet });
+    h.run_steps(2);
+    assert!(h.state().status_line().ends_with("as import/test_crate"), "{}", h.state().status_line());
+    assert!(h.state().catalog().get("import/test_crate").is_some());
+    h.state_mut().catalog_panel_mut().filter.text = "test crate".into();
     h.run_steps(3);
     assert!(h.query_by_label("test crate").is_some(), "the browser lists the imported model");
     // Adding it puts it in the room with its own mesh.
-    let n = h.state().state.scene.objects.len();
+    let n = h.state().doc().scene().objects.len();
     h.get_all_by_label("Add").next().expect("its row").click();
     h.run_steps(3);
-    assert_eq!(h.state().state.scene.objects.len(), n + 1);
-    let added = h.state().state.selection.clone().expect("the new object is selected");
-    assert_eq!(h.state().state.scene.get(&added).unwrap().asset.as_deref(), Some("import/test_crate"));
+    assert_eq!(h.state().doc().scene().objects.len(), n + 1);
+    let added = h.state().view().selection().map(str::to_string).expect("the new object is selected");
+    assert_eq!(h.state().doc().scene().get(&added).unwrap().asset.as_deref(), Some("import/test_crate"));
 }
 
 /// Runs frames until the chat's job has ended (bounded).
 fn wait_for_job(h: &mut Harness<'_, EditRoomApp>) {
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(180);
     h.run_steps(2);
-    while h.state().edits.busy() {
+    while h.state().edits().busy() {
         assert!(std::time::Instant::now() < deadline, "the chat job did not end");
         std::thread::sleep(std::time::Duration::from_millis(20));
         h.run_steps(1);
@@ -190,33 +204,33 @@ fn type_command(h: &mut Harness<'_, EditRoomApp>, text: &str) {
 }
 
 fn chat_text(h: &Harness<'_, EditRoomApp>) -> String {
-    h.state().edits.chat.entries().iter().map(|e| e.text()).collect::<Vec<_>>().join("\n")
+    h.state().edits().chat.entries().iter().map(|e| e.text()).collect::<Vec<_>>().join("\n")
 }
 
 #[test]
 fn a_chat_command_edits_the_room_and_undo_brings_it_back() {
     let mut h = harness();
     // The chat input has keyboard focus from the start: typing goes there.
-    let focused = h.state().edits.chat.entries().is_empty() && h.ctx.memory(|m| m.focused()) == Some(egui::Id::unique(editroom::app::chat::INPUT_ID));
+    let focused = h.state().edits().chat.entries().is_empty() && h.ctx.memory(|m| m.focused()) == Some(egui::Id::unique(editroom::app::chat::INPUT_ID));
     assert!(focused, "the chat input has focus at start");
-    let before = h.state().state.scene.clone();
+    let before = h.state().doc().scene().clone();
     type_command(&mut h, "move the desk 20 cm back");
-    assert!(h.state().edits.busy() || !h.state().edits.chat.entries().is_empty());
+    assert!(h.state().edits().busy() || !h.state().edits().chat.entries().is_empty());
     wait_for_job(&mut h);
     let text = chat_text(&h);
     assert!(text.contains("translate desk-1 back 0.20 m") && text.contains("desk-1 moved 0.20 m back") && text.contains("seed"), "{text}");
-    let desk = h.state().state.scene.get("desk-1").unwrap().clone();
+    let desk = h.state().doc().scene().get("desk-1").unwrap().clone();
     let was = before.get("desk-1").unwrap();
     assert!((desk.position[2] - (was.position[2] - 0.2)).abs() < 1e-5 && desk.position[0] == was.position[0], "{desk:?}");
     for o in before.objects.iter().filter(|o| o.id != "desk-1") {
-        assert_eq!(h.state().state.scene.get(&o.id), Some(o));
+        assert_eq!(h.state().doc().scene().get(&o.id), Some(o));
     }
     // The timeline holds the edit's steps; the view is back on the real room.
-    assert!(h.state().edits.timeline.len() >= 20, "{} steps", h.state().edits.timeline.len());
-    assert!(h.state().state.overlay.is_none());
+    assert!(h.state().edits().timeline.len() >= 20, "{} steps", h.state().edits().timeline.len());
+    assert!(h.state().view().overlay().is_none());
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
-    assert_eq!(h.state().state.scene, before);
+    assert_eq!(h.state().doc().scene(), &before);
 }
 
 #[test]
@@ -226,35 +240,35 @@ fn an_ambiguous_command_is_answered_by_clicking_a_candidate() {
     type_command(&mut h, "remove the nightstand");
     wait_for_job(&mut h);
     assert!(chat_text(&h).contains("which the nightstand? nightstand-1 / nightstand-2"), "{}", chat_text(&h));
-    assert!(h.state().state.scene.get("nightstand-2").is_some());
+    assert!(h.state().doc().scene().get("nightstand-2").is_some());
     h.get_by_label("nightstand-2").click();
     wait_for_job(&mut h);
-    assert!(h.state().state.scene.get("nightstand-2").is_none(), "{}", chat_text(&h));
-    assert!(h.state().state.scene.get("nightstand-1").is_some());
+    assert!(h.state().doc().scene().get("nightstand-2").is_none(), "{}", chat_text(&h));
+    assert!(h.state().doc().scene().get("nightstand-1").is_some());
 }
 
 #[test]
 fn a_blocked_move_offers_to_apply_it_exactly() {
     use egui_kittest::kittest::Queryable;
     let mut h = harness();
-    let before = h.state().state.scene.clone();
+    let before = h.state().doc().scene().clone();
     type_command(&mut h, "move the TV stand 0.4 m left");
     wait_for_job(&mut h);
     let text = chat_text(&h);
     assert!(text.contains("stopped 0.15 m short: stool-1 in the way"), "{text}");
     // The kept result is free; the designer may still want it exactly as said.
-    let kept = h.state().state.scene.get("tv_stand-1").unwrap().position[0];
-    assert!((kept + 0.25).abs() < 0.011 && h.state().state.issues.is_empty(), "{kept}");
+    let kept = h.state().doc().scene().get("tv_stand-1").unwrap().position[0];
+    assert!((kept + 0.25).abs() < 0.011 && h.state().doc().issues().is_empty(), "{kept}");
     assert!(h.query_by_label("keep this result").is_some());
     h.get_by_label("apply exactly as asked (overlapping)").click();
     h.run_steps(3);
-    let exact = h.state().state.scene.get("tv_stand-1").unwrap().position[0];
+    let exact = h.state().doc().scene().get("tv_stand-1").unwrap().position[0];
     assert!((exact + 0.4).abs() < 1e-5, "{exact}");
-    assert!(h.state().state.issues.collisions.iter().any(|(a, b)| (a, b) == (&"tv_stand-1".to_string(), &"stool-1".to_string()) || (b, a) == (&"tv_stand-1".to_string(), &"stool-1".to_string())), "{:?}", h.state().state.issues);
+    assert!(h.state().doc().issues().collisions.iter().any(|(a, b)| (a, b) == (&"tv_stand-1".to_string(), &"stool-1".to_string()) || (b, a) == (&"tv_stand-1".to_string(), &"stool-1".to_string())), "{:?}", h.state().doc().issues());
     assert!(h.query_by_label("keep this result").is_none(), "the choices are gone once made");
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
-    assert_eq!(h.state().state.scene, before, "one undo step back to the room as it was");
+    assert_eq!(h.state().doc().scene(), &before, "one undo step back to the room as it was");
 }
 
 #[test]
@@ -263,22 +277,22 @@ fn scrubbing_the_finished_edit_redraws_a_denoising_step() {
     let mut h = harness();
     type_command(&mut h, "add a nightstand closely right of the wardrobe");
     wait_for_job(&mut h);
-    let n = h.state().edits.timeline.len();
+    let n = h.state().edits().timeline.len();
     assert!(n >= 20, "{n} steps recorded");
-    assert!(h.state().state.overlay.is_none(), "real meshes once the edit is done");
+    assert!(h.state().view().overlay().is_none(), "real meshes once the edit is done");
     // Back to the first step, then forward into the layout stage.
     h.get_by_label("|<").click();
     h.run_steps(2);
-    let overlay = h.state().state.overlay.clone().expect("a graph step is shown");
+    let overlay = h.state().view().overlay().cloned().expect("a graph step is shown");
     assert!(overlay.scene.objects.is_empty() && !overlay.ghosts.is_empty(), "graph steps: every node a translucent box");
     for _ in 0..(n / 2 + 2) {
         h.get_by_label(">").click();
         h.run_steps(1);
     }
-    let (stage, step, total, noise) = h.state().edits.timeline.position().unwrap();
+    let (stage, step, total, noise) = h.state().edits().timeline.position().unwrap();
     assert_eq!(stage, "layout");
     assert!(step < total && noise > 0.0, "a noisy step: {step}/{total} noise {noise}");
-    let overlay = h.state().state.overlay.clone().expect("a layout step is shown");
+    let overlay = h.state().view().overlay().cloned().expect("a layout step is shown");
     assert!(!overlay.scene.objects.is_empty(), "untouched objects drawn normally");
     assert!(overlay.ghosts.len() >= 2, "the new nightstand as x̂0 and x_t boxes");
     h.run_steps(2);
@@ -287,7 +301,7 @@ fn scrubbing_the_finished_edit_redraws_a_denoising_step() {
     }
     h.get_by_label("back to the room").click();
     h.run_steps(2);
-    assert!(h.state().state.overlay.is_none());
+    assert!(h.state().view().overlay().is_none());
 }
 
 #[test]
@@ -296,13 +310,87 @@ fn a_result_for_a_room_that_changed_meanwhile_is_offered_not_applied() {
     let mut h = harness();
     type_command(&mut h, "move the desk 20 cm back");
     // While the worker edits, the designer deletes the stool by hand.
-    assert!(h.state().edits.busy());
-    h.state_mut().state.execute(editroom::app::edit::Edit::Delete { id: "stool-1".into() }).unwrap();
-    let after_delete = h.state().state.scene.clone();
+    assert!(h.state().edits().busy());
+    h.state().send(Command::Edit(editroom::app::edit::Edit::Delete { id: "stool-1".into() }));
+    h.run_steps(1);
+    assert!(h.state().doc().scene().get("stool-1").is_none());
+    let after_delete = h.state().doc().scene().clone();
     wait_for_job(&mut h);
-    assert_eq!(h.state().state.scene, after_delete, "the stale result is not applied");
+    assert_eq!(h.state().doc().scene(), &after_delete, "the stale result is not applied");
     h.get_by_label("the room changed meanwhile: apply anyway").click();
     h.run_steps(2);
-    let desk = h.state().state.scene.get("desk-1").unwrap().position[2];
+    let desk = h.state().doc().scene().get("desk-1").unwrap().position[2];
     assert!((desk - (after_delete.get("desk-1").unwrap().position[2] - 0.2)).abs() < 1e-5);
+    assert!(h.state().doc().scene().get("stool-1").is_none(), "what the designer did meanwhile stays");
+}
+
+#[test]
+fn the_chat_names_the_llm_that_planned_and_says_why_it_fell_back() {
+    // A real HTTP exchange with a loopback server that answers like an OpenAI-compatible one.
+    let answer = r#"{"ops":[{"op":"translate","target":"desk-1","direction":"back","distance":0.2}]}"#;
+    let server = Server::start(vec![Reply::content(answer)]);
+    let mut h = harness_with(PlannerSetting::Llm(LlmSettings::new(server.url(), "loopback-model")));
+    let before = h.state().doc().scene().get("desk-1").unwrap().position;
+    type_command(&mut h, "push the desk towards the back wall a little");
+    wait_for_job(&mut h);
+    let text = chat_text(&h);
+    assert!(text.contains("plan (LLM (loopback-model)): translate desk-1 back 0.20 m"), "{text}");
+    assert_eq!(server.requests().len(), 1, "one request to the server");
+    let after = h.state().doc().scene().get("desk-1").unwrap().position;
+    assert!((after[2] - (before[2] - 0.2)).abs() < 1e-5, "{before:?} -> {after:?}");
+
+    // A dead endpoint: the rules planner answers, and the chat says so and why.
+    let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+    let mut h = harness_with(PlannerSetting::Llm(LlmSettings::new(format!("http://127.0.0.1:{port}"), "gone").with_timeout(std::time::Duration::from_secs(2))));
+    type_command(&mut h, "move the desk 20 cm back");
+    wait_for_job(&mut h);
+    let text = chat_text(&h);
+    assert!(text.contains("plan (rules (the LLM planner fell back)): translate desk-1 back 0.20 m"), "{text}");
+    let entries = h.state().edits().chat.entries().to_vec();
+    let notes: Vec<&String> = entries.iter().filter_map(|e| if let Entry::Plan { notes, .. } = e { Some(notes) } else { None }).flatten().collect();
+    assert!(notes.iter().any(|n| n.starts_with("LLM planner unavailable (") && n.contains("127.0.0.1")), "{notes:?}");
+}
+
+#[test]
+fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    h.get_by_label("x2").click();
+    h.run_steps(1);
+    assert_eq!(h.state().edits().chat.variants, 2);
+    let before = h.state().doc().scene().clone();
+    let steps = h.state().doc().history().len();
+    // The chat input keeps focus after the click on the control? Ctrl+L brings it back.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::L);
+    h.run_steps(1);
+    type_command(&mut h, "add a nightstand closely right of the wardrobe");
+    wait_for_job(&mut h);
+    assert_eq!(h.state().doc().scene(), &before, "nothing applied before a pick");
+    assert_eq!(h.state().doc().history().len(), steps);
+    // Both pictures arrive from the offscreen renderer (bounded wait).
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    while h.state().edits().chat.thumbnails() < 2 {
+        assert!(std::time::Instant::now() < deadline, "no variant pictures");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
+    let text = chat_text(&h);
+    assert!(text.contains("2 variants") && text.contains("variant 1 (seed") && text.contains("variant 2 (seed"), "{text}");
+    // Hovering a card shows that variant in the 3D view.
+    let card = h.get_by_label_contains("variant 2 (seed");
+    card.hover();
+    h.run_steps(2);
+    let shown = h.state().view().overlay().cloned().expect("the hovered variant is shown");
+    let added: Vec<_> = shown.scene.objects.iter().filter(|o| before.get(&o.id).is_none()).collect();
+    assert_eq!(added.len(), 1, "the hovered variant has the new nightstand");
+    let picked = added[0].clone();
+    h.get_by_label_contains("variant 2 (seed").click();
+    h.run_steps(3);
+    assert_eq!(h.state().doc().scene().get(&picked.id), Some(&picked), "the picked variant is applied");
+    assert_eq!(h.state().doc().history().len(), steps + 1, "one history step");
+    assert!(h.query_by_label_contains("variant 1 (seed").is_none(), "the other variant is dropped");
+    assert_eq!(h.state().edits().chat.thumbnails(), 0);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().doc().scene(), &before);
 }

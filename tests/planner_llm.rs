@@ -7,13 +7,13 @@
 //!
 //! `real_local_model` runs against a real server only when `EDITROOM_LLM_URL` is set.
 
-use std::io::{Read, Write};
-use std::net::{SocketAddr, TcpListener, TcpStream};
+mod common;
+
+use std::net::TcpListener;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
-use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
+
+use common::llm_server::{Reply, Server};
 
 use editroom::ops::{Direction, EditOp};
 use editroom::planner::{LlmPlanner, LlmSettings, PlanError, Planner, RulesPlanner, check_ops};
@@ -23,177 +23,6 @@ const KEY: &str = "sk-test-3f9a1c77e2b54d0e";
 
 fn bedroom() -> Scene {
     scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bedroom.room.json")).expect("demo bedroom")
-}
-
-/// One canned reply.
-#[derive(Clone)]
-struct Reply {
-    status: u16,
-    body: String,
-    delay: Duration,
-}
-
-impl Reply {
-    fn content(text: &str) -> Reply {
-        let body = serde_json::json!({
-            "id": "chatcmpl-test",
-            "object": "chat.completion",
-            "created": 0,
-            "model": "canned",
-            "choices": [{"index": 0, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}],
-        });
-        Reply { status: 200, body: body.to_string(), delay: Duration::ZERO }
-    }
-
-    fn status(status: u16, body: &str) -> Reply {
-        Reply { status, body: body.to_string(), delay: Duration::ZERO }
-    }
-
-    fn slow(mut self, d: Duration) -> Reply {
-        self.delay = d;
-        self
-    }
-}
-
-/// A request as the server saw it.
-#[derive(Debug, Clone)]
-struct Recorded {
-    request_line: String,
-    headers: Vec<(String, String)>,
-    body: String,
-}
-
-impl Recorded {
-    fn header(&self, name: &str) -> Option<&str> {
-        self.headers.iter().find(|(k, _)| k.eq_ignore_ascii_case(name)).map(|(_, v)| v.as_str())
-    }
-
-    fn json(&self) -> serde_json::Value {
-        serde_json::from_str(&self.body).expect("request body is JSON")
-    }
-
-    /// The text of all messages after the first two (the retry conversation).
-    fn followups(&self) -> String {
-        let v = self.json();
-        v["messages"].as_array().map_or(String::new(), |m| {
-            m.iter().skip(2).filter_map(|x| x["content"].as_str()).collect::<Vec<_>>().join("\n")
-        })
-    }
-}
-
-struct Server {
-    addr: SocketAddr,
-    requests: Arc<Mutex<Vec<Recorded>>>,
-    stop: Arc<AtomicBool>,
-    handle: Option<JoinHandle<()>>,
-}
-
-impl Server {
-    fn start(replies: Vec<Reply>) -> Server {
-        let listener = TcpListener::bind("127.0.0.1:0").expect("bind loopback");
-        let addr = listener.local_addr().expect("local addr");
-        listener.set_nonblocking(true).expect("nonblocking");
-        let requests = Arc::new(Mutex::new(Vec::new()));
-        let stop = Arc::new(AtomicBool::new(false));
-        let (req2, stop2) = (requests.clone(), stop.clone());
-        let handle = std::thread::spawn(move || {
-            let mut queue = std::collections::VecDeque::from(replies);
-            let deadline = Instant::now() + Duration::from_secs(30);
-            while !stop2.load(Ordering::Relaxed) && Instant::now() < deadline {
-                match listener.accept() {
-                    Ok((stream, _)) => {
-                        let reply = queue
-                            .pop_front()
-                            .unwrap_or_else(|| Reply::status(500, "{\"error\":\"no more canned replies\"}"));
-                        serve(stream, reply, &req2, &stop2);
-                    }
-                    Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
-                        std::thread::sleep(Duration::from_millis(5))
-                    }
-                    Err(_) => std::thread::sleep(Duration::from_millis(5)),
-                }
-            }
-        });
-        Server { addr, requests, stop, handle: Some(handle) }
-    }
-
-    fn url(&self) -> String {
-        format!("http://{}", self.addr)
-    }
-
-    fn requests(&self) -> Vec<Recorded> {
-        self.requests.lock().expect("lock").clone()
-    }
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        self.stop.store(true, Ordering::Relaxed);
-        if let Some(h) = self.handle.take() {
-            let _ = h.join();
-        }
-    }
-}
-
-fn serve(mut stream: TcpStream, reply: Reply, requests: &Mutex<Vec<Recorded>>, stop: &AtomicBool) {
-    let _ = stream.set_nonblocking(false);
-    let _ = stream.set_read_timeout(Some(Duration::from_secs(5)));
-    let mut buf = Vec::new();
-    let mut chunk = [0u8; 4096];
-    // Headers, bounded.
-    let header_end = loop {
-        if let Some(p) = buf.windows(4).position(|w| w == b"\r\n\r\n") {
-            break p + 4;
-        }
-        if buf.len() > 64 * 1024 {
-            return;
-        }
-        match stream.read(&mut chunk) {
-            Ok(0) | Err(_) => return,
-            Ok(n) => buf.extend_from_slice(&chunk[..n]),
-        }
-    };
-    let head = String::from_utf8_lossy(&buf[..header_end]).into_owned();
-    let mut lines = head.split("\r\n");
-    let request_line = lines.next().unwrap_or("").to_string();
-    let headers: Vec<(String, String)> =
-        lines.filter_map(|l| l.split_once(':').map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))).collect();
-    let length: usize = headers
-        .iter()
-        .find(|(k, _)| k.eq_ignore_ascii_case("content-length"))
-        .and_then(|(_, v)| v.parse().ok())
-        .unwrap_or(0)
-        .min(4 * 1024 * 1024);
-    while buf.len() < header_end + length {
-        match stream.read(&mut chunk) {
-            Ok(0) | Err(_) => break,
-            Ok(n) => buf.extend_from_slice(&chunk[..n]),
-        }
-    }
-    let body = String::from_utf8_lossy(&buf[header_end..buf.len().min(header_end + length)]).into_owned();
-    requests.lock().expect("lock").push(Recorded { request_line, headers, body });
-    // A slow server: wait (interruptibly) before answering.
-    let until = Instant::now() + reply.delay;
-    while Instant::now() < until && !stop.load(Ordering::Relaxed) {
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    let reason = match reply.status {
-        200 => "OK",
-        400 => "Bad Request",
-        401 => "Unauthorized",
-        500 => "Internal Server Error",
-        503 => "Service Unavailable",
-        _ => "Status",
-    };
-    let response = format!(
-        "HTTP/1.1 {} {reason}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{}",
-        reply.status,
-        reply.body.len(),
-        reply.body
-    );
-    let _ = stream.write_all(response.as_bytes());
-    let _ = stream.flush();
-    let _ = stream.shutdown(std::net::Shutdown::Both);
 }
 
 fn planner(url: &str, timeout: Duration) -> LlmPlanner {

@@ -4,7 +4,11 @@
 //! are chips; a result that could not be carried out as said offers choices. The panel owns
 //! its state and only returns [`ChatAction`]s; the app carries them out.
 
+use std::collections::HashMap;
+
 use egui::{Key, Modifiers, RichText};
+
+use super::thumbnails;
 
 /// What the designer asked for in the chat this frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +37,19 @@ pub enum Choice {
     Variant(usize),
 }
 
+/// One variant of a result, offered as a card: its seed and what it changed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Card {
+    pub seed: u64,
+    pub lines: Vec<String>,
+}
+
+/// A variant's top-view picture: as rendered, then as a texture once drawn.
+enum Thumb {
+    Image(egui::ColorImage),
+    Texture(egui::TextureHandle),
+}
+
 /// One op of a plan, as a chip: its label and the object it names.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chip {
@@ -45,7 +62,8 @@ pub enum Entry {
     User(String),
     Plan { chips: Vec<Chip>, planner: String, notes: Vec<String> },
     Working(String),
-    Result { lines: Vec<String>, footer: String, choices: Vec<(Choice, String)>, decided: bool },
+    /// `cards`: several variants to pick from (nothing applied until one is picked).
+    Result { lines: Vec<String>, footer: String, choices: Vec<(Choice, String)>, cards: Vec<Card>, decided: bool },
     Question { command: String, mention: String, candidates: Vec<String> },
     Error(String),
 }
@@ -57,6 +75,10 @@ impl Entry {
             Entry::User(t) => format!("> {t}"),
             Entry::Plan { chips, planner, .. } => format!("plan ({planner}): {}", chips.iter().map(|c| c.label.as_str()).collect::<Vec<_>>().join("; ")),
             Entry::Working(t) => t.clone(),
+            Entry::Result { lines, footer, cards, .. } if !cards.is_empty() => {
+                let each: Vec<String> = cards.iter().enumerate().map(|(k, c)| format!("variant {} (seed {}): {}", k + 1, c.seed, c.lines.join("; "))).collect();
+                format!("{} ({footer}): {}", lines.join("; "), each.join(" | "))
+            }
             Entry::Result { lines, footer, .. } => format!("{} ({footer})", lines.join("; ")),
             Entry::Question { mention, candidates, .. } => format!("which {mention}? {}", candidates.join(" / ")),
             Entry::Error(t) => format!("error: {t}"),
@@ -75,11 +97,16 @@ pub struct ChatPanel {
     focus_next: bool,
     /// The object a chip under the pointer names (highlighted in 3D).
     pub hovered: Option<String>,
+    /// The variant card under the pointer: (message, variant), shown in 3D.
+    pub hovered_variant: Option<thumbnails::Key>,
+    /// Results to sample per command (1–4).
+    pub variants: usize,
+    thumbs: HashMap<thumbnails::Key, Thumb>,
 }
 
 impl Default for ChatPanel {
     fn default() -> Self {
-        ChatPanel { input: String::new(), sent: Vec::new(), recall: None, entries: Vec::new(), focus_next: true, hovered: None }
+        ChatPanel { input: String::new(), sent: Vec::new(), recall: None, entries: Vec::new(), focus_next: true, hovered: None, hovered_variant: None, variants: 1, thumbs: HashMap::new() }
     }
 }
 
@@ -117,10 +144,34 @@ impl ChatPanel {
         }
     }
 
-    /// Marks result `i`'s choices as made.
+    /// Marks result `i`'s choices as made; the variants not picked are dropped.
     pub fn decide(&mut self, i: usize) {
         if let Some(Entry::Result { decided, .. }) = self.entries.get_mut(i) {
             *decided = true;
+        }
+        self.thumbs.retain(|k, _| k.0 != i);
+    }
+
+    /// A variant's picture arrived.
+    pub fn add_thumbnail(&mut self, key: thumbnails::Key, image: egui::ColorImage) {
+        if matches!(self.entries.get(key.0), Some(Entry::Result { decided: false, .. })) {
+            self.thumbs.insert(key, Thumb::Image(image));
+        }
+    }
+
+    /// Pictures held for variant cards still to pick from.
+    pub fn thumbnails(&self) -> usize {
+        self.thumbs.len()
+    }
+
+    fn thumbnail(&mut self, ctx: &egui::Context, key: thumbnails::Key) -> Option<egui::TextureHandle> {
+        let t = self.thumbs.get_mut(&key)?;
+        if let Thumb::Image(img) = t {
+            *t = Thumb::Texture(ctx.load_texture(format!("variant-{}-{}", key.0, key.1), img.clone(), egui::TextureOptions::LINEAR));
+        }
+        match t {
+            Thumb::Texture(tex) => Some(tex.clone()),
+            Thumb::Image(_) => None,
         }
     }
 
@@ -131,6 +182,7 @@ impl ChatPanel {
     pub fn ui(&mut self, ui: &mut egui::Ui, room: crate::scene::RoomType, busy: bool) -> Vec<ChatAction> {
         let mut actions = Vec::new();
         self.hovered = None;
+        self.hovered_variant = None;
         ui.heading("Chat");
         let input_height = 86.0;
         egui::ScrollArea::vertical().max_height((ui.available_height() - input_height).max(60.0)).stick_to_bottom(true).show(ui, |ui| {
@@ -183,11 +235,14 @@ impl ChatPanel {
                     ui.label(t);
                 });
             }
-            Entry::Result { lines, footer, choices, decided } => {
+            Entry::Result { lines, footer, choices, cards, decided } => {
                 for l in lines {
                     ui.label(l);
                 }
                 ui.label(RichText::new(footer).small().weak());
+                if !decided && !cards.is_empty() {
+                    self.cards_ui(ui, i, &cards, actions);
+                }
                 if !decided && !choices.is_empty() {
                     ui.horizontal_wrapped(|ui| {
                         for (choice, label) in choices {
@@ -217,6 +272,29 @@ impl ChatPanel {
             }
         }
         ui.add_space(4.0);
+    }
+
+    /// The variants of result `i`, each a picture and a button; hovering shows it in 3D,
+    /// clicking keeps it.
+    fn cards_ui(&mut self, ui: &mut egui::Ui, i: usize, cards: &[Card], actions: &mut Vec<ChatAction>) {
+        ui.horizontal_wrapped(|ui| {
+            for (k, card) in cards.iter().enumerate() {
+                ui.vertical(|ui| {
+                    let size = egui::vec2(thumbnails::SIZE[0] as f32 / 2.0, thumbnails::SIZE[1] as f32 / 2.0);
+                    let pic = match self.thumbnail(ui.ctx(), (i, k)) {
+                        Some(t) => ui.add(egui::Image::new(&t).fit_to_exact_size(size).sense(egui::Sense::click())),
+                        None => ui.allocate_response(size, egui::Sense::click()),
+                    };
+                    let button = ui.button(format!("variant {} (seed {})", k + 1, card.seed)).on_hover_text(card.lines.join("\n"));
+                    if pic.hovered() || button.hovered() {
+                        self.hovered_variant = Some((i, k));
+                    }
+                    if pic.clicked() || button.clicked() {
+                        actions.push(ChatAction::Choose { message: i, choice: Choice::Variant(k) });
+                    }
+                });
+            }
+        });
     }
 
     fn input_ui(&mut self, ui: &mut egui::Ui, busy: bool, actions: &mut Vec<ChatAction>) {
@@ -253,6 +331,11 @@ impl ChatPanel {
             }
         }
         ui.horizontal(|ui| {
+            ui.label(RichText::new("variants").small());
+            for n in 1..=4 {
+                ui.selectable_value(&mut self.variants, n, format!("x{n}")).on_hover_text(format!("sample {n} result(s) per command and pick one"));
+            }
+            ui.separator();
             if busy {
                 if ui.button("Cancel  (Esc)").clicked() {
                     actions.push(ChatAction::Cancel);

@@ -7,10 +7,14 @@ use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::Instant;
 
-use super::chat::{ChatAction, ChatPanel, Chip, Choice, Entry};
-use super::state::AppState;
-use super::timeline::Timeline;
-use super::worker::{Event, Job, JobInput, ModelRunner, Variant, Worker};
+use super::chat::{Card, ChatAction, ChatPanel, Chip, Choice, Entry};
+use super::command::{Command, CommandSender};
+use super::document::Document;
+use super::view::ViewState;
+use super::thumbnails::Thumbnailer;
+use super::timeline::{Overlay, Timeline};
+use super::worker::{Event, Job, JobInput, ModelRunner, PlannerSetting, Variant, Worker};
+use crate::catalog::Catalog;
 use crate::ops::conflict::{exact_numeric, is_free, WALL};
 use crate::ops::EditOp;
 use crate::scene::Scene;
@@ -33,6 +37,8 @@ struct Finished {
     ops: Vec<EditOp>,
     variants: Vec<Variant>,
     command: String,
+    /// The result was applied as the message was posted (a choice replaces it).
+    applied: bool,
 }
 
 pub struct EditLoop {
@@ -42,8 +48,7 @@ pub struct EditLoop {
     running: Option<Running>,
     finished: HashMap<usize, Finished>,
     next_seed: u64,
-    /// Results to sample per command (1–4).
-    pub variants: usize,
+    thumbnails: Thumbnailer,
 }
 
 /// One line per op plan: "translate double_bed-1 left 0.50 m".
@@ -73,9 +78,25 @@ pub fn answer(command: &str, mention: &str, id: &str) -> String {
 }
 
 impl EditLoop {
-    pub fn new(wake: Arc<dyn Fn() + Send + Sync>) -> EditLoop {
-        let runner = Box::new(ModelRunner::new(crate::model::bundle::models_dir()));
-        EditLoop { worker: Worker::spawn(runner, wake), chat: ChatPanel::default(), timeline: Timeline::default(), running: None, finished: HashMap::new(), next_seed: 1, variants: 1 }
+    /// The worker with the bundled models and `planner`; `note` (why a planner asked for is
+    /// not used) opens the chat.
+    pub fn new(wake: Arc<dyn Fn() + Send + Sync>, planner: PlannerSetting, note: Option<String>) -> EditLoop {
+        let runner = Box::new(ModelRunner::with_planner(crate::model::bundle::models_dir(), planner));
+        let mut chat = ChatPanel::default();
+        if let Some(n) = note {
+            chat.push(Entry::Error(n));
+        }
+        EditLoop { worker: Worker::spawn(runner, wake.clone()), chat, timeline: Timeline::default(), running: None, finished: HashMap::new(), next_seed: 1, thumbnails: Thumbnailer::spawn(wake) }
+    }
+
+    /// What the 3D view should show over the scene: the variant card under the pointer, else
+    /// the timeline's step, if any.
+    pub fn shown(&self) -> Option<Overlay> {
+        let hovered = self.chat.hovered_variant.and_then(|(m, k)| self.finished.get(&m)?.variants.get(k));
+        match hovered {
+            Some(v) => Some(Overlay { scene: v.scene.clone(), ghosts: Vec::new(), labels: Vec::new() }),
+            None => self.timeline.shown(),
+        }
     }
 
     pub fn busy(&self) -> bool {
@@ -94,14 +115,14 @@ impl EditLoop {
         self.worker.cancel();
     }
 
-    fn submit(&mut self, state: &mut AppState, command: String) {
+    fn submit(&mut self, doc: &Document, view: &ViewState, command: String) {
         let job = Job {
             id: 0,
-            revision: state.history.revision(),
-            scene: state.history.current().clone(),
-            input: JobInput::Command { text: command.clone(), selection: state.selection.clone() },
+            revision: doc.revision(),
+            scene: doc.committed().clone(),
+            input: JobInput::Command { text: command.clone(), selection: view.selection().map(str::to_string) },
             seed: self.next_seed,
-            variants: self.variants,
+            variants: self.chat.variants.clamp(1, 4),
         };
         self.next_seed += 1;
         let source = job.scene.clone();
@@ -117,27 +138,33 @@ impl EditLoop {
     }
 
     /// Carries out what the chat asked for.
-    pub fn act(&mut self, state: &mut AppState, actions: Vec<ChatAction>) {
+    pub fn act(&mut self, doc: &Document, view: &ViewState, tx: &CommandSender, actions: Vec<ChatAction>) {
         for a in actions {
             match a {
                 ChatAction::Send(text) => {
                     self.chat.push(Entry::User(text.clone()));
-                    self.submit(state, text);
+                    self.submit(doc, view, text);
                 }
                 ChatAction::Pick { command, mention, id } => {
                     let text = answer(&command, &mention, &id);
                     self.chat.push(Entry::User(text.clone()));
-                    self.submit(state, text);
+                    self.submit(doc, view, text);
                 }
-                ChatAction::Select(id) => state.select(Some(id)),
+                ChatAction::Select(id) => tx.send(Command::Select(Some(id))),
                 ChatAction::Cancel => self.cancel(),
-                ChatAction::Choose { message, choice } => self.choose(state, message, choice),
+                ChatAction::Choose { message, choice } => self.choose(doc, tx, message, choice),
             }
         }
     }
 
     /// Reads the worker's events (never waits).
-    pub fn pump(&mut self, state: &mut AppState) {
+    pub fn pump(&mut self, doc: &Document, catalog: &Arc<Catalog>, tx: &CommandSender) {
+        for (key, picture) in self.thumbnails.poll() {
+            match picture {
+                Ok(img) => self.chat.add_thumbnail(key, img),
+                Err(e) => tracing::warn!("no variant picture: {e}"),
+            }
+        }
         for e in self.worker.poll() {
             let Some(r) = self.running.as_mut().filter(|r| r.id == e.job()) else { continue };
             match e {
@@ -151,13 +178,13 @@ impl EditLoop {
                     (r.stage, r.step, r.total) = (stage, step, total);
                     let v = if variants > 1 { format!("variant {}/{variants} · ", variant + 1) } else { String::new() };
                     let text = format!("{v}op {}/{ops} · {stage} step {step}/{total}", op + 1);
-                    state.status = text.clone();
+                    tx.send(Command::Status(text.clone()));
                     self.chat.working(text);
                 }
                 Event::Step { op, step, .. } => self.timeline.live_step(op, *step),
                 Event::Done { revision, variants, ms, .. } => {
                     let r = self.running.take().expect("matched above");
-                    self.done(state, r, revision, variants, ms);
+                    self.done(doc, catalog, tx, r, revision, variants, ms);
                 }
                 Event::Ambiguous { mention, candidates, .. } => {
                     let r = self.running.take().expect("matched above");
@@ -176,66 +203,107 @@ impl EditLoop {
                     self.chat.end_working();
                     self.timeline.abandon();
                     self.chat.push(Entry::Error("cancelled; the room is as it was".into()));
-                    state.status = "edit cancelled".into();
+                    tx.send(Command::Status("edit cancelled".into()));
                 }
             }
         }
     }
 
-    fn done(&mut self, state: &mut AppState, r: Running, revision: u64, variants: Vec<Variant>, ms: f64) {
+    fn done(&mut self, doc: &Document, catalog: &Arc<Catalog>, tx: &CommandSender, r: Running, revision: u64, variants: Vec<Variant>, ms: f64) {
         self.chat.end_working();
         let Some(first) = variants.first() else { return };
         self.timeline.finish(first.trace.clone());
-        let current = revision == state.history.revision() && state.scene == *state.history.current();
-        let lines: Vec<String> = first.reports.iter().map(|x| x.message.clone()).collect();
+        let current = revision == doc.revision() && !doc.previewing();
         let footer = format!("{:.2} s · seed {}{}", ms / 1e3, first.seed, if variants.len() > 1 { format!(" · {} variants", variants.len()) } else { String::new() });
+        let (lines, choices, cards) = if variants.len() > 1 { self.offer_variants(&variants, current) } else { self.offer_result(&r, first, current, tx) };
+        let i = self.chat.push(Entry::Result { lines, footer, choices, cards: cards.clone(), decided: false });
+        if !cards.is_empty() {
+            for (k, v) in variants.iter().enumerate() {
+                self.thumbnails.request((i, k), v.scene.clone(), catalog.clone());
+            }
+        }
+        let applied = current && variants.len() == 1 && first.feasible();
+        self.finished.insert(i, Finished { source: r.source, ops: r.ops, variants, command: r.command, applied });
+        self.chat.focus();
+    }
+
+    /// One result: applied when it is free and the room did not change meanwhile; the
+    /// conflict choices when it was not carried out as said.
+    fn offer_result(&self, r: &Running, v: &Variant, current: bool, tx: &CommandSender) -> (Vec<String>, Vec<(Choice, String)>, Vec<Card>) {
+        let lines: Vec<String> = v.reports.iter().map(|x| x.message.clone()).collect();
         let mut choices = Vec::new();
         if !current {
             choices.push((Choice::ApplyStale, "the room changed meanwhile: apply anyway".to_string()));
-        } else if first.feasible() {
-            state.apply_scene(first.scene.clone(), format!("chat: {}", r.command), first.changed.iter().flatten().last().cloned());
+            return (lines, choices, Vec::new());
         }
-        let conflicted = first.reports.iter().any(|x| !x.obstacles.is_empty());
-        if conflicted && current {
-            if first.feasible() {
+        if v.feasible() {
+            let select = v.changed.iter().flatten().last().cloned();
+            tx.send(Command::ApplyScene { scene: v.scene.clone(), label: format!("chat: {}", r.command), select, replacing: false });
+        }
+        if v.reports.iter().any(|x| !x.obstacles.is_empty()) {
+            if v.feasible() {
                 choices.push((Choice::Keep, "keep this result".into()));
             }
             if exact_scene(&r.source, &r.ops).is_some() {
                 choices.push((Choice::Exact, "apply exactly as asked (overlapping)".into()));
             }
-            if moved_with_obstacle(&r.source, &r.ops, first).is_some() {
+            if moved_with_obstacle(&r.source, &r.ops, v).is_some() {
                 choices.push((Choice::MoveObstacle, "also move what is in the way".into()));
             }
         }
-        if variants.len() > 1 && current {
-            for (k, v) in variants.iter().enumerate() {
-                choices.push((Choice::Variant(k), format!("variant {} (seed {})", k + 1, v.seed)));
-            }
-        }
-        let i = self.chat.push(Entry::Result { lines, footer, choices, decided: false });
-        self.finished.insert(i, Finished { source: r.source, ops: r.ops, variants, command: r.command });
-        self.chat.focus();
+        (lines, choices, Vec::new())
     }
 
-    fn choose(&mut self, state: &mut AppState, message: usize, choice: Choice) {
+    /// Several variants: nothing is applied; each is a card to pick (with its picture).
+    fn offer_variants(&self, variants: &[Variant], current: bool) -> (Vec<String>, Vec<(Choice, String)>, Vec<Card>) {
+        let cards = variants.iter().map(|v| Card { seed: v.seed, lines: v.reports.iter().map(|x| x.message.clone()).collect() }).collect();
+        let mut lines = vec![format!("{} variants: hover to see one in 3D, click to keep it", variants.len())];
+        if !current {
+            lines.push("the room changed meanwhile: picking one applies it anyway".into());
+        }
+        (lines, Vec::new(), cards)
+    }
+
+    fn choose(&mut self, doc: &Document, tx: &CommandSender, message: usize, choice: Choice) {
         let Some(f) = self.finished.get(&message) else { return };
         let label = format!("chat: {}", f.command);
         let scene = match choice {
             Choice::Keep => None,
             Choice::Exact => exact_scene(&f.source, &f.ops),
             Choice::MoveObstacle => f.variants.first().and_then(|v| moved_with_obstacle(&f.source, &f.ops, v)),
-            Choice::ApplyStale => f.variants.first().map(|v| v.scene.clone()),
+            Choice::ApplyStale => f.variants.first().map(|v| rebase(&f.source, &v.scene, doc.committed())),
             Choice::Variant(k) => f.variants.get(k).map(|v| v.scene.clone()),
         };
         if let Some(s) = scene {
-            // Replace the applied result (if it is the current step) rather than stack on it.
-            if state.history.undo_label() == Some(label.as_str()) {
-                state.undo();
-            }
-            state.apply_scene(s, label, None);
+            // Replaces the applied result (if it is still the current step) rather than stack on it.
+            tx.send(Command::ApplyScene { scene: s, label, select: None, replacing: f.applied });
+        }
+        // The variants not picked are dropped.
+        if let (Choice::Variant(k), Some(f)) = (choice, self.finished.get_mut(&message))
+            && k < f.variants.len()
+        {
+            f.variants = vec![f.variants.swap_remove(k)];
         }
         self.chat.decide(message);
     }
+}
+
+/// What an edit changed from `source` to `result`, carried over to `current` (a room that
+/// changed while the edit ran): objects the edit added or changed replace theirs, objects it
+/// removed go; whatever else the designer did meanwhile stays.
+pub fn rebase(source: &Scene, result: &Scene, current: &Scene) -> Scene {
+    let mut out = current.clone();
+    for o in &result.objects {
+        if source.get(&o.id) == Some(o) {
+            continue;
+        }
+        match out.get_mut(&o.id) {
+            Some(x) => *x = o.clone(),
+            None => out.objects.push(o.clone()),
+        }
+    }
+    out.objects.retain(|o| source.get(&o.id).is_none() || result.get(&o.id).is_some());
+    out
 }
 
 /// The ops applied exactly (numeric ops only: adds and replaces need a placement), collisions
@@ -304,6 +372,22 @@ impl FrameRate {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_stale_result_keeps_what_the_designer_did_meanwhile() {
+        let source = crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap();
+        let mut result = source.clone();
+        result.get_mut("desk-1").unwrap().position[2] -= 0.2;
+        result.objects.retain(|o| o.id != "nightstand-2");
+        let mut current = source.clone();
+        current.objects.retain(|o| o.id != "stool-1");
+        current.get_mut("double_bed-1").unwrap().yaw = 90.0;
+        let merged = rebase(&source, &result, &current);
+        assert_eq!(merged.get("desk-1"), result.get("desk-1"));
+        assert!(merged.get("nightstand-2").is_none() && merged.get("stool-1").is_none());
+        assert_eq!(merged.get("double_bed-1").unwrap().yaw, 90.0);
+        assert_eq!(merged.objects.len(), source.objects.len() - 2);
+    }
 
     #[test]
     fn an_answer_replaces_the_mention() {

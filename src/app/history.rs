@@ -1,7 +1,17 @@
 //! Undo/redo: a linear list of committed scenes. This small API (commit, undo, redo, labels,
 //! revision ids) is what the history-tree issue will replace with a branching tree.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use crate::scene::Scene;
+
+/// Revision ids are unique in the process, across documents: a job started on one document is
+/// never mistaken for current in the next one.
+static NEXT_REVISION: AtomicU64 = AtomicU64::new(0);
+
+fn next_revision() -> u64 {
+    NEXT_REVISION.fetch_add(1, Ordering::Relaxed)
+}
 
 #[derive(Debug, Clone)]
 struct Entry {
@@ -14,12 +24,11 @@ struct Entry {
 pub struct History {
     entries: Vec<Entry>,
     cursor: usize,
-    next_revision: u64,
 }
 
 impl History {
     pub fn new(initial: Scene) -> History {
-        History { entries: vec![Entry { scene: initial, label: "open".into(), revision: 0 }], cursor: 0, next_revision: 1 }
+        History { entries: vec![Entry { scene: initial, label: "open".into(), revision: next_revision() }], cursor: 0 }
     }
 
     pub fn current(&self) -> &Scene {
@@ -38,8 +47,7 @@ impl History {
             return false;
         }
         self.entries.truncate(self.cursor + 1);
-        self.entries.push(Entry { scene, label: label.into(), revision: self.next_revision });
-        self.next_revision += 1;
+        self.entries.push(Entry { scene, label: label.into(), revision: next_revision() });
         self.cursor += 1;
         true
     }

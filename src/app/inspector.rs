@@ -1,8 +1,11 @@
 //! The inspector: category, description, position, size and yaw of the selection, editable.
 //! Dragging a number previews; releasing (or typing a value) records one undo step.
 
+use super::command::{Command, CommandSender};
+use super::document::Document;
 use super::edit::Edit;
-use super::state::AppState;
+use super::view::ViewState;
+use crate::catalog::Catalog;
 
 #[derive(Default)]
 pub struct Inspector {
@@ -11,29 +14,34 @@ pub struct Inspector {
 }
 
 impl Inspector {
-    pub fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState) {
+    pub fn ui(&mut self, ui: &mut egui::Ui, doc: &Document, view: &ViewState, catalog: &Catalog, tx: &CommandSender) {
         ui.heading("Inspector");
-        let Some(o) = state.selected().cloned() else {
+        let Some(o) = view.selected(doc.scene()).cloned() else {
             ui.label("Click an object to select it.");
             ui.add_space(6.0);
             ui.label(egui::RichText::new("Drag: move · Shift+drag: rotate · Ctrl+drag: scale\nDel: delete · Ctrl+D: duplicate · Ctrl+Z / Ctrl+Shift+Z\nT / F / I: top, front, iso view").small().weak());
             return;
         };
         ui.label(egui::RichText::new(&o.id).strong().monospace());
+        if self.identity(ui, doc, &o, tx) {
+            return;
+        }
+        Self::box_editor(ui, doc, &o, tx);
+        Self::provenance(ui, doc, &o, catalog);
+    }
 
-        // Category.
+    /// Category and description; true when the category changed (the object's id changes too).
+    fn identity(&mut self, ui: &mut egui::Ui, doc: &Document, o: &crate::scene::Object, tx: &CommandSender) -> bool {
         let mut category = o.category;
         egui::ComboBox::from_label("category").selected_text(o.category.label()).show_ui(ui, |ui| {
-            for &c in state.scene.room.room_type.categories() {
+            for &c in doc.scene().room.room_type.categories() {
                 ui.selectable_value(&mut category, c, c.label());
             }
         });
         if category != o.category {
-            let _ = state.execute(Edit::Recategorize { id: o.id.clone(), category });
-            return;
+            tx.send(Command::Edit(Edit::Recategorize { id: o.id.clone(), category }));
+            return true;
         }
-
-        // Description.
         ui.label("description");
         let buf = match &mut self.desc {
             Some((id, text)) if *id == o.id => text,
@@ -44,11 +52,13 @@ impl Inspector {
         };
         let r = ui.add(egui::TextEdit::multiline(buf).desired_rows(3).desired_width(f32::INFINITY));
         if r.lost_focus() && *buf != o.description {
-            let d = buf.clone();
-            let _ = state.execute(Edit::Describe { id: o.id.clone(), description: d });
+            tx.send(Command::Edit(Edit::Describe { id: o.id.clone(), description: buf.clone() }));
         }
+        false
+    }
 
-        // Box.
+    /// Position, size and yaw: dragging a number previews, releasing or typing commits.
+    fn box_editor(ui: &mut egui::Ui, doc: &Document, o: &crate::scene::Object, tx: &CommandSender) {
         let (mut pos, mut size, mut yaw) = (o.position, o.size, o.yaw);
         let mut dragging = false;
         let mut released = false;
@@ -75,38 +85,40 @@ impl Inspector {
         });
         if changed {
             if dragging && !released {
-                let mut s = state.history.current().clone();
+                let mut s = doc.committed().clone();
                 if let Some(x) = s.get_mut(&o.id) {
                     x.position = pos;
                     x.size = size;
                     x.yaw = yaw;
                 }
-                state.preview(s);
+                tx.send(Command::Preview(s));
             } else {
-                let _ = state.execute(Edit::Place { id: o.id.clone(), position: pos, size, yaw });
+                tx.send(Command::Edit(Edit::Place { id: o.id.clone(), position: pos, size, yaw }));
             }
         } else if released {
-            state.commit_preview(&format!("edit {}", o.id));
+            tx.send(Command::CommitPreview(format!("edit {}", o.id)));
         }
         if ui.small_button("put on the floor").clicked() {
             let mut p = o.position;
             p[1] = o.size[1] / 2.0;
-            let _ = state.execute(Edit::Place { id: o.id.clone(), position: p, size: o.size, yaw: o.yaw });
+            tx.send(Command::Edit(Edit::Place { id: o.id.clone(), position: p, size: o.size, yaw: o.yaw }));
         }
 
         ui.horizontal(|ui| {
             if ui.button("Duplicate").clicked() {
-                let _ = state.execute(Edit::Duplicate { id: o.id.clone() });
+                tx.send(Command::Edit(Edit::Duplicate { id: o.id.clone() }));
             }
             if ui.button("Delete").clicked() {
-                let _ = state.execute(Edit::Delete { id: o.id.clone() });
+                tx.send(Command::Edit(Edit::Delete { id: o.id.clone() }));
             }
         });
+    }
 
-        // What it renders with, and its problems.
+    /// What it renders with, and its problems.
+    fn provenance(ui: &mut egui::Ui, doc: &Document, o: &crate::scene::Object, catalog: &Catalog) {
         ui.separator();
-        let r = state.catalog.resolve_object(&o);
-        match r.item.as_deref().and_then(|i| state.catalog.get(i)) {
+        let r = catalog.resolve_object(o);
+        match r.item.as_deref().and_then(|i| catalog.get(i)) {
             Some(item) => {
                 ui.label(egui::RichText::new(format!("mesh: {}", item.name)).small());
                 ui.label(egui::RichText::new(item.attribution()).small().weak());
@@ -116,14 +128,14 @@ impl Inspector {
             }
         }
         let mut problems = Vec::new();
-        for (a, b) in &state.issues.collisions {
+        for (a, b) in &doc.issues().collisions {
             if *a == o.id {
                 problems.push(format!("overlaps {b}"));
             } else if *b == o.id {
                 problems.push(format!("overlaps {a}"));
             }
         }
-        if state.issues.outside.contains(&o.id) {
+        if doc.issues().outside.contains(&o.id) {
             problems.push("leaves the room".into());
         }
         for p in problems {

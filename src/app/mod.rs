@@ -1,18 +1,25 @@
-//! The desktop app (eframe 0.37 on wgpu). One state struct ([`state::AppState`]); one small
-//! file per panel (viewport, inspector, catalog, chat, timeline, status); data flows one way:
-//! UI → [`edit::Edit`] or a chat command → [`worker`] (planner and models on their own thread)
-//! → new scene → [`history::History`] → renderer. [`edit_loop`] joins the chat, the worker and
-//! the timeline.
+//! The desktop app (eframe 0.37 on wgpu). The state is split in two: the [`document::Document`]
+//! (scene and history) and the [`view::ViewState`] (selection, camera, overlays); each panel
+//! (viewport, inspector, catalog, chat, timeline, status, menu) has its own small file and
+//! state. Data flows one way: a panel sends a [`command::Command`] (a manual [`edit::Edit`], or
+//! a chat command that [`edit_loop`] hands to the [`worker`], whose result comes back as a
+//! command) → the app handles the queue once per frame → new scene → [`history::History`] →
+//! renderer.
 
 pub mod catalog_panel;
 pub mod chat;
+pub mod command;
+pub mod document;
 pub mod edit;
 pub mod edit_loop;
 pub mod history;
 pub mod inspector;
-pub mod state;
+pub mod menu;
+pub mod recent;
 pub mod status;
+pub mod thumbnails;
 pub mod timeline;
+pub mod view;
 pub mod viewport;
 pub mod worker;
 
@@ -24,23 +31,42 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 use crate::catalog::Catalog;
 use crate::render::callback::ViewportResources;
 use crate::render::{Style, ViewPreset};
-use state::{AfterConfirm, AppState};
+use command::{Command, CommandReceiver, CommandSender};
+use document::Document;
+use edit::Edit;
+use view::ViewState;
 
-/// The window's app: state plus the panels' own UI state.
+/// What to do once the "unsaved changes" question is answered.
+#[derive(Debug, Clone, PartialEq)]
+enum AfterConfirm {
+    Quit,
+    Open(Option<PathBuf>),
+}
+
+/// The window's app: the document, the view, the panels (each with its own state) and the
+/// command queue that is the only way the first two change.
 pub struct EditRoomApp {
-    pub state: AppState,
-    pub viewport: viewport::Viewport,
+    doc: Document,
+    view: ViewState,
+    catalog: Arc<Catalog>,
+    tx: CommandSender,
+    rx: CommandReceiver,
+    /// The status bar's line: the last thing the app said.
+    status_line: String,
+    recent: recent::RecentFiles,
+    confirm: Option<AfterConfirm>,
+    allow_close: bool,
+    viewport: viewport::Viewport,
     inspector: inspector::Inspector,
     catalog_panel: catalog_panel::CatalogPanel,
     status_file: status::StatusFile,
     /// The chat, the worker and the timeline.
-    pub edits: edit_loop::EditLoop,
+    edits: edit_loop::EditLoop,
     /// The left panel shows the inspector (true) or the catalog.
     inspector_tab: bool,
     last_selection: Option<String>,
     /// When the 3D view last took a new denoising step.
     last_overlay: std::time::Instant,
-    ctx_repaint_soon: bool,
     fps: edit_loop::FrameRate,
     frame: u64,
     last_title: String,
@@ -56,8 +82,15 @@ pub enum Startup {
 }
 
 impl EditRoomApp {
-    /// Builds the app; installs the renderer when the context runs on wgpu.
+    /// Builds the app with the planner the environment names (the offline rules planner by
+    /// default); installs the renderer when the context runs on wgpu.
     pub fn new(cc: &eframe::CreationContext<'_>, startup: Startup, catalog: Arc<Catalog>) -> EditRoomApp {
+        let (planner, note) = worker::PlannerSetting::from_env();
+        EditRoomApp::with_planner(cc, startup, catalog, planner, note)
+    }
+
+    /// [`new`](Self::new) with a given planner; `note` opens the chat (why a planner is not used).
+    pub fn with_planner(cc: &eframe::CreationContext<'_>, startup: Startup, catalog: Arc<Catalog>, planner: worker::PlannerSetting, note: Option<String>) -> EditRoomApp {
         let mut software = false;
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             // 4× MSAA on a GPU; none on a software rasterizer, where it costs more than the rest.
@@ -65,115 +98,232 @@ impl EditRoomApp {
             let msaa = std::env::var("EDITROOM_MSAA").ok().and_then(|v| v.parse().ok()).unwrap_or(if software { 1 } else { 4 });
             ViewportResources::install(rs, msaa);
         }
-        let mut state = AppState::new(AppState::demo_scene(), None, "bedroom (demo)".into(), catalog);
-        state.software_renderer = software;
-        if let Startup::File(p) = &startup
-            && let Err(e) = state.open(p)
-        {
-            state.status = format!("could not open {}: {e}", p.display());
-        }
-        for w in state.catalog.warnings.iter().take(3) {
+        for w in catalog.warnings.iter().take(3) {
             tracing::warn!("catalog: {w}");
         }
-        EditRoomApp {
-            state,
+        let (tx, rx) = command::channel();
+        let ctx = cc.egui_ctx.clone();
+        let mut app = EditRoomApp {
+            doc: Document::demo(),
+            view: ViewState::new(software),
+            catalog,
+            tx,
+            rx,
+            status_line: String::new(),
+            recent: recent::RecentFiles::load(),
+            confirm: None,
+            allow_close: false,
             viewport: viewport::Viewport::default(),
             inspector: inspector::Inspector::default(),
             catalog_panel: catalog_panel::CatalogPanel::default(),
             status_file: status::StatusFile::from_env(),
-            edits: {
-                let ctx = cc.egui_ctx.clone();
-                edit_loop::EditLoop::new(Arc::new(move || ctx.request_repaint()))
-            },
+            edits: edit_loop::EditLoop::new(Arc::new(move || ctx.request_repaint()), planner, note),
             inspector_tab: false,
             last_selection: None,
             last_overlay: std::time::Instant::now(),
-            ctx_repaint_soon: false,
             fps: edit_loop::FrameRate::default(),
             frame: 0,
             last_title: String::new(),
             frame_ms: 0.0,
+        };
+        if let Startup::File(p) = startup {
+            app.open_file(&p);
         }
+        app
     }
 
-    fn open_dialog(&mut self) {
-        match rfd::FileDialog::new().add_filter("EditRoom scene", &["json"]).pick_file() {
-            Some(p) => self.request_open(Some(p)),
-            None => self.state.status = "no file chosen (if no dialog appeared: install xdg-desktop-portal or zenity)".into(),
-        }
+    pub fn doc(&self) -> &Document {
+        &self.doc
     }
 
-    /// Opens a file (or asks first when there are unsaved changes).
-    pub fn request_open(&mut self, path: Option<PathBuf>) {
-        if self.state.dirty() {
-            self.state.confirm = Some(AfterConfirm::Open(path));
-            return;
-        }
-        self.do_open(path);
+    pub fn view(&self) -> &ViewState {
+        &self.view
     }
 
-    fn do_open(&mut self, path: Option<PathBuf>) {
-        match path {
-            Some(p) => {
-                if let Err(e) = self.state.open(&p) {
-                    self.state.status = format!("could not open {}: {e}", p.display());
+    pub fn viewport(&self) -> &viewport::Viewport {
+        &self.viewport
+    }
+
+    pub fn edits(&self) -> &edit_loop::EditLoop {
+        &self.edits
+    }
+
+    pub fn catalog(&self) -> &Arc<Catalog> {
+        &self.catalog
+    }
+
+    pub fn catalog_panel_mut(&mut self) -> &mut catalog_panel::CatalogPanel {
+        &mut self.catalog_panel
+    }
+
+    pub fn status_line(&self) -> &str {
+        &self.status_line
+    }
+
+    /// Queues a command, as a panel would (handled at the end of the next frame).
+    pub fn send(&self, c: Command) {
+        self.tx.send(c);
+    }
+
+    /// For each object, a window pixel where a click selects it (tests, the status file).
+    pub fn click_targets(&self) -> std::collections::BTreeMap<String, [f32; 2]> {
+        status::click_targets(self.doc.scene(), self.view.camera(), &self.catalog, &self.viewport)
+    }
+
+    /// Handles every queued command, in order; true when there were any.
+    fn handle_commands(&mut self, ctx: &egui::Context) -> bool {
+        let commands = self.rx.drain();
+        let any = !commands.is_empty();
+        for c in commands {
+            self.handle(ctx, c);
+        }
+        self.view.follow(self.doc.scene());
+        any
+    }
+
+    fn handle(&mut self, ctx: &egui::Context, c: Command) {
+        match c {
+            Command::Edit(e) => match self.doc.execute(&e) {
+                Ok(change) => {
+                    if let Some(sel) = change.select {
+                        self.view.select(sel, self.doc.scene());
+                    }
+                    self.status_line = change.label;
+                }
+                Err(m) => self.status_line = format!("cannot: {m}"),
+            },
+            Command::Preview(s) => self.doc.preview(s),
+            Command::CommitPreview(label) => match self.doc.commit_preview(&label) {
+                Ok(true) => self.status_line = label,
+                Ok(false) => {}
+                Err(m) => self.status_line = format!("cannot: {m}"),
+            },
+            Command::CancelPreview => self.doc.cancel_preview(),
+            Command::ApplyScene { scene, label, select, replacing } => {
+                if replacing && self.doc.history().undo_label() == Some(label.as_str()) {
+                    self.doc.undo();
+                }
+                if self.doc.apply_scene(scene, label.clone()) {
+                    if select.is_some() {
+                        self.view.select(select, self.doc.scene());
+                    }
+                    self.status_line = label;
                 }
             }
-            None => self.open_dialog(),
+            Command::Undo => {
+                if let Some(l) = self.doc.undo() {
+                    self.status_line = format!("undo {l}");
+                }
+            }
+            Command::Redo => {
+                if let Some(l) = self.doc.redo() {
+                    self.status_line = format!("redo {l}");
+                }
+            }
+            Command::Select(id) => self.view.select(id, self.doc.scene()),
+            Command::Open(p) => self.request_open(p),
+            Command::Save { ask } => {
+                self.save(ask);
+            }
+            Command::ImportModel { path, category } => match catalog_panel::import_file(&mut self.catalog, &path, category) {
+                Ok(id) => {
+                    self.status_line = format!("imported {} as {id}", path.display());
+                    self.catalog_panel.show_category(category);
+                }
+                Err(e) => self.status_line = format!("import failed: {e}"),
+            },
+            Command::SetCamera(cam) => self.view.set_camera(cam),
+            Command::SetView(v) => self.viewport.show_preset(v),
+            Command::SetRenderOptions(r) => self.view.set_render(r),
+            Command::SetSnap(on) => self.view.set_snap(on),
+            Command::SetOverlay(o) => self.view.set_overlay(o),
+            Command::Highlight(id) => self.view.set_highlight(id),
+            Command::Status(s) => self.status_line = s,
+            Command::Quit => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+        }
+    }
+
+    /// Opens a file (or asks first when there are unsaved changes); `None` asks for one.
+    fn request_open(&mut self, path: Option<PathBuf>) {
+        if self.doc.dirty() {
+            self.confirm = Some(AfterConfirm::Open(path));
+            return;
+        }
+        self.open(path);
+    }
+
+    fn open(&mut self, path: Option<PathBuf>) {
+        match path.or_else(|| self.pick_file()) {
+            Some(p) => self.open_file(&p),
+            None => self.status_line = "no file chosen (if no dialog appeared: install xdg-desktop-portal or zenity)".into(),
+        }
+    }
+
+    fn pick_file(&self) -> Option<PathBuf> {
+        rfd::FileDialog::new().add_filter("EditRoom scene", &["json"]).pick_file()
+    }
+
+    /// Replaces the document with a file's scene (the old one stays on failure).
+    fn open_file(&mut self, p: &Path) {
+        match Document::open(p) {
+            Ok(doc) => {
+                self.doc = doc;
+                self.view.select(None, self.doc.scene());
+                self.viewport.show_preset(ViewPreset::Iso);
+                self.status_line = format!("opened {}", p.display());
+                self.recent.remember(p);
+            }
+            Err(e) => self.status_line = format!("could not open {}: {e}", p.display()),
         }
     }
 
     /// Saves; returns false when cancelled or failed.
-    fn save(&mut self, save_as: bool) -> bool {
-        if !save_as {
-            match self.state.save() {
-                Ok(true) => return true,
-                Ok(false) => {}
-                Err(e) => {
-                    self.state.status = format!("save failed: {e}");
-                    return false;
-                }
+    fn save(&mut self, ask: bool) -> bool {
+        let path = match self.doc.path() {
+            Some(p) if !ask => Some(p.to_path_buf()),
+            _ => {
+                let name = self.doc.path().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "room.room.json".into());
+                rfd::FileDialog::new().add_filter("EditRoom scene", &["json"]).set_file_name(name).save_file()
             }
-        }
-        let name = self.state.path.as_ref().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "room.room.json".into());
-        match rfd::FileDialog::new().add_filter("EditRoom scene", &["json"]).set_file_name(name).save_file() {
-            Some(p) => match self.state.save_as(&p) {
-                Ok(()) => true,
-                Err(e) => {
-                    self.state.status = format!("save failed: {e}");
-                    false
-                }
-            },
-            None => {
-                self.state.status = "not saved: no file chosen (if no dialog appeared: install xdg-desktop-portal or zenity)".into();
+        };
+        let Some(p) = path else {
+            self.status_line = "not saved: no file chosen (if no dialog appeared: install xdg-desktop-portal or zenity)".into();
+            return false;
+        };
+        match self.doc.save_as(&p) {
+            Ok(()) => {
+                self.status_line = format!("saved {}", p.display());
+                self.recent.remember(&p);
+                true
+            }
+            Err(e) => {
+                self.status_line = format!("save failed: {e}");
                 false
             }
         }
     }
 
     fn shortcuts(&mut self, ctx: &egui::Context) {
+        let tx = self.tx.clone();
         let cmd = Modifiers::COMMAND;
         let shift_cmd = Modifiers::COMMAND | Modifiers::SHIFT;
         let pressed = |m: Modifiers, k: Key| ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(m, k)));
-        if pressed(shift_cmd, Key::Z) || pressed(cmd, Key::Y) {
-            self.state.redo();
-        }
-        if pressed(cmd, Key::Z) {
-            self.state.undo();
-        }
-        if pressed(shift_cmd, Key::S) {
-            self.save(true);
-        }
-        if pressed(cmd, Key::S) {
-            self.save(false);
-        }
-        if pressed(cmd, Key::O) {
-            self.request_open(None);
-        }
-        if pressed(cmd, Key::D)
-            && let Some(id) = self.state.selection.clone()
-        {
-            let _ = self.state.execute(edit::Edit::Duplicate { id });
+        let selection = self.view.selection().map(str::to_string);
+        let chords = [
+            (shift_cmd, Key::Z, Some(Command::Redo)),
+            (cmd, Key::Y, Some(Command::Redo)),
+            (cmd, Key::Z, Some(Command::Undo)),
+            (shift_cmd, Key::S, Some(Command::Save { ask: true })),
+            (cmd, Key::S, Some(Command::Save { ask: false })),
+            (cmd, Key::O, Some(Command::Open(None))),
+            (cmd, Key::D, selection.clone().map(|id| Command::Edit(Edit::Duplicate { id }))),
+        ];
+        for (m, k, c) in chords {
+            if pressed(m, k)
+                && let Some(c) = c
+            {
+                tx.send(c);
+            }
         }
         if pressed(cmd, Key::L) {
             self.edits.chat.focus();
@@ -181,11 +331,11 @@ impl EditRoomApp {
         if self.edits.busy() && ctx.input(|i| i.key_pressed(Key::Escape)) {
             self.edits.cancel();
         }
-        let key = |k: Key| ctx.input(|i| i.key_pressed(k) && !i.modifiers.command);
         // Plain keys only when no text field has focus.
         if ctx.egui_wants_keyboard_input() {
             return;
         }
+        let key = |k: Key| ctx.input(|i| i.key_pressed(k) && !i.modifiers.command);
         if key(Key::Comma) {
             self.edits.timeline.step_by(-1);
         }
@@ -193,100 +343,26 @@ impl EditRoomApp {
             self.edits.timeline.step_by(1);
         }
         if (key(Key::Delete) || key(Key::Backspace))
-            && let Some(id) = self.state.selection.clone()
+            && let Some(id) = selection
         {
-            let _ = self.state.execute(edit::Edit::Delete { id });
+            tx.send(Command::Edit(Edit::Delete { id }));
         }
         if key(Key::Escape) && !self.edits.busy() {
-            self.state.select(None);
+            tx.send(Command::Select(None));
         }
         for (k, v) in [(Key::T, ViewPreset::Top), (Key::Num7, ViewPreset::Top), (Key::F, ViewPreset::Front), (Key::Num1, ViewPreset::Front), (Key::I, ViewPreset::Iso), (Key::Num3, ViewPreset::Iso)] {
             if key(k) {
-                self.state.pending_view = Some(v);
+                tx.send(Command::SetView(v));
             }
         }
         if key(Key::G) {
-            self.state.snap = !self.state.snap;
+            tx.send(Command::SetSnap(!self.view.snap()));
         }
         if key(Key::B) {
-            self.state.render.style = if self.state.render.style == Style::Boxes { Style::Shaded } else { Style::Boxes };
+            let mut r = self.view.render();
+            r.style = if r.style == Style::Boxes { Style::Shaded } else { Style::Boxes };
+            tx.send(Command::SetRenderOptions(r));
         }
-    }
-
-    fn menu(&mut self, ui: &mut egui::Ui) {
-        egui::MenuBar::new().ui(ui, |ui| {
-            ui.menu_button("File", |ui| {
-                if ui.button("Open…  (Ctrl+O)").clicked() {
-                    ui.close();
-                    self.request_open(None);
-                }
-                if ui.button("Save  (Ctrl+S)").clicked() {
-                    ui.close();
-                    self.save(false);
-                }
-                if ui.button("Save as…  (Ctrl+Shift+S)").clicked() {
-                    ui.close();
-                    self.save(true);
-                }
-                ui.menu_button("Open recent", |ui| {
-                    if self.state.recent.is_empty() {
-                        ui.label("(none yet)");
-                    }
-                    for p in self.state.recent.clone() {
-                        if ui.button(p.display().to_string()).clicked() {
-                            ui.close();
-                            self.request_open(Some(p));
-                        }
-                    }
-                });
-                ui.menu_button("Open demo room", |ui| {
-                    for name in ["bedroom", "living_room", "dining_room"] {
-                        if ui.button(name).clicked() {
-                            ui.close();
-                            let p = crate::catalog::paths::assets_dir().join(format!("scenes/{name}.room.json"));
-                            self.request_open(Some(p));
-                        }
-                    }
-                });
-                ui.separator();
-                if ui.button("Quit").clicked() {
-                    ui.close();
-                    ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
-                }
-            });
-            ui.menu_button("Edit", |ui| {
-                let undo = self.state.history.undo_label().map(|l| format!("Undo {l}  (Ctrl+Z)")).unwrap_or_else(|| "Undo".into());
-                if ui.add_enabled(self.state.history.can_undo(), egui::Button::new(undo)).clicked() {
-                    self.state.undo();
-                }
-                let redo = self.state.history.redo_label().map(|l| format!("Redo {l}  (Ctrl+Shift+Z)")).unwrap_or_else(|| "Redo".into());
-                if ui.add_enabled(self.state.history.can_redo(), egui::Button::new(redo)).clicked() {
-                    self.state.redo();
-                }
-                ui.separator();
-                let sel = self.state.selection.clone();
-                if ui.add_enabled(sel.is_some(), egui::Button::new("Duplicate  (Ctrl+D)")).clicked() {
-                    let _ = self.state.execute(edit::Edit::Duplicate { id: sel.clone().unwrap_or_default() });
-                }
-                if ui.add_enabled(sel.is_some(), egui::Button::new("Delete  (Del)")).clicked() {
-                    let _ = self.state.execute(edit::Edit::Delete { id: sel.unwrap_or_default() });
-                }
-                ui.checkbox(&mut self.state.snap, "Snap to grid and 15°  (G)");
-            });
-            ui.menu_button("View", |ui| {
-                for (label, v) in [("Top  (T)", ViewPreset::Top), ("Front  (F)", ViewPreset::Front), ("Iso  (I)", ViewPreset::Iso)] {
-                    if ui.button(label).clicked() {
-                        self.state.pending_view = Some(v);
-                    }
-                }
-                ui.separator();
-                ui.radio_value(&mut self.state.render.style, Style::Shaded, "Shaded");
-                ui.radio_value(&mut self.state.render.style, Style::Flat, "Category colours");
-                ui.radio_value(&mut self.state.render.style, Style::Boxes, "Boxes  (B)");
-                ui.checkbox(&mut self.state.render.grid, "Grid");
-                ui.checkbox(&mut self.state.render.shadows, "Shadows");
-            });
-        });
     }
 
     /// What the 3D view shows of the denoising: every scrubbed step at once; live steps at
@@ -296,26 +372,27 @@ impl EditRoomApp {
         const LIVE_REDRAW_S: f32 = 0.25;
         let live = self.edits.busy();
         let due = self.last_overlay.elapsed().as_secs_f32() >= LIVE_REDRAW_S;
-        if !live || !self.state.software_renderer || due {
-            let shown = self.edits.timeline.shown();
-            if shown != self.state.overlay {
-                self.state.overlay = shown;
+        if !live || !self.view.software_renderer() || due {
+            let shown = self.edits.shown();
+            if shown.as_ref() != self.view.overlay() {
+                self.tx.send(Command::SetOverlay(shown));
                 self.last_overlay = std::time::Instant::now();
             }
         }
-        if live {
-            // The spinner and progress text animate while the worker runs.
-            self.ctx_repaint_soon = true;
+        let hovered = self.edits.chat.hovered.clone();
+        if hovered.as_deref() != self.view.highlight() {
+            self.tx.send(Command::Highlight(hovered));
         }
     }
 
     /// The left panel: the inspector or the catalog browser, as tabs; selecting an object
     /// brings the inspector up.
     fn tools(&mut self, ui: &mut egui::Ui) {
-        if self.state.selection.is_some() && self.state.selection != self.last_selection {
+        let selection = self.view.selection().map(str::to_string);
+        if selection.is_some() && selection != self.last_selection {
             self.inspector_tab = true;
         }
-        self.last_selection = self.state.selection.clone();
+        self.last_selection = selection;
         ui.horizontal(|ui| {
             ui.selectable_value(&mut self.inspector_tab, true, "Inspector");
             ui.selectable_value(&mut self.inspector_tab, false, "Catalog");
@@ -323,12 +400,12 @@ impl EditRoomApp {
         ui.separator();
         if self.inspector_tab {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                self.inspector.ui(ui, &mut self.state);
+                self.inspector.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx);
                 ui.separator();
-                status::problems(ui, &mut self.state);
+                status::problems(ui, &self.doc, &self.tx);
             });
         } else {
-            self.catalog_panel.ui(ui, &mut self.state);
+            self.catalog_panel.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx);
         }
     }
 
@@ -338,10 +415,10 @@ impl EditRoomApp {
         let focus = ctx.memory(|m| m.focused()).map(|id| if id == egui::Id::unique(chat::INPUT_ID) { "chat".to_string() } else { format!("{id:?}") });
         let chat = self.edits.chat.entries().iter().rev().take(12).rev().map(|e| e.text()).collect();
         status::LiveStatus {
-            scene: crate::scene::io::to_value(&self.state.scene),
+            scene: crate::scene::io::to_value(self.doc.scene()),
             job: status::JobStatus { state: state.into(), stage: stage.into(), step, total },
             chat,
-            history: status::HistoryStatus { entries: self.state.history.len(), current: self.state.history.cursor() },
+            history: status::HistoryStatus { entries: self.doc.history().len(), current: self.doc.history().cursor() },
             fps: self.fps.ui_fps(),
             view_fps: self.fps.view_fps(),
             focus,
@@ -349,44 +426,60 @@ impl EditRoomApp {
     }
 
     fn confirm_dialog(&mut self, ctx: &egui::Context) {
-        let Some(after) = self.state.confirm.clone() else { return };
+        let Some(after) = self.confirm.clone() else { return };
         let mut choice = None;
         egui::Modal::new(egui::Id::unique("unsaved")).show(ctx, |ui| {
             ui.heading("Unsaved changes");
-            ui.label(format!("Save the changes to {} first?", self.state.file_label()));
+            ui.label(format!("Save the changes to {} first?", self.doc.file_label()));
             ui.horizontal(|ui| {
-                if ui.button("Save").clicked() {
-                    choice = Some(0);
-                }
-                if ui.button("Discard").clicked() {
-                    choice = Some(1);
-                }
-                if ui.button("Cancel").clicked() {
-                    choice = Some(2);
+                for (k, label) in ["Save", "Discard", "Cancel"].into_iter().enumerate() {
+                    if ui.button(label).clicked() {
+                        choice = Some(k);
+                    }
                 }
             });
         });
         let Some(c) = choice else { return };
-        self.state.confirm = None;
+        self.confirm = None;
         let proceed = match c {
             0 => self.save(false),
             1 => true,
             _ => false,
         };
-        if proceed {
-            match after {
-                AfterConfirm::Quit => {
-                    self.state.allow_close = true;
-                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                }
-                AfterConfirm::Open(p) => {
-                    // Discarding means the next open must not ask again.
-                    self.state.saved_revision = Some(self.state.history.revision());
-                    self.state.cancel_preview();
-                    self.do_open(p);
-                }
+        if !proceed {
+            return;
+        }
+        match after {
+            AfterConfirm::Quit => {
+                self.allow_close = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+            AfterConfirm::Open(p) => {
+                self.doc.cancel_preview();
+                self.open(p);
             }
         }
+    }
+
+    /// The renderer's counters: triangles of the last 3D frame and 3D frames drawn so far.
+    fn render_stats(frame: &eframe::Frame) -> (usize, u64) {
+        frame
+            .wgpu_render_state()
+            .and_then(|rs| rs.renderer.read().callback_resources.get::<ViewportResources>().map(|r| (r.last_stats.triangles, r.rendered_frames)))
+            .unwrap_or((0, 0))
+    }
+
+    fn panels(&mut self, ui: &mut egui::Ui, triangles: usize) {
+        egui::Panel::top("menu").show(ui, |ui| menu::menu_bar(ui, &self.doc, &self.view, self.recent.list(), &self.tx));
+        egui::Panel::bottom("status").show(ui, |ui| status::status_bar(ui, &self.doc, &self.view, &self.status_line, self.frame_ms, triangles));
+        egui::Panel::bottom("timeline").resizable(false).show(ui, |ui| self.edits.timeline.ui(ui));
+        egui::Panel::left("tools").default_size(290.0).resizable(true).show(ui, |ui| self.tools(ui));
+        let room = self.doc.scene().room.room_type;
+        let busy = self.edits.busy();
+        let actions = egui::Panel::right("chat").default_size(300.0).resizable(true).show(ui, |ui| self.edits.chat.ui(ui, room, busy)).inner;
+        self.edits.act(&self.doc, &self.view, &self.tx, actions);
+        self.update_overlay();
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.viewport.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx));
     }
 }
 
@@ -396,45 +489,32 @@ impl eframe::App for EditRoomApp {
         let started = std::time::Instant::now();
         self.frame += 1;
 
-        if ctx.input(|i| i.viewport().close_requested()) && self.state.dirty() && !self.state.allow_close {
+        if ctx.input(|i| i.viewport().close_requested()) && self.doc.dirty() && !self.allow_close {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
-            self.state.confirm = Some(AfterConfirm::Quit);
+            self.confirm = Some(AfterConfirm::Quit);
         }
         self.shortcuts(&ctx);
-
-        egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
-        let tris = frame
-            .wgpu_render_state()
-            .and_then(|rs| rs.renderer.read().callback_resources.get::<ViewportResources>().map(|r| r.last_stats.triangles))
-            .unwrap_or(0);
-        self.edits.pump(&mut self.state);
-        egui::Panel::bottom("status").show(ui, |ui| status::status_bar(ui, &self.state, self.frame_ms, tris));
-        egui::Panel::bottom("timeline").resizable(false).show(ui, |ui| self.edits.timeline.ui(ui));
-        egui::Panel::left("tools").default_size(290.0).resizable(true).show(ui, |ui| self.tools(ui));
-        let room = self.state.scene.room.room_type;
-        let busy = self.edits.busy();
-        let actions = egui::Panel::right("chat").default_size(300.0).resizable(true).show(ui, |ui| self.edits.chat.ui(ui, room, busy)).inner;
-        self.edits.act(&mut self.state, actions);
-        self.state.highlight = self.edits.chat.hovered.clone();
-        self.update_overlay();
-        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.viewport.ui(ui, &mut self.state));
+        self.edits.pump(&self.doc, &self.catalog, &self.tx);
+        let (triangles, rendered) = Self::render_stats(frame);
+        self.panels(ui, triangles);
         self.confirm_dialog(&ctx);
+        if self.handle_commands(&ctx) {
+            // Show what the commands changed.
+            ctx.request_repaint();
+        }
 
-        let title = self.state.title();
+        let title = self.doc.title();
         if title != self.last_title {
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
             self.last_title = title;
         }
-        let rendered = frame
-            .wgpu_render_state()
-            .and_then(|rs| rs.renderer.read().callback_resources.get::<ViewportResources>().map(|r| r.rendered_frames))
-            .unwrap_or(0);
         self.fps.tick(rendered);
         if self.status_file.enabled() {
             let live = self.live_status(&ctx);
-            self.status_file.update(&self.state, &self.viewport, self.frame, live);
+            self.status_file.update(&self.doc, &self.view, &self.status_line, &self.catalog, &self.viewport, self.frame, live);
         }
-        if std::mem::take(&mut self.ctx_repaint_soon) {
+        if self.edits.busy() {
+            // The spinner and progress text animate while the worker runs.
             ctx.request_repaint();
         }
         let ms = started.elapsed().as_secs_f32() * 1000.0;

@@ -8,24 +8,30 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::state::AppState;
+use super::command::{Command, CommandSender};
+use super::document::Document;
+use super::view::ViewState;
 use super::viewport::Viewport;
+use crate::catalog::Catalog;
+use crate::render::OrbitCamera;
+use crate::scene::Scene;
 
-pub fn status_bar(ui: &mut egui::Ui, state: &AppState, frame_ms: f32, triangles: usize) {
+/// The bottom line: the last thing the app said, the problems, counts and the selection.
+pub fn status_bar(ui: &mut egui::Ui, doc: &Document, view: &ViewState, line: &str, frame_ms: f32, triangles: usize) {
     ui.horizontal(|ui| {
-        ui.label(&state.status);
+        ui.label(line);
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
             ui.label(egui::RichText::new(format!("ui {:.1} ms · {} triangles", frame_ms, triangles)).small().weak());
             ui.separator();
-            let n = state.issues.collisions.len() + state.issues.outside.len();
+            let n = doc.issues().len();
             if n > 0 {
                 ui.colored_label(egui::Color32::from_rgb(230, 80, 60), format!("{n} problem(s)"));
             } else {
                 ui.label(egui::RichText::new("no collisions").small().weak());
             }
             ui.separator();
-            ui.label(format!("{} objects", state.scene.objects.len()));
-            if let Some(s) = &state.selection {
+            ui.label(format!("{} objects", doc.scene().objects.len()));
+            if let Some(s) = view.selection() {
                 ui.separator();
                 ui.label(egui::RichText::new(format!("selected: {s}")).monospace());
             }
@@ -34,25 +40,26 @@ pub fn status_bar(ui: &mut egui::Ui, state: &AppState, frame_ms: f32, triangles:
 }
 
 /// Lists collisions and objects outside the room; clicking one selects it.
-pub fn problems(ui: &mut egui::Ui, state: &mut AppState) {
-    let n = state.issues.collisions.len() + state.issues.outside.len();
+pub fn problems(ui: &mut egui::Ui, doc: &Document, tx: &CommandSender) {
+    let issues = doc.issues();
+    let n = issues.len();
     egui::CollapsingHeader::new(format!("Problems ({n})")).default_open(true).show(ui, |ui| {
         if n == 0 {
             ui.label(egui::RichText::new("No overlaps; everything is inside the room.").small().weak());
         }
         let mut pick = None;
-        for (a, b) in &state.issues.collisions {
+        for (a, b) in &issues.collisions {
             if ui.link(format!("{a} overlaps {b}")).clicked() {
                 pick = Some(a.clone());
             }
         }
-        for o in &state.issues.outside {
+        for o in &issues.outside {
             if ui.link(format!("{o} leaves the room")).clicked() {
                 pick = Some(o.clone());
             }
         }
         if let Some(p) = pick {
-            state.select(Some(p));
+            tx.send(Command::Select(Some(p)));
         }
     });
 }
@@ -129,29 +136,29 @@ impl StatusFile {
         self.path.is_some()
     }
 
-    pub fn update(&mut self, state: &AppState, viewport: &Viewport, frame: u64, live: LiveStatus) {
+    pub fn update(&mut self, doc: &Document, view: &ViewState, line: &str, catalog: &Catalog, viewport: &Viewport, frame: u64, live: LiveStatus) {
         let Some(path) = self.path.clone() else { return };
         let Some(rect) = viewport.rect else { return };
         let ppp = viewport.pixels_per_point;
         // Targets depend on the scene, camera and viewport only: recompute when those change.
-        let key = format!("{:?}{:?}{:?}", state.camera, rect, state.scene.objects.iter().map(|o| (&o.id, o.position, o.size, o.yaw)).collect::<Vec<_>>());
+        let key = format!("{:?}{:?}{:?}", view.camera(), rect, doc.scene().objects.iter().map(|o| (&o.id, o.position, o.size, o.yaw)).collect::<Vec<_>>());
         if self.targets_key.as_deref() != Some(&key) {
-            self.targets = click_targets(state, viewport);
+            self.targets = click_targets(doc.scene(), view.camera(), catalog, viewport);
             self.targets_key = Some(key);
         }
         let mut report = StatusReport {
             ready: true,
             frame: 0,
-            file: state.path.as_ref().map(|p| p.display().to_string()),
-            title: state.title(),
-            dirty: state.dirty(),
-            selected: state.selection.clone(),
-            objects: state.scene.objects.len(),
-            object_ids: state.scene.objects.iter().map(|o| o.id.clone()).collect(),
-            undo_steps: state.history.len() - 1,
-            collisions: state.issues.collisions.clone(),
-            outside: state.issues.outside.clone(),
-            status: state.status.clone(),
+            file: doc.path().map(|p| p.display().to_string()),
+            title: doc.title(),
+            dirty: doc.dirty(),
+            selected: view.selection().map(str::to_string),
+            objects: doc.scene().objects.len(),
+            object_ids: doc.scene().objects.iter().map(|o| o.id.clone()).collect(),
+            undo_steps: doc.history().len() - 1,
+            collisions: doc.issues().collisions.clone(),
+            outside: doc.issues().outside.clone(),
+            status: line.to_string(),
             pixels_per_point: ppp,
             viewport: [rect.min.x * ppp, rect.min.y * ppp, rect.width() * ppp, rect.height() * ppp],
             targets: self.targets.iter().map(|(k, v)| (k.clone(), format!("{} {}", v[0].round() as i64, v[1].round() as i64))).collect(),
@@ -171,11 +178,11 @@ impl StatusFile {
 
 /// For each object, a window pixel inside its projection where picking returns it: the
 /// projected centre if that works, else points of its top face and box.
-pub fn click_targets(state: &AppState, viewport: &Viewport) -> BTreeMap<String, [f32; 2]> {
+pub fn click_targets(scene: &Scene, camera: &OrbitCamera, catalog: &Catalog, viewport: &Viewport) -> BTreeMap<String, [f32; 2]> {
     let mut out = BTreeMap::new();
     let Some(rect) = viewport.rect else { return out };
     let ppp = viewport.pixels_per_point;
-    for (i, o) in state.scene.objects.iter().enumerate() {
+    for (i, o) in scene.objects.iter().enumerate() {
         let m = crate::render::pick::object_matrix(o);
         let mut candidates = vec![glam::Vec3::ZERO, glam::Vec3::new(0.0, 0.45, 0.0), glam::Vec3::new(0.0, 0.2, 0.0)];
         for y in [0.45f32, 0.0, -0.2] {
@@ -185,11 +192,11 @@ pub fn click_targets(state: &AppState, viewport: &Viewport) -> BTreeMap<String, 
         }
         for c in candidates {
             let p = m.transform_point3(c);
-            let Some(s) = viewport.to_screen(&state.camera, p.to_array()) else { continue };
+            let Some(s) = viewport.to_screen(camera, p.to_array()) else { continue };
             if !rect.shrink(2.0).contains(s) {
                 continue;
             }
-            if viewport.pick_at(state, s).is_some_and(|h| h.index == i) {
+            if viewport.pick_at(scene, camera, catalog, s).is_some_and(|h| h.index == i) {
                 out.insert(o.id.clone(), [s.x * ppp, s.y * ppp]);
                 break;
             }

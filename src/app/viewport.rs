@@ -8,16 +8,21 @@
 //!   Ctrl+drag or the square handle: scale. Snapping (10 cm, 15°, 5 %) is on unless toggled;
 //!   holding Alt inverts it for one drag. Each completed drag is one undo step.
 
+use std::sync::Arc;
+
 use eframe::egui_wgpu;
 use egui::{Color32, PointerButton, Pos2, Rect, Sense, Stroke, Vec2};
 use glam::Vec3;
 
+use super::command::{Command, CommandSender};
+use super::document::Document;
 use super::edit::wrap_degrees;
-use super::state::AppState;
+use super::view::ViewState;
+use crate::catalog::Catalog;
 use crate::render::callback::SceneCallback;
 use crate::render::pick::{self, Hit, Ray};
-use crate::render::{FrameInput, OrbitCamera};
-use crate::scene::Object;
+use crate::render::{FrameInput, OrbitCamera, ViewPreset};
+use crate::scene::{Object, Scene};
 
 const MOVE_SNAP: f32 = 0.1;
 const ANGLE_SNAP: f32 = 15.0;
@@ -40,12 +45,27 @@ struct Drag {
 }
 
 /// The viewport's own UI state (not part of the document).
-#[derive(Default)]
 pub struct Viewport {
     drag: Option<Drag>,
+    /// A camera preset to apply once the viewport knows its aspect ratio.
+    pending_view: Option<ViewPreset>,
     /// The viewport's rectangle (points) and pixels per point, from the last frame.
     pub rect: Option<Rect>,
     pub pixels_per_point: f32,
+}
+
+impl Default for Viewport {
+    fn default() -> Self {
+        Viewport { drag: None, pending_view: Some(ViewPreset::Iso), rect: None, pixels_per_point: 1.0 }
+    }
+}
+
+/// What one frame of the viewport reads.
+struct Frame<'a> {
+    doc: &'a Document,
+    view: &'a ViewState,
+    catalog: &'a Arc<Catalog>,
+    tx: &'a CommandSender,
 }
 
 /// Which handle of the selected object is at a point.
@@ -80,14 +100,19 @@ impl Viewport {
         (s[2] <= 1.0).then(|| Pos2::new(r.min.x + s[0] / self.pixels_per_point, r.min.y + s[1] / self.pixels_per_point))
     }
 
-    pub fn pick_at(&self, state: &AppState, pos: Pos2) -> Option<Hit> {
-        let ray = self.ray_at(&state.camera, pos)?;
-        let cat = state.catalog.clone();
-        pick::pick(&state.scene, &ray, &|o: &Object| Some(cat.resolve_object(o).mesh))
+    /// Applies `v` to the camera on the next frame (when the aspect ratio is known).
+    pub fn show_preset(&mut self, v: ViewPreset) {
+        self.pending_view = Some(v);
     }
 
-    fn handles(&self, state: &AppState) -> Vec<(Handle, Pos2)> {
-        let Some(o) = state.selected() else { return Vec::new() };
+    /// The object under a screen position (meshes first, then boxes).
+    pub fn pick_at(&self, scene: &Scene, camera: &OrbitCamera, catalog: &Catalog, pos: Pos2) -> Option<Hit> {
+        let ray = self.ray_at(camera, pos)?;
+        pick::pick(scene, &ray, &|o: &Object| Some(catalog.resolve_object(o).mesh))
+    }
+
+    fn handles(&self, f: &Frame<'_>, camera: &OrbitCamera) -> Vec<(Handle, Pos2)> {
+        let Some(o) = f.view.selected(f.doc.scene()) else { return Vec::new() };
         let y = o.bottom().max(0.0) + 0.01;
         let f = o.front_xz();
         let reach = o.size[2] / 2.0 + 0.3;
@@ -95,41 +120,51 @@ impl Viewport {
         let c = o.local_to_world_xz([o.size[0] / 2.0, o.size[2] / 2.0]);
         let scale = [c[0], y, c[1]];
         let mut out = Vec::new();
-        if let Some(p) = self.to_screen(&state.camera, rot) {
+        if let Some(p) = self.to_screen(camera, rot) {
             out.push((Handle::Rotate, p));
         }
-        if let Some(p) = self.to_screen(&state.camera, scale) {
+        if let Some(p) = self.to_screen(camera, scale) {
             out.push((Handle::Scale, p));
         }
         out
     }
 
-    fn handle_at(&self, state: &AppState, pos: Pos2) -> Option<Handle> {
-        self.handles(state).into_iter().find(|(_, p)| p.distance(pos) <= HANDLE_RADIUS + 3.0).map(|(h, _)| h)
+    fn handle_at(&self, f: &Frame<'_>, camera: &OrbitCamera, pos: Pos2) -> Option<Handle> {
+        self.handles(f, camera).into_iter().find(|(_, p)| p.distance(pos) <= HANDLE_RADIUS + 3.0).map(|(h, _)| h)
     }
 
-    /// Draws the viewport and handles its input.
-    pub fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState) {
+    /// Draws the viewport and turns its input into commands (camera, selection, previews).
+    pub fn ui(&mut self, ui: &mut egui::Ui, doc: &Document, view: &ViewState, catalog: &Arc<Catalog>, tx: &CommandSender) {
+        let f = Frame { doc, view, catalog, tx };
         let (rect, response) = ui.allocate_exact_size(ui.available_size().max(Vec2::splat(16.0)), Sense::click_and_drag());
         self.rect = Some(rect);
         self.pixels_per_point = ui.ctx().pixels_per_point();
         let aspect = rect.width() / rect.height().max(1.0);
-        if let Some(v) = state.pending_view.take() {
-            state.camera.set_preset(&state.scene, v, aspect);
+        let mut camera = *view.camera();
+        if let Some(v) = self.pending_view.take() {
+            camera.set_preset(f.doc.scene(), v, aspect);
         }
-        let (modifiers, alt) = ui.input(|i| (i.modifiers, i.modifiers.alt));
+        self.pointer(ui, &f, &response, &mut camera, aspect);
+        if camera != *view.camera() {
+            tx.send(Command::SetCamera(camera));
+        }
+        self.draw(ui, &f, &response, &camera, rect);
+    }
 
-        // Start of a drag.
+    /// Drags, clicks and the wheel.
+    fn pointer(&mut self, ui: &egui::Ui, f: &Frame<'_>, response: &egui::Response, camera: &mut OrbitCamera, aspect: f32) {
+        let rect = response.rect;
+        let (modifiers, alt) = ui.input(|i| (i.modifiers, i.modifiers.alt));
         if response.drag_started() {
             let origin = ui.input(|i| i.pointer.press_origin()).unwrap_or(rect.center());
             let button = if response.dragged_by(PointerButton::Primary) { PointerButton::Primary } else { PointerButton::Secondary };
-            self.drag = Some(self.begin_drag(state, origin, button, modifiers.shift, modifiers.command));
+            self.drag = Some(self.begin_drag(f, camera, origin, button, modifiers.shift, modifiers.command));
         }
         if let (Some(drag), true) = (self.drag.clone(), response.dragged()) {
             let delta = response.drag_delta();
             let pos = response.interact_pointer_pos().unwrap_or(rect.center());
-            let snap = state.snap != alt;
-            self.continue_drag(state, &drag, delta, pos, snap);
+            let snap = f.view.snap() != alt;
+            self.continue_drag(f, camera, &drag, delta, pos, snap);
         }
         if response.drag_stopped()
             && let Some(drag) = self.drag.take()
@@ -142,73 +177,72 @@ impl Viewport {
                 _ => "",
             };
             if !what.is_empty() {
-                state.commit_preview(&format!("{what} {id}"));
+                f.tx.send(Command::CommitPreview(format!("{what} {id}")));
             }
         }
 
-        // Clicks.
         if response.double_clicked() {
             if let Some(pos) = response.interact_pointer_pos()
-                && let Some(hit) = self.pick_at(state, pos)
+                && let Some(hit) = self.pick_at(f.doc.scene(), camera, f.catalog, pos)
             {
-                let o = state.scene.objects[hit.index].clone();
-                state.select(Some(o.id.clone()));
-                state.camera.focus(&o, aspect);
+                let o = &f.doc.scene().objects[hit.index];
+                f.tx.send(Command::Select(Some(o.id.clone())));
+                camera.focus(o, aspect);
             }
         } else if response.clicked() {
             // A click on a handle (without dragging it) keeps the selection.
-            if let Some(pos) = response.interact_pointer_pos().filter(|p| self.handle_at(state, *p).is_none()) {
-                let hit = self.pick_at(state, pos);
-                let id = hit.map(|h| state.scene.objects[h.index].id.clone());
-                state.status = match &id {
+            if let Some(pos) = response.interact_pointer_pos().filter(|p| self.handle_at(f, camera, *p).is_none()) {
+                let id = self.pick_at(f.doc.scene(), camera, f.catalog, pos).map(|h| f.doc.scene().objects[h.index].id.clone());
+                f.tx.send(Command::Status(match &id {
                     Some(i) => format!("selected {i}"),
                     None => "nothing selected".into(),
-                };
-                state.select(id);
+                }));
+                f.tx.send(Command::Select(id));
             }
         }
 
-        // Wheel zoom.
         if response.hovered() {
             let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
             if scroll != 0.0 {
-                state.camera.zoom((-scroll * 0.0015).exp());
+                camera.zoom((-scroll * 0.0015).exp());
             }
             if zoom != 1.0 {
-                state.camera.zoom(1.0 / zoom);
+                camera.zoom(1.0 / zoom);
             }
         }
+    }
 
-        // The scene itself.
+    /// The scene (or the denoising step shown over it), the selection's handles and labels.
+    fn draw(&self, ui: &egui::Ui, f: &Frame<'_>, response: &egui::Response, camera: &OrbitCamera, rect: Rect) {
         // A denoising step (live or scrubbed) replaces the scene: real meshes for what it
         // leaves as it was, translucent boxes for the rest.
-        let (scene, ghosts) = match &state.overlay {
+        let overlay = f.view.overlay();
+        let (scene, ghosts) = match overlay {
             Some(o) => (o.scene.clone(), o.ghosts.clone()),
-            None => (state.scene.clone(), Vec::new()),
+            None => (f.doc.scene().clone(), Vec::new()),
         };
         let input = FrameInput {
             scene,
-            camera: state.camera,
-            selected: state.highlight.clone().or_else(|| state.selection.clone()),
-            flagged: if state.overlay.is_some() { Vec::new() } else { state.issues.flagged() },
+            camera: *camera,
+            selected: f.view.highlighted().map(str::to_string),
+            flagged: if overlay.is_some() { Vec::new() } else { f.doc.issues().flagged() },
             ghosts,
-            options: state.render,
+            options: f.view.render(),
         };
         // On a software rasterizer, drags render at half resolution (4× fewer pixels) and the
         // full picture returns when the drag ends.
-        let scale = if state.software_renderer && self.drag.is_some() { 0.5 } else { 1.0 } * self.pixels_per_point;
+        let scale = if f.view.software_renderer() && self.drag.is_some() { 0.5 } else { 1.0 } * self.pixels_per_point;
         let size = [(rect.width() * scale).round().max(1.0) as u32, (rect.height() * scale).round().max(1.0) as u32];
-        ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, SceneCallback { input, catalog: state.catalog.clone(), size }));
+        ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, SceneCallback { input, catalog: f.catalog.clone(), size }));
 
-        // Handles of the selection, and the step's labels ("?" on a masked node).
         let painter = ui.painter_at(rect);
-        for (p, text) in state.overlay.iter().flat_map(|o| o.labels.iter()) {
-            if let Some(at) = self.to_screen(&state.camera, *p) {
+        for (p, text) in overlay.iter().flat_map(|o| o.labels.iter()) {
+            if let Some(at) = self.to_screen(camera, *p) {
                 painter.text(at, egui::Align2::CENTER_CENTER, text, egui::FontId::proportional(18.0), Color32::WHITE);
             }
         }
-        let hover_handle = response.hover_pos().and_then(|p| self.handle_at(state, p));
-        for (h, p) in self.handles(state) {
+        let hover_handle = response.hover_pos().and_then(|p| self.handle_at(f, camera, p));
+        for (h, p) in self.handles(f, camera) {
             let hot = hover_handle == Some(h);
             let fill = if hot { Color32::from_rgb(255, 200, 90) } else { Color32::from_rgb(255, 158, 26) };
             match h {
@@ -224,23 +258,22 @@ impl Viewport {
         if hover_handle.is_some() {
             ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
         }
-        // Axis hint in the corner: +x right / back wall.
-        let hint = if state.snap { "snap on (G toggles, Alt inverts)" } else { "snap off (G toggles, Alt inverts)" };
+        let hint = if f.view.snap() { "snap on (G toggles, Alt inverts)" } else { "snap off (G toggles, Alt inverts)" };
         painter.text(rect.left_bottom() + Vec2::new(8.0, -8.0), egui::Align2::LEFT_BOTTOM, hint, egui::FontId::proportional(11.0), Color32::from_gray(170));
     }
 
-    fn begin_drag(&self, state: &mut AppState, origin: Pos2, button: PointerButton, shift: bool, ctrl: bool) -> Drag {
+    fn begin_drag(&self, f: &Frame<'_>, camera: &OrbitCamera, origin: Pos2, button: PointerButton, shift: bool, ctrl: bool) -> Drag {
         if button != PointerButton::Primary {
             return Drag { kind: DragKind::Pan, id: None };
         }
-        let handle = self.handle_at(state, origin);
+        let handle = self.handle_at(f, camera, origin);
         let target = match handle {
-            Some(_) => state.selected().cloned().map(|o| (o, None)),
-            None => self.pick_at(state, origin).map(|h| (state.scene.objects[h.index].clone(), Some(h))),
+            Some(_) => f.view.selected(f.doc.scene()).cloned().map(|o| (o, None)),
+            None => self.pick_at(f.doc.scene(), camera, f.catalog, origin).map(|h| (f.doc.scene().objects[h.index].clone(), Some(h))),
         };
         let Some((o, hit)) = target else { return Drag { kind: DragKind::Orbit, id: None } };
-        state.select(Some(o.id.clone()));
-        let ray = self.ray_at(&state.camera, origin);
+        f.tx.send(Command::Select(Some(o.id.clone())));
+        let ray = self.ray_at(camera, origin);
         let floor = ray.and_then(|r| pick::ray_plane_y(&r, o.bottom().max(0.0)));
         let kind = match (handle, shift, ctrl) {
             (Some(Handle::Rotate), _, _) | (None, true, false) => {
@@ -260,64 +293,54 @@ impl Viewport {
         Drag { kind, id: Some(o.id) }
     }
 
-    fn continue_drag(&self, state: &mut AppState, drag: &Drag, delta: Vec2, pos: Pos2, snap: bool) {
+    fn continue_drag(&self, f: &Frame<'_>, camera: &mut OrbitCamera, drag: &Drag, delta: Vec2, pos: Pos2, snap: bool) {
         let [_, h] = self.size_px();
         let ppp = self.pixels_per_point;
+        if let DragKind::Orbit | DragKind::Pan = drag.kind {
+            match drag.kind {
+                DragKind::Orbit => camera.orbit(delta.x * ppp, delta.y * ppp),
+                _ => camera.pan(delta.x * ppp, delta.y * ppp, h),
+            }
+            return;
+        }
+        let Some(id) = &drag.id else { return };
+        let Some(o) = f.doc.committed().get(id) else { return };
+        let floor_y = match drag.kind {
+            DragKind::Move { plane_y, .. } => plane_y,
+            _ => o.bottom().max(0.0),
+        };
+        let Some(p) = self.ray_at(camera, pos).and_then(|r| pick::ray_plane_y(&r, floor_y)) else { return };
+        let mut s = f.doc.committed().clone();
+        let Some(x) = s.get_mut(id) else { return };
         match drag.kind {
-            DragKind::Orbit => state.camera.orbit(delta.x * ppp, delta.y * ppp),
-            DragKind::Pan => state.camera.pan(delta.x * ppp, delta.y * ppp, h),
-            DragKind::Move { offset, plane_y } => {
-                let Some(id) = &drag.id else { return };
-                let Some(p) = self.ray_at(&state.camera, pos).and_then(|r| pick::ray_plane_y(&r, plane_y)) else { return };
-                let mut x = p.x + offset[0];
-                let mut z = p.z + offset[1];
+            DragKind::Move { offset, .. } => {
+                let (mut px, mut pz) = (p.x + offset[0], p.z + offset[1]);
                 if snap {
-                    x = (x / MOVE_SNAP).round() * MOVE_SNAP;
-                    z = (z / MOVE_SNAP).round() * MOVE_SNAP;
+                    px = (px / MOVE_SNAP).round() * MOVE_SNAP;
+                    pz = (pz / MOVE_SNAP).round() * MOVE_SNAP;
                 }
-                let mut s = state.history.current().clone();
-                if let Some(o) = s.get_mut(id) {
-                    o.position[0] = x;
-                    o.position[2] = z;
-                }
-                state.preview(s);
+                x.position[0] = px;
+                x.position[2] = pz;
             }
             DragKind::Rotate { start_angle, start_yaw } => {
-                let Some(id) = &drag.id else { return };
-                let Some(o) = state.history.current().get(id).cloned() else { return };
-                let Some(p) = self.ray_at(&state.camera, pos).and_then(|r| pick::ray_plane_y(&r, o.bottom().max(0.0))) else { return };
-                let mut yaw = start_yaw + (angle_around(&o, p) - start_angle);
+                let mut yaw = start_yaw + (angle_around(o, p) - start_angle);
                 if snap {
                     yaw = (yaw / ANGLE_SNAP).round() * ANGLE_SNAP;
                 }
-                let mut s = state.history.current().clone();
-                if let Some(x) = s.get_mut(id) {
-                    x.yaw = wrap_degrees(yaw);
-                }
-                state.preview(s);
+                x.yaw = wrap_degrees(yaw);
             }
             DragKind::Scale { start_dist, start_size, bottom } => {
-                let Some(id) = &drag.id else { return };
-                let Some(o) = state.history.current().get(id).cloned() else { return };
-                let Some(p) = self.ray_at(&state.camera, pos).and_then(|r| pick::ray_plane_y(&r, o.bottom().max(0.0))) else { return };
-                let mut f = (dist_xz(&o, p) / start_dist).clamp(0.2, 5.0);
+                let mut k = (dist_xz(o, p) / start_dist).clamp(0.2, 5.0);
                 if snap {
-                    f = ((f / SCALE_SNAP).round() * SCALE_SNAP).max(SCALE_SNAP);
+                    k = ((k / SCALE_SNAP).round() * SCALE_SNAP).max(SCALE_SNAP);
                 }
-                let mut s = state.history.current().clone();
-                if let Some(x) = s.get_mut(id) {
-                    x.size = start_size.map(|v| v * f);
-                    // Floor-standing things stay on the floor; lamps keep their top.
-                    if o.category.is_lamp() {
-                        let top = o.top();
-                        x.position[1] = top - x.size[1] / 2.0;
-                    } else {
-                        x.position[1] = bottom + x.size[1] / 2.0;
-                    }
-                }
-                state.preview(s);
+                x.size = start_size.map(|v| v * k);
+                // Floor-standing things stay on the floor; lamps keep their top.
+                x.position[1] = if o.category.is_lamp() { o.top() - x.size[1] / 2.0 } else { bottom + x.size[1] / 2.0 };
             }
+            DragKind::Orbit | DragKind::Pan => {}
         }
+        f.tx.send(Command::Preview(s));
     }
 }
 

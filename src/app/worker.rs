@@ -15,8 +15,48 @@ use std::time::Instant;
 use crate::model::editor::{EditOptions, TraceStep, CANCELLED};
 use crate::ops::conflict::OpReport;
 use crate::ops::EditOp;
-use crate::planner::PlanError;
+use crate::planner::{LlmSettings, PlanError, Planner};
 use crate::scene::Scene;
+
+/// Which planner the worker asks.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlannerSetting {
+    /// The offline rules planner.
+    Rules,
+    /// An OpenAI-compatible server, with the rules planner as its fallback.
+    Llm(LlmSettings),
+}
+
+impl PlannerSetting {
+    /// `EDITROOM_PLANNER=llm` asks the server the environment names (`EDITROOM_LLM_URL`, …);
+    /// anything else is the rules planner. The note says why an LLM asked for is not used.
+    pub fn from_env() -> (PlannerSetting, Option<String>) {
+        let wanted = std::env::var("EDITROOM_PLANNER").unwrap_or_default();
+        if !matches!(wanted.trim().to_ascii_lowercase().as_str(), "llm" | "openai") {
+            return (PlannerSetting::Rules, None);
+        }
+        match LlmSettings::from_env() {
+            Some(s) => (PlannerSetting::Llm(s), None),
+            None => (PlannerSetting::Rules, Some("EDITROOM_PLANNER=llm but no server is set (EDITROOM_LLM_URL); using the offline rules planner".into())),
+        }
+    }
+
+    /// How the chat names the planner that answered `plan`.
+    pub fn label(&self, plan: &crate::planner::Plan) -> String {
+        match self {
+            PlannerSetting::Rules => "rules".into(),
+            PlannerSetting::Llm(_) if plan.notes.first().is_some_and(|n| n.starts_with(crate::planner::llm::FALLBACK_NOTE)) => "rules (the LLM planner fell back)".into(),
+            PlannerSetting::Llm(s) => format!("LLM ({})", s.model),
+        }
+    }
+
+    fn build(&self) -> Result<Box<dyn Planner>, String> {
+        match self {
+            PlannerSetting::Rules => Ok(Box::new(crate::planner::RulesPlanner::new())),
+            PlannerSetting::Llm(s) => crate::planner::LlmPlanner::new(s.clone()).map(|p| Box::new(p) as Box<dyn Planner>).map_err(|e| e.to_string()),
+        }
+    }
+}
 
 /// What to do: a command in words (planned on the worker) or ops as they are.
 #[derive(Debug, Clone, PartialEq)]
@@ -106,27 +146,35 @@ pub trait Runner: Send {
     fn run(&mut self, job: &Job, cancel: &AtomicBool, out: &Outbox) -> Result<Event, String>;
 }
 
-/// The product's runner: the offline planner and the bundled (or given) models, loaded on the
-/// first job.
+/// The product's runner: the planner and the bundled (or given) models, both made on the
+/// worker thread at the first job.
 pub struct ModelRunner {
     dir: PathBuf,
     models: Option<crate::model::bundle::Models>,
+    setting: PlannerSetting,
+    planner: Option<Box<dyn Planner>>,
 }
 
 impl ModelRunner {
+    /// The offline rules planner and the models in `dir`.
     pub fn new(dir: PathBuf) -> ModelRunner {
-        ModelRunner { dir, models: None }
+        ModelRunner::with_planner(dir, PlannerSetting::Rules)
     }
 
-    fn plan(&self, job: &Job, text: &str, selection: Option<&str>, out: &Outbox) -> Result<Result<Vec<EditOp>, Event>, String> {
-        let planner: Box<dyn crate::planner::Planner> = Box::new(crate::planner::RulesPlanner::new());
-        let text = match crate::planner::deixis::with_selection(text, selection) {
-            Ok(t) => t,
-            Err(e) => return Err(e.to_string()),
-        };
+    pub fn with_planner(dir: PathBuf, setting: PlannerSetting) -> ModelRunner {
+        ModelRunner { dir, models: None, setting, planner: None }
+    }
+
+    fn plan(&mut self, job: &Job, text: &str, selection: Option<&str>, out: &Outbox) -> Result<Result<Vec<EditOp>, Event>, String> {
+        let text = crate::planner::deixis::with_selection(text, selection).map_err(|e| e.to_string())?;
+        if self.planner.is_none() {
+            self.planner = Some(self.setting.build()?);
+        }
+        let planner = self.planner.as_ref().expect("made above");
         match planner.plan(&job.scene, &text) {
             Ok(plan) => {
-                out.send(Event::Planned { job: job.id, ops: plan.ops.clone(), planner: planner.name().into(), notes: plan.notes });
+                let label = self.setting.label(&plan);
+                out.send(Event::Planned { job: job.id, ops: plan.ops.clone(), planner: label, notes: plan.notes });
                 Ok(Ok(plan.ops))
             }
             Err(PlanError::Ambiguous { mention, candidates, .. }) if !candidates.is_empty() => {
@@ -207,6 +255,7 @@ impl Worker {
         let thread = std::thread::Builder::new()
             .name("editroom-worker".into())
             .spawn(move || {
+                lower_priority();
                 let out = Outbox { tx: ev_tx, wake };
                 for job in job_rx {
                     let result = std::panic::catch_unwind(AssertUnwindSafe(|| runner.run(&job, &flag, &out)));
@@ -263,6 +312,18 @@ impl Drop for Worker {
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
+    }
+}
+
+/// The worker yields the CPU to the UI thread and the software rasterizer's threads: on a
+/// two-core machine a diffusion at normal priority halves the UI's frame rate. On Linux nice
+/// is per thread, and threads the worker starts (a compute pool) inherit it.
+fn lower_priority() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: setpriority on the calling thread's own id changes nothing but its scheduling.
+    unsafe {
+        let tid = libc::gettid();
+        libc::setpriority(libc::PRIO_PROCESS, tid as libc::id_t, 10);
     }
 }
 

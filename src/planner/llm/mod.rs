@@ -17,6 +17,9 @@ use std::time::Duration;
 use super::{Plan, PlanError, Planner, RulesPlanner};
 use crate::scene::Scene;
 
+/// How the note of a plan the rules planner made in the LLM's place begins.
+pub const FALLBACK_NOTE: &str = "LLM planner unavailable";
+
 /// Answers asked for in all: the first plus two retries.
 pub const MAX_ATTEMPTS: usize = 3;
 
@@ -50,7 +53,7 @@ impl LlmPlanner {
         let why = self.client.settings().scrub(&why);
         tracing::warn!(reason = %why, "LLM planner falling back to the rules planner");
         let mut plan = self.rules.plan(scene, command)?;
-        plan.notes.insert(0, format!("LLM planner unavailable ({why}); planned with the offline rules planner"));
+        plan.notes.insert(0, format!("{FALLBACK_NOTE} ({why}); planned with the offline rules planner"));
         Ok(plan)
     }
 }

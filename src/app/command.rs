@@ -1,0 +1,76 @@
+//! The one door into the document: every change (a chat result, a drag, Delete, an import,
+//! undo, opening a file) and every change of the view's selection or camera is a [`Command`]
+//! sent through a [`CommandSender`]. Panels only read the document and the view and send
+//! commands; the app handles the queue once per frame, in order (as rerun's viewer does with
+//! its command sender), so there is exactly one place where the state changes.
+
+use std::path::PathBuf;
+use std::sync::mpsc;
+
+use super::edit::Edit;
+use super::timeline::Overlay;
+use crate::render::{OrbitCamera, RenderOptions, ViewPreset};
+use crate::scene::{Category, Scene};
+
+#[derive(Debug, Clone)]
+pub enum Command {
+    /// A manual edit of the committed scene: one history step.
+    Edit(Edit),
+    /// Shows a scene without recording it (a drag, or an inspector value being dragged).
+    Preview(Scene),
+    /// Records the previewed scene as one history step (the end of a drag).
+    CommitPreview(String),
+    CancelPreview,
+    /// A scene made elsewhere (a chat edit) as one history step. `replacing`: first undo the
+    /// current step when it carries this same label (a conflict choice replaces the result
+    /// it was offered for instead of stacking on it).
+    ApplyScene { scene: Scene, label: String, select: Option<String>, replacing: bool },
+    Undo,
+    Redo,
+    Select(Option<String>),
+    /// Opens a scene file (`None`: ask with a dialog); asks first when there are unsaved changes.
+    Open(Option<PathBuf>),
+    /// Saves to the current file, or asks for one (`ask`: always ask, "Save as…").
+    Save { ask: bool },
+    /// Imports a model file into the catalog as an item of `category`.
+    ImportModel { path: PathBuf, category: Category },
+    SetCamera(OrbitCamera),
+    /// A camera preset, applied once the viewport knows its aspect ratio.
+    SetView(ViewPreset),
+    SetRenderOptions(RenderOptions),
+    SetSnap(bool),
+    /// What the 3D view shows instead of the scene (a denoising step, a variant under the pointer).
+    SetOverlay(Option<Overlay>),
+    /// An object to highlight (a chat chip under the pointer).
+    Highlight(Option<String>),
+    /// A line for the status bar.
+    Status(String),
+    /// Closes the window (asks first when there are unsaved changes).
+    Quit,
+}
+
+/// Sends commands to the app; cheap to clone, never blocks.
+#[derive(Clone)]
+pub struct CommandSender(mpsc::Sender<Command>);
+
+impl CommandSender {
+    pub fn send(&self, c: Command) {
+        // The receiver lives as long as the app; a send after it is gone has nowhere to go.
+        let _ = self.0.send(c);
+    }
+}
+
+/// The app's end of the queue.
+pub struct CommandReceiver(mpsc::Receiver<Command>);
+
+impl CommandReceiver {
+    /// Every command sent since the last call, in order.
+    pub fn drain(&self) -> Vec<Command> {
+        self.0.try_iter().collect()
+    }
+}
+
+pub fn channel() -> (CommandSender, CommandReceiver) {
+    let (tx, rx) = mpsc::channel();
+    (CommandSender(tx), CommandReceiver(rx))
+}
