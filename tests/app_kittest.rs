@@ -138,6 +138,8 @@ fn add_from_catalog_and_unsaved_changes_ask_before_opening() {
     let mut h = harness();
     let n = h.state().doc().scene().objects.len();
     // The first "Add" button of the catalog browser adds its item and selects it.
+    h.get_by_label("Catalog").click();
+    h.run_steps(2);
     h.get_all_by_label("Add").next().expect("catalog rows").click();
     h.run_steps(3);
     assert_eq!(h.state().doc().scene().objects.len(), n + 1);
@@ -173,6 +175,7 @@ fn a_model_imported_while_frames_are_drawn_shows_up_in_the_catalog_browser() {
     assert!(h.state().status_line().ends_with("as import/test_crate"), "{}", h.state().status_line());
     assert!(h.state().catalog().get("import/test_crate").is_some());
     h.state_mut().catalog_panel_mut().filter.text = "test crate".into();
+    h.get_by_label("Catalog").click();
     h.run_steps(3);
     assert!(h.query_by_label("test crate").is_some(), "the browser lists the imported model");
     // Adding it puts it in the room with its own mesh.

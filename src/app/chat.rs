@@ -61,7 +61,8 @@ pub struct Chip {
 pub enum Entry {
     User(String),
     Plan { chips: Vec<Chip>, planner: String, notes: Vec<String> },
-    Working(String),
+    /// Progress of the running job: what it does and how far it is (0–1) when known.
+    Working(String, Option<f32>),
     /// `cards`: several variants to pick from (nothing applied until one is picked).
     Result { lines: Vec<String>, footer: String, choices: Vec<(Choice, String)>, cards: Vec<Card>, decided: bool },
     Question { command: String, mention: String, candidates: Vec<String> },
@@ -74,7 +75,7 @@ impl Entry {
         match self {
             Entry::User(t) => format!("> {t}"),
             Entry::Plan { chips, planner, .. } => format!("plan ({planner}): {}", chips.iter().map(|c| c.label.as_str()).collect::<Vec<_>>().join("; ")),
-            Entry::Working(t) => t.clone(),
+            Entry::Working(t, _) => t.clone(),
             Entry::Result { lines, footer, cards, .. } if !cards.is_empty() => {
                 let each: Vec<String> = cards.iter().enumerate().map(|(k, c)| format!("variant {} (seed {}): {}", k + 1, c.seed, c.lines.join("; "))).collect();
                 format!("{} ({footer}): {}", lines.join("; "), each.join(" | "))
@@ -130,16 +131,16 @@ impl ChatPanel {
     }
 
     /// Replaces the last "working" line (progress) or adds one.
-    pub fn working(&mut self, text: String) {
+    pub fn working(&mut self, text: String, fraction: Option<f32>) {
         match self.entries.last_mut() {
-            Some(Entry::Working(t)) => *t = text,
-            _ => self.entries.push(Entry::Working(text)),
+            Some(Entry::Working(t, f)) => (*t, *f) = (text, fraction),
+            _ => self.entries.push(Entry::Working(text, fraction)),
         }
     }
 
     /// Drops the progress line (the job ended).
     pub fn end_working(&mut self) {
-        if matches!(self.entries.last(), Some(Entry::Working(_))) {
+        if matches!(self.entries.last(), Some(Entry::Working(..))) {
             self.entries.pop();
         }
     }
@@ -229,11 +230,11 @@ impl ChatPanel {
                     ui.label(RichText::new(n).small().weak());
                 }
             }
-            Entry::Working(t) => {
-                ui.horizontal(|ui| {
-                    ui.spinner();
-                    ui.label(t);
-                });
+            Entry::Working(t, fraction) => {
+                // A bar, not a spinner: a spinner repaints every frame, and the UI should only
+                // draw when something changed (the job's progress arrives ten times a second).
+                let bar = egui::ProgressBar::new(fraction.unwrap_or(0.0)).text(t).desired_height(16.0);
+                ui.add(bar);
             }
             Entry::Result { lines, footer, choices, cards, decided } => {
                 for l in lines {

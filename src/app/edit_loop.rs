@@ -129,7 +129,7 @@ impl EditLoop {
         match self.worker.submit(job) {
             Ok(id) => {
                 self.running = Some(Running { id, command, source, ops: Vec::new(), stage: "planning", step: 0, total: 0 });
-                self.chat.working("planning…".into());
+                self.chat.working("planning…".into(), None);
             }
             Err(e) => {
                 self.chat.push(Entry::Error(e));
@@ -179,7 +179,10 @@ impl EditLoop {
                     let v = if variants > 1 { format!("variant {}/{variants} · ", variant + 1) } else { String::new() };
                     let text = format!("{v}op {}/{ops} · {stage} step {step}/{total}", op + 1);
                     tx.send(Command::Status(text.clone()));
-                    self.chat.working(text);
+                    // Each op is a graph stage then a layout stage; each variant all the ops.
+                    let per_op = if stage == "graph" { 0.0 } else { 0.5 } + 0.5 * step as f32 / total.max(1) as f32;
+                    let done = (variant * ops + op) as f32 + per_op;
+                    self.chat.working(text, Some(done / (variants * ops).max(1) as f32));
                 }
                 Event::Step { op, step, .. } => self.timeline.live_step(op, *step),
                 Event::Done { revision, variants, ms, .. } => {

@@ -36,6 +36,9 @@ use document::Document;
 use edit::Edit;
 use view::ViewState;
 
+/// How often, at most, the worker's progress is drawn.
+const WORKER_REDRAW: std::time::Duration = std::time::Duration::from_millis(100);
+
 /// What to do once the "unsaved changes" question is answered.
 #[derive(Debug, Clone, PartialEq)]
 enum AfterConfirm {
@@ -72,6 +75,8 @@ pub struct EditRoomApp {
     last_title: String,
     /// Smoothed time spent building the UI (CPU), for the status bar.
     frame_ms: f32,
+    /// Repaint every frame (`EDITROOM_CONTINUOUS_REPAINT=1`): measures the UI's own frame rate.
+    continuous: bool,
 }
 
 /// What to open at start.
@@ -98,6 +103,11 @@ impl EditRoomApp {
             let msaa = std::env::var("EDITROOM_MSAA").ok().and_then(|v| v.parse().ok()).unwrap_or(if software { 1 } else { 4 });
             ViewportResources::install(rs, msaa);
         }
+        if software {
+            // Feathered (anti-aliased) shape edges cost a software rasterizer more triangles and
+            // blending than they are worth; text keeps its anti-aliasing.
+            cc.egui_ctx.tessellation_options_mut(|o| o.feathering = false);
+        }
         for w in catalog.warnings.iter().take(3) {
             tracing::warn!("catalog: {w}");
         }
@@ -117,14 +127,18 @@ impl EditRoomApp {
             inspector: inspector::Inspector::default(),
             catalog_panel: catalog_panel::CatalogPanel::default(),
             status_file: status::StatusFile::from_env(),
-            edits: edit_loop::EditLoop::new(Arc::new(move || ctx.request_repaint()), planner, note),
-            inspector_tab: false,
+            // The worker's events (progress every denoising step) are drawn ten times a second at
+            // most: a frame on a software rasterizer takes both cores the worker needs. Input
+            // still gets its frames at once.
+            edits: edit_loop::EditLoop::new(Arc::new(move || ctx.request_repaint_after(WORKER_REDRAW)), planner, note),
+            inspector_tab: true,
             last_selection: None,
             last_overlay: std::time::Instant::now(),
             fps: edit_loop::FrameRate::default(),
             frame: 0,
             last_title: String::new(),
             frame_ms: 0.0,
+            continuous: std::env::var("EDITROOM_CONTINUOUS_REPAINT").is_ok_and(|v| v == "1"),
         };
         if let Startup::File(p) = startup {
             app.open_file(&p);
@@ -421,6 +435,7 @@ impl EditRoomApp {
             history: status::HistoryStatus { entries: self.doc.history().len(), current: self.doc.history().cursor() },
             fps: self.fps.ui_fps(),
             view_fps: self.fps.view_fps(),
+            ui_ms: self.frame_ms.round() as u32,
             focus,
         }
     }
@@ -513,8 +528,7 @@ impl eframe::App for EditRoomApp {
             let live = self.live_status(&ctx);
             self.status_file.update(&self.doc, &self.view, &self.status_line, &self.catalog, &self.viewport, self.frame, live);
         }
-        if self.edits.busy() {
-            // The spinner and progress text animate while the worker runs.
+        if self.continuous {
             ctx.request_repaint();
         }
         let ms = started.elapsed().as_secs_f32() * 1000.0;
@@ -530,6 +544,9 @@ pub fn run(startup: Startup) -> anyhow::Result<()> {
         viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_min_inner_size([640.0, 400.0]).with_title("EditRoom").with_app_id("editroom"),
         multisampling: 0,
         depth_buffer: 0,
+        // Frames are drawn on demand (input, the worker's progress ten times a second), so waiting
+        // for vsync only adds latency; on a software rasterizer it costs a tenth of the frame rate.
+        wgpu_options: egui_wgpu::WgpuConfiguration { surface: egui_wgpu::SurfaceConfig { present_mode: eframe::wgpu::PresentMode::AutoNoVsync, desired_maximum_frame_latency: Some(1) }, ..Default::default() },
         ..Default::default()
     };
     eframe::run_native("EditRoom", options, Box::new(move |cc| Ok(Box::new(EditRoomApp::new(cc, startup, catalog)))))

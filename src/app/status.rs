@@ -100,6 +100,8 @@ pub struct LiveStatus {
     pub fps: usize,
     /// 3D-view redraws in the last second.
     pub view_fps: u64,
+    /// Milliseconds the last frames took to build (CPU, smoothed; rendering not included).
+    pub ui_ms: u32,
     /// Which widget has keyboard focus (`chat` for the chat input), if any.
     pub focus: Option<String>,
 }

@@ -229,9 +229,10 @@ impl Viewport {
             ghosts,
             options: f.view.render(),
         };
-        // On a software rasterizer, drags render at half resolution (4× fewer pixels) and the
-        // full picture returns when the drag ends.
-        let scale = if f.view.software_renderer() && self.drag.is_some() { 0.5 } else { 1.0 } * self.pixels_per_point;
+        // On a software rasterizer, drags and denoising steps (translucent boxes) render at half
+        // resolution (4× fewer pixels); the full picture returns when the drag or edit ends.
+        let reduced = f.view.software_renderer() && (self.drag.is_some() || overlay.is_some());
+        let scale = if reduced { 0.5 } else { 1.0 } * self.pixels_per_point;
         let size = [(rect.width() * scale).round().max(1.0) as u32, (rect.height() * scale).round().max(1.0) as u32];
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, SceneCallback { input, catalog: f.catalog.clone(), size }));
 
