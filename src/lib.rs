@@ -12,6 +12,7 @@ pub mod data;
 pub mod eval;
 pub mod train;
 pub mod planner;
+pub mod project;
 pub mod catalog;
 pub mod render;
 #[cfg(feature = "gui")]

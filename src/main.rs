@@ -10,6 +10,9 @@ use editroom::scene;
 #[derive(Parser)]
 #[command(name = "editroom", version, about = "Edit 3D room layouts with language")]
 struct Cli {
+    /// Restore the newest recovery file left by a crash, without asking (the app).
+    #[arg(long)]
+    recover: bool,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -212,9 +215,24 @@ enum Command {
         #[arg(long)]
         bundled_only: bool,
     },
-    /// Open a scene file in the app.
+    /// Open a project (*.editroom) or a scene file in the app.
     #[cfg(feature = "gui")]
     Open { file: PathBuf },
+    /// Print a project's history tree, or write one node's scene.
+    ///
+    /// Example: editroom history room.editroom --json
+    ///          editroom history room.editroom --export 3 --out node3.room.json
+    History {
+        project: PathBuf,
+        /// The tree as JSON (nodes, parents, labels, commands, the current node).
+        #[arg(long)]
+        json: bool,
+        /// Write this node's scene (with --out) instead of printing the tree.
+        #[arg(long, requires = "out")]
+        export: Option<usize>,
+        #[arg(long, requires = "export")]
+        out: Option<PathBuf>,
+    },
     /// Benchmarks.
     Bench {
         #[command(subcommand)]
@@ -299,7 +317,7 @@ fn main() -> ExitCode {
     }
     let result = match cli.command {
         #[cfg(feature = "gui")]
-        None => editroom::app::run(editroom::app::Startup::Demo),
+        None => editroom::app::run(if cli.recover { editroom::app::Startup::Recover } else { editroom::app::Startup::Demo }),
         #[cfg(not(feature = "gui"))]
         None => {
             use clap::CommandFactory;
@@ -390,6 +408,7 @@ fn main() -> ExitCode {
         }
         #[cfg(feature = "gui")]
         Some(Command::Open { file }) => editroom::app::run_file(&file),
+        Some(Command::History { project, json, export, out }) => history(&project, json, export.zip(out)),
         Some(Command::Bench { what: Bench::Edit { runs, candidates, room, models } }) => bench_edit(runs, candidates, room, models),
         #[cfg(feature = "gui")]
         Some(Command::Bench { what: Bench::Render { scene, width, height, frames, msaa, bundled_only, style, no_shadows, no_grid } }) => {
@@ -458,6 +477,23 @@ struct EditFiles<'a> {
     trace: Option<&'a std::path::Path>,
     report: Option<&'a std::path::Path>,
     allow_collisions: bool,
+}
+
+/// `editroom history`: the tree as text or JSON, or one node's scene written to a file.
+fn history(path: &std::path::Path, json: bool, export: Option<(usize, PathBuf)>) -> anyhow::Result<()> {
+    let p = editroom::project::Project::load(path)?;
+    if let Some((node, out)) = export {
+        let n = p.tree.node(node).ok_or_else(|| anyhow::anyhow!("no node {node}: the project has nodes 0 to {}", p.tree.len() - 1))?;
+        scene::save(&out, &n.scene)?;
+        eprintln!("wrote node {node} ({}) to {}", n.title(), out.display());
+        return Ok(());
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&editroom::project::tree::summary_json(&p.tree))?);
+    } else {
+        print!("{}", editroom::project::tree::summary_text(&p.tree));
+    }
+    Ok(())
 }
 
 fn load_ops(s: &scene::Scene, command: Option<&str>, ops_file: Option<&std::path::Path>, planner: &str) -> anyhow::Result<Vec<editroom::ops::EditOp>> {

@@ -28,7 +28,8 @@ fn harness_with(planner: PlannerSetting) -> Harness<'static, EditRoomApp> {
     static CONFIG: std::sync::Once = std::sync::Once::new();
     CONFIG.call_once(|| {
         let cfg = std::env::temp_dir().join(format!("editroom-kittest-{}", std::process::id()));
-        unsafe { std::env::set_var("EDITROOM_CONFIG_DIR", &cfg) };
+        unsafe { std::env::set_var("EDITROOM_CONFIG_DIR", cfg.join("config")) };
+        unsafe { std::env::set_var("EDITROOM_DATA_DIR", cfg.join("data")) };
     });
     let catalog = Arc::new(Catalog::bundled());
     let mut h = Harness::builder().with_size([1280.0, 800.0]).wgpu().build_eframe(move |cc| EditRoomApp::with_planner(cc, Startup::Demo, catalog, planner, None));
@@ -77,7 +78,8 @@ fn click_selects_delete_undo_redo_and_drag() {
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
     assert_eq!(h.state().doc().scene().objects.len(), n);
-    assert!(!h.state().doc().dirty());
+    assert!(h.state().doc().dirty(), "the project's tree holds the delete as a node");
+    assert_eq!(h.state().doc().history().current_id(), 0);
     h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
     h.run_steps(2);
     assert_eq!(h.state().doc().scene().objects.len(), n - 1);
@@ -155,7 +157,8 @@ fn add_from_catalog_and_unsaved_changes_ask_before_opening() {
     assert_eq!(h.state().doc().scene().objects.len(), n + 1, "nothing opened yet");
     h.get_by_label("Discard").click();
     h.run_steps(3);
-    assert_eq!(h.state().doc().path(), Some(living.as_path()));
+    assert_eq!(h.state().doc().scene_path(), Some(living.as_path()));
+    assert_eq!(h.state().doc().path(), None, "a scene opens as a new, unsaved project");
     assert_eq!(h.state().doc().scene().room.room_type, editroom::scene::RoomType::LivingRoom);
     assert!(!h.state().doc().dirty());
     assert!(h.state().doc().title().starts_with("living_room.room.json — EditRoom"), "{}", h.state().doc().title());
@@ -396,4 +399,58 @@ fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
     assert_eq!(h.state().doc().scene(), &before);
+}
+
+#[test]
+fn three_commands_two_undos_a_branch_a_checkout_and_a_compare() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    let mut scenes = vec![h.state().doc().scene().clone()];
+    for cmd in ["move the desk 20 cm back", "rotate the chair 90 degrees", "make the wardrobe 10% smaller"] {
+        type_command(&mut h, cmd);
+        wait_for_job(&mut h);
+        scenes.push(h.state().doc().scene().clone());
+    }
+    let t = h.state().doc().history();
+    assert_eq!((t.len(), t.current_id(), t.branches()), (4, 3, 1), "{}", chat_text(&h));
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(1);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().doc().scene(), &scenes[1]);
+    // The chat shows the branch checked out: the first command only.
+    let text = chat_text(&h);
+    assert!(text.contains("move the desk 20 cm back") && !text.contains("rotate the chair"), "{text}");
+    type_command(&mut h, "remove the stool");
+    wait_for_job(&mut h);
+    let t = h.state().doc().history();
+    assert_eq!((t.len(), t.current_id(), t.branches()), (5, 4, 2));
+    assert_eq!(t.node(4).unwrap().parent, Some(1), "the fourth command branches from node 1");
+    assert_eq!(t.node(4).unwrap().info.command.as_deref(), Some("remove the stool"));
+    assert_eq!(t.node(3).unwrap().scene, scenes[3], "the old branch is kept");
+    let branch = h.state().doc().scene().clone();
+
+    // The history panel: check out the first branch's last node.
+    h.get_by_label("History").click();
+    h.run_steps(2);
+    h.get_by_label_contains("3 chat: make the wardrobe").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc().history().current_id(), 3);
+    assert_eq!(h.state().doc().scene(), &scenes[3]);
+    // Compare node 3 (A) with node 4 (B): listed, and drawn as ghosts over B.
+    let a_buttons: Vec<_> = h.get_all_by_label("A").collect();
+    assert_eq!(a_buttons.len(), 5, "one A per node");
+    a_buttons[3].click();
+    h.run_steps(1);
+    let b_buttons: Vec<_> = h.get_all_by_label("B").collect();
+    b_buttons[4].click();
+    h.run_steps(3);
+    assert!(h.query_by_label("From 3 to 4:").is_some());
+    assert!(h.query_by_label_contains("chair-1 rotated").is_some(), "{:?}", h.state().view().overlay().map(|o| o.labels.clone()));
+    assert!(h.query_by_label("stool-1 removed").is_some());
+    assert!(h.query_by_label_contains("wardrobe-1 scaled ×1.3").is_some(), "back to its size: 1 / 0.9³");
+    let overlay = h.state().view().overlay().cloned().expect("the comparison is drawn");
+    assert_eq!(overlay.scene, branch, "B's room drawn normally");
+    assert_eq!(overlay.ghosts.len(), 3, "A's boxes of the three objects that differ");
+    assert!(h.state().doc().title().contains('●'), "an unsaved project: {}", h.state().doc().title());
 }

@@ -11,7 +11,7 @@ BIN=${1:-${CARGO_TARGET_DIR:-target}/release/editroom}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
-export EDITROOM_STATUS_FILE="$WORK/status.json" EDITROOM_CONFIG_DIR="$WORK/config" EDITROOM_FURNITURE_DIR="$WORK/none"
+export EDITROOM_STATUS_FILE="$WORK/status.json" EDITROOM_CONFIG_DIR="$WORK/config" EDITROOM_DATA_DIR="$WORK/data" EDITROOM_FURNITURE_DIR="$WORK/none"
 export WGPU_BACKEND=vulkan XDG_RUNTIME_DIR="$WORK/xdg" BIN WORK SCENE="$ROOT/assets/scenes/bedroom.room.json"
 mkdir -p -m 700 "$XDG_RUNTIME_DIR"
 xvfb-run -a -s "-screen 0 1280x800x24" bash -euo pipefail -c '

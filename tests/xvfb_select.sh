@@ -23,6 +23,7 @@ WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 export EDITROOM_STATUS_FILE="$WORK/status.json"
 export EDITROOM_CONFIG_DIR="$WORK/config"
+export EDITROOM_DATA_DIR="$WORK/data"
 export EDITROOM_FURNITURE_DIR="$WORK/no-user-furniture"
 export WGPU_BACKEND=vulkan
 # A private runtime dir: quiets "XDG_RUNTIME_DIR is invalid" from the Wayland probe.
@@ -92,7 +93,9 @@ xvfb-run -a -s "-screen 0 1280x800x24" bash -euo pipefail -c '
   wait_for 240 "desk-1 moved 0.20 m back"
   wait_for 30 "\"state\": \"idle\""
   log "chat edit done (UI fps while running: $FPS_RUNNING)"
-  grep -q "\"current\": 1" "$EDITROOM_STATUS_FILE" || { log "expected the chat edit as history entry 1"; cat "$EDITROOM_STATUS_FILE" >&2; exit 1; }
+  # Delete made node 1, Ctrl+Z went back to the root, so the chat edit is a second branch.
+  grep -q "\"branches\": 2" "$EDITROOM_STATUS_FILE" && grep -q "\"current\": 2" "$EDITROOM_STATUS_FILE" \
+    || { log "expected the chat edit as node 2 on a second branch"; cat "$EDITROOM_STATUS_FILE" >&2; exit 1; }
   sleep 1.5
   log "idle: $(grep -o "\"fps\": [0-9]*\|\"view_fps\": [0-9]*" "$EDITROOM_STATUS_FILE" | tr "\n" " ")"
   log "PASS"

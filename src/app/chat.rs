@@ -67,6 +67,8 @@ pub enum Entry {
     Result { lines: Vec<String>, footer: String, choices: Vec<(Choice, String)>, cards: Vec<Card>, decided: bool },
     Question { command: String, mention: String, candidates: Vec<String> },
     Error(String),
+    /// A message of the checked-out branch, as stored with its history node.
+    Note(String),
 }
 
 impl Entry {
@@ -83,6 +85,7 @@ impl Entry {
             Entry::Result { lines, footer, .. } => format!("{} ({footer})", lines.join("; ")),
             Entry::Question { mention, candidates, .. } => format!("which {mention}? {}", candidates.join(" / ")),
             Entry::Error(t) => format!("error: {t}"),
+            Entry::Note(t) => t.clone(),
         }
     }
 }
@@ -128,6 +131,12 @@ impl ChatPanel {
     pub fn push(&mut self, e: Entry) -> usize {
         self.entries.push(e);
         self.entries.len() - 1
+    }
+
+    /// Shows the stored messages of the checked-out branch instead of the session's.
+    pub fn show_notes(&mut self, lines: Vec<String>) {
+        self.entries = lines.into_iter().map(Entry::Note).collect();
+        self.thumbs.clear();
     }
 
     /// Replaces the last "working" line (progress) or adds one.
@@ -270,6 +279,12 @@ impl ChatPanel {
             }
             Entry::Error(t) => {
                 ui.colored_label(egui::Color32::from_rgb(230, 90, 70), t);
+            }
+            Entry::Note(t) if t.starts_with("> ") => {
+                ui.label(RichText::new(&t[2..]).strong());
+            }
+            Entry::Note(t) => {
+                ui.label(RichText::new(t).weak());
             }
         }
         ui.add_space(4.0);

@@ -9,6 +9,7 @@ use std::sync::mpsc;
 
 use super::edit::Edit;
 use super::timeline::Overlay;
+use crate::project::NodeInfo;
 use crate::render::{OrbitCamera, RenderOptions, ViewPreset};
 use crate::scene::{Category, Scene};
 
@@ -21,17 +22,26 @@ pub enum Command {
     /// Records the previewed scene as one history step (the end of a drag).
     CommitPreview(String),
     CancelPreview,
-    /// A scene made elsewhere (a chat edit) as one history step. `replacing`: first undo the
-    /// current step when it carries this same label (a conflict choice replaces the result
-    /// it was offered for instead of stacking on it).
-    ApplyScene { scene: Scene, label: String, select: Option<String>, replacing: bool },
+    /// A scene made elsewhere (a chat edit) as one history node, with the chat lines that led
+    /// to it. `replacing`: first undo the current node when it carries this same label (a
+    /// conflict choice replaces the result it was offered for instead of stacking on it).
+    ApplyScene { scene: Scene, info: NodeInfo, chat: Vec<String>, select: Option<String>, replacing: bool },
     Undo,
     Redo,
+    /// Checks out a node of the history tree.
+    Checkout(usize),
+    RenameNode(usize, Option<String>),
+    StarNode(usize, bool),
+    /// Compares two nodes (differences listed and drawn), or stops comparing.
+    Compare(Option<(usize, usize)>),
     Select(Option<String>),
-    /// Opens a scene file (`None`: ask with a dialog); asks first when there are unsaved changes.
+    /// Opens a project (`*.editroom`) or a scene file (a new project) (`None`: ask with a
+    /// dialog); asks first when there are unsaved changes.
     Open(Option<PathBuf>),
-    /// Saves to the current file, or asks for one (`ask`: always ask, "Save as…").
+    /// Saves the project to its file, or asks for one (`ask`: always ask, "Save project as…").
     Save { ask: bool },
+    /// Writes the shown scene to a scene file (asks where).
+    SaveScene,
     /// Imports a model file into the catalog as an item of `category`.
     ImportModel { path: PathBuf, category: Category },
     SetCamera(OrbitCamera),

@@ -1,6 +1,6 @@
-//! The document: the history of committed scenes, the scene shown (the committed one, or a
-//! preview while a drag is under way), the file it belongs to and its problems. Panels read it;
-//! only the app's command handler changes it (its mutators are `pub(super)`).
+//! The document: the project's history tree, the scene shown (the checked-out node's, or a
+//! preview while a drag is under way), the project file and the scene's problems. Panels read
+//! it; only the app's command handler changes it (its mutators are `pub(super)`).
 
 use std::path::{Path, PathBuf};
 
@@ -8,7 +8,7 @@ use crate::scene::collision::{collisions, out_of_room};
 use crate::scene::{self, Scene};
 
 use super::edit::{self, Edit};
-use super::history::History;
+use crate::project::{HistoryTree, NodeInfo, Origin, Project};
 
 /// Collisions and objects outside the room, by id.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -48,22 +48,29 @@ pub struct Change {
     pub select: Option<Option<String>>,
 }
 
+/// Where the document lives on disk.
+#[derive(Debug, Clone, PartialEq)]
+enum Home {
+    /// Nowhere yet: a name for the title (the bundled demo, or the scene file it was opened from).
+    Unsaved { name: String, scene: Option<PathBuf> },
+    Project(PathBuf),
+}
+
 pub struct Document {
-    history: History,
+    tree: HistoryTree,
     scene: Scene,
-    path: Option<PathBuf>,
-    /// A name for the title when there is no path (the bundled demo).
-    name: String,
-    saved_revision: Option<u64>,
+    home: Home,
+    /// Changes to the tree (nodes, checkouts, names, stars) so far, and when it was last saved.
+    changes: u64,
+    saved_changes: u64,
     issues: Issues,
 }
 
 impl Document {
-    pub fn new(scene: Scene, path: Option<PathBuf>, name: String) -> Document {
+    /// A new project on `scene`; `scene_path`: the scene file it came from.
+    pub fn new(scene: Scene, scene_path: Option<PathBuf>, name: String) -> Document {
         let issues = Issues::of(&scene);
-        let history = History::new(scene.clone());
-        let saved_revision = Some(history.revision());
-        Document { history, scene, path, name, saved_revision, issues }
+        Document { tree: HistoryTree::new(scene.clone()), scene, home: Home::Unsaved { name, scene: scene_path }, changes: 0, saved_changes: 0, issues }
     }
 
     /// The bundled demo bedroom (embedded, so it opens even without the assets folder).
@@ -72,50 +79,85 @@ impl Document {
         Document::new(s, None, "bedroom (demo)".into())
     }
 
+    /// A loaded project (`path`: its file, `None` for a restored recovery file).
+    pub fn from_project(p: Project, path: Option<PathBuf>) -> Document {
+        let scene = p.tree.current().clone();
+        let issues = Issues::of(&scene);
+        let home = match path {
+            Some(p) => Home::Project(p),
+            None => Home::Unsaved { name: "recovered project".into(), scene: None },
+        };
+        // A restored recovery file is unsaved work.
+        let changes = if matches!(home, Home::Project(_)) { 0 } else { 1 };
+        Document { tree: p.tree, scene, home, changes, saved_changes: 0, issues }
+    }
+
+    /// The project as it would be saved, with the view's selection and camera.
+    pub fn to_project(&self, selection: Option<&str>, camera: crate::render::OrbitCamera) -> Project {
+        Project { tree: self.tree.clone(), selection: selection.map(str::to_string), camera: Some(camera) }
+    }
+
     /// The scene shown (a preview while a drag is under way).
     pub fn scene(&self) -> &Scene {
         &self.scene
     }
 
-    /// The last committed scene.
+    /// The checked-out node's scene.
     pub fn committed(&self) -> &Scene {
-        self.history.current()
+        self.tree.current()
     }
 
-    pub fn history(&self) -> &History {
-        &self.history
+    pub fn history(&self) -> &HistoryTree {
+        &self.tree
     }
 
-    /// The current history revision (jobs carry the one they started from).
+    /// The checked-out node's revision (jobs carry the one they started from).
     pub fn revision(&self) -> u64 {
-        self.history.revision()
+        self.tree.revision()
     }
 
+    /// The project file, once saved or opened.
     pub fn path(&self) -> Option<&Path> {
-        self.path.as_deref()
+        match &self.home {
+            Home::Project(p) => Some(p),
+            Home::Unsaved { .. } => None,
+        }
+    }
+
+    /// The scene file the project started from, if it was opened from one.
+    pub fn scene_path(&self) -> Option<&Path> {
+        match &self.home {
+            Home::Unsaved { scene, .. } => scene.as_deref(),
+            Home::Project(_) => None,
+        }
     }
 
     pub fn issues(&self) -> &Issues {
         &self.issues
     }
 
+    /// Changes to the project so far (new nodes, walks, names, stars): the autosave's clock.
+    pub fn changes(&self) -> u64 {
+        self.changes
+    }
+
     /// A drag's preview is shown instead of the committed scene.
     pub fn previewing(&self) -> bool {
-        self.scene != *self.history.current()
+        self.scene != *self.tree.current()
     }
 
     pub fn dirty(&self) -> bool {
-        self.saved_revision != Some(self.history.revision()) || self.scene != *self.history.current()
+        self.changes != self.saved_changes || self.previewing()
     }
 
     pub fn file_label(&self) -> String {
-        match &self.path {
-            Some(p) => p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| p.display().to_string()),
-            None => self.name.clone(),
+        match &self.home {
+            Home::Project(p) => p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| p.display().to_string()),
+            Home::Unsaved { name, .. } => name.clone(),
         }
     }
 
-    /// "bedroom.room.json ● — EditRoom".
+    /// "bedroom.editroom ● — EditRoom".
     pub fn title(&self) -> String {
         format!("{}{} — EditRoom", self.file_label(), if self.dirty() { " ●" } else { "" })
     }
@@ -125,19 +167,29 @@ impl Document {
         self.issues = Issues::of(&self.scene);
     }
 
-    /// Applies an edit to the committed scene as one history step.
+    fn changed(&mut self) {
+        self.changes += 1;
+    }
+
+    /// Applies an edit to the committed scene as one node.
     pub(super) fn execute(&mut self, e: &Edit) -> Result<Change, String> {
-        let out = edit::apply(self.history.current(), e)?;
-        self.history.commit(out.scene.clone(), out.label.clone());
+        let out = edit::apply(self.tree.current(), e)?;
+        self.tree.commit(out.scene.clone(), NodeInfo::new(Origin::Manual, out.label.clone()));
+        self.changed();
         self.show(out.scene);
         Ok(Change { label: out.label, select: out.select })
     }
 
-    /// Records a scene made elsewhere as one history step; false when it changes nothing.
-    pub(super) fn apply_scene(&mut self, scene: Scene, label: String) -> bool {
-        if !self.history.commit(scene.clone(), label) {
+    /// Records a scene made elsewhere (a chat edit) as one node with its chat lines; false
+    /// when it changes nothing.
+    pub(super) fn apply_scene(&mut self, scene: Scene, info: NodeInfo, chat: Vec<String>) -> bool {
+        if !self.tree.commit(scene.clone(), info) {
             return false;
         }
+        for line in chat {
+            self.tree.note_chat(line);
+        }
+        self.changed();
         self.show(scene);
         true
     }
@@ -146,49 +198,90 @@ impl Document {
         self.show(s);
     }
 
-    /// Records the previewed scene as one step; an invalid preview reverts and is an error.
+    /// Records the previewed scene as one node; an invalid preview reverts and is an error.
     pub(super) fn commit_preview(&mut self, label: &str) -> Result<bool, String> {
         if scene::io::validate(&self.scene).is_err() {
             self.cancel_preview();
             return Err("the dragged object left valid bounds; reverted".into());
         }
-        Ok(self.history.commit(self.scene.clone(), label))
+        let done = self.tree.commit(self.scene.clone(), NodeInfo::new(Origin::Manual, label));
+        if done {
+            self.changed();
+        }
+        Ok(done)
     }
 
     pub(super) fn cancel_preview(&mut self) {
-        if self.scene != *self.history.current() {
-            self.show(self.history.current().clone());
+        if self.previewing() {
+            self.show(self.tree.current().clone());
         }
     }
 
-    /// Steps back; the label of the step undone.
+    /// Steps back to the parent node; the label of the step undone.
     pub(super) fn undo(&mut self) -> Option<String> {
-        let label = self.history.undo_label()?.to_string();
-        let s = self.history.undo()?.clone();
+        let label = self.tree.undo_label()?.to_string();
+        let s = self.tree.undo()?.clone();
+        self.changed();
         self.show(s);
         Some(label)
     }
 
+    /// Steps down to the child visited last.
     pub(super) fn redo(&mut self) -> Option<String> {
-        let label = self.history.redo_label()?.to_string();
-        let s = self.history.redo()?.clone();
+        let label = self.tree.redo_label()?.to_string();
+        let s = self.tree.redo()?.clone();
+        self.changed();
         self.show(s);
         Some(label)
     }
 
-    /// A file's scene as a new document.
-    pub(super) fn open(path: &Path) -> Result<Document, String> {
-        let s = scene::load(path).map_err(|e| e.to_string())?;
-        Ok(Document::new(s, Some(path.to_path_buf()), String::new()))
+    /// Checks out node `id` (the 3D view and the inspector follow).
+    pub(super) fn checkout(&mut self, id: usize) -> bool {
+        if id == self.tree.current_id() || !self.tree.checkout(id) {
+            return false;
+        }
+        self.changed();
+        self.show(self.tree.current().clone());
+        true
     }
 
-    /// Writes the shown scene to `path` (atomically) and makes it the document's file.
-    pub(super) fn save_as(&mut self, path: &Path) -> Result<(), String> {
-        scene::save(path, &self.scene).map_err(|e| e.to_string())?;
-        self.history.commit(self.scene.clone(), "save");
-        self.path = Some(path.to_path_buf());
-        self.saved_revision = Some(self.history.revision());
+    pub(super) fn rename(&mut self, id: usize, name: Option<String>) {
+        if self.tree.rename(id, name) {
+            self.changed();
+        }
+    }
+
+    pub(super) fn star(&mut self, id: usize, on: bool) {
+        if self.tree.star(id, on) {
+            self.changed();
+        }
+    }
+
+    /// A scene file's scene as a new project.
+    pub(super) fn open_scene(path: &Path) -> Result<Document, String> {
+        let s = scene::load(path).map_err(|e| e.to_string())?;
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        Ok(Document::new(s, Some(path.to_path_buf()), name))
+    }
+
+    /// A project file; returns it with its saved selection and camera.
+    pub(super) fn open_project(path: &Path) -> Result<(Document, Option<String>, Option<crate::render::OrbitCamera>), String> {
+        let p = Project::load(path).map_err(|e| e.to_string())?;
+        let (selection, camera) = (p.selection.clone(), p.camera);
+        Ok((Document::from_project(p, Some(path.to_path_buf())), selection, camera))
+    }
+
+    /// Writes the project (atomically) to `path` and makes it the document's file.
+    pub(super) fn save_project(&mut self, path: &Path, project: &Project) -> Result<(), String> {
+        project.save(path).map_err(|e| e.to_string())?;
+        self.home = Home::Project(path.to_path_buf());
+        self.saved_changes = self.changes;
         Ok(())
+    }
+
+    /// Writes the shown scene to a scene file (atomically); the project stays as it is.
+    pub(super) fn save_scene(&self, path: &Path) -> Result<(), String> {
+        scene::save(path, &self.scene).map_err(|e| e.to_string())
     }
 }
 
@@ -210,9 +303,11 @@ mod tests {
         assert_eq!(d.commit_preview("move"), Ok(true));
         assert_eq!(d.history().len(), 2);
         assert_eq!(d.undo().as_deref(), Some("move"));
-        assert!(!d.dirty());
+        assert_eq!(d.scene(), &d.history().nodes()[0].scene);
+        assert!(d.dirty(), "the project has a node more than when it was opened");
         assert_eq!(d.redo().as_deref(), Some("move"));
         assert_eq!(d.scene(), &s);
+        assert_eq!(d.history().current_node().info.origin, Origin::Manual);
         // A preview that breaks the file's rules reverts.
         let mut bad = s.clone();
         bad.objects[0].size[0] = -1.0;

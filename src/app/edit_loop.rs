@@ -15,6 +15,7 @@ use super::thumbnails::Thumbnailer;
 use super::timeline::{Overlay, Timeline};
 use super::worker::{Event, Job, JobInput, ModelRunner, PlannerSetting, Variant, Worker};
 use crate::catalog::Catalog;
+use crate::project::{NodeInfo, Origin};
 use crate::ops::conflict::{exact_numeric, is_free, WALL};
 use crate::ops::EditOp;
 use crate::scene::Scene;
@@ -23,6 +24,8 @@ use crate::scene::Scene;
 struct Running {
     id: u64,
     command: String,
+    /// The chat entry of the designer's message (the job's messages follow it).
+    first_entry: usize,
     source: Scene,
     ops: Vec<EditOp>,
     /// "op 2/3 · layout step 9/15", for the status bar and the status file.
@@ -37,8 +40,22 @@ struct Finished {
     ops: Vec<EditOp>,
     variants: Vec<Variant>,
     command: String,
+    /// The chat lines of the job, stored with the node its result becomes.
+    chat: Vec<String>,
     /// The result was applied as the message was posted (a choice replaces it).
     applied: bool,
+}
+
+impl Finished {
+    /// What the history tree records of a result of this command.
+    fn node(&self, seed: Option<u64>) -> NodeInfo {
+        let mut info = NodeInfo::new(Origin::Chat, format!("chat: {}", self.command));
+        info.command = Some(self.command.clone());
+        info.plan = self.ops.clone();
+        info.seed = seed;
+        info.settings = Some(format!("mode preserve, {} variant(s)", self.variants.len().max(1)));
+        info
+    }
 }
 
 pub struct EditLoop {
@@ -99,6 +116,16 @@ impl EditLoop {
         }
     }
 
+    /// The chat of another branch (after undo, redo or a checkout): its stored messages; the
+    /// choices of results shown before are gone with them.
+    pub fn show_branch(&mut self, lines: Vec<String>) {
+        self.chat.show_notes(lines);
+        self.finished.clear();
+        if let Some(r) = self.running.as_mut() {
+            r.first_entry = 0;
+        }
+    }
+
     pub fn busy(&self) -> bool {
         self.running.is_some()
     }
@@ -128,7 +155,8 @@ impl EditLoop {
         let source = job.scene.clone();
         match self.worker.submit(job) {
             Ok(id) => {
-                self.running = Some(Running { id, command, source, ops: Vec::new(), stage: "planning", step: 0, total: 0 });
+                let first_entry = self.chat.entries().len().saturating_sub(1);
+                self.running = Some(Running { id, command, first_entry, source, ops: Vec::new(), stage: "planning", step: 0, total: 0 });
                 self.chat.working("planning…".into(), None);
             }
             Err(e) => {
@@ -218,58 +246,32 @@ impl EditLoop {
         self.timeline.finish(first.trace.clone());
         let current = revision == doc.revision() && !doc.previewing();
         let footer = format!("{:.2} s · seed {}{}", ms / 1e3, first.seed, if variants.len() > 1 { format!(" · {} variants", variants.len()) } else { String::new() });
-        let (lines, choices, cards) = if variants.len() > 1 { self.offer_variants(&variants, current) } else { self.offer_result(&r, first, current, tx) };
+        let (lines, choices, cards) = if variants.len() > 1 { offer_variants(&variants, current) } else { offer_result(&r, first, current) };
         let i = self.chat.push(Entry::Result { lines, footer, choices, cards: cards.clone(), decided: false });
         if !cards.is_empty() {
             for (k, v) in variants.iter().enumerate() {
                 self.thumbnails.request((i, k), v.scene.clone(), catalog.clone());
             }
         }
+        let chat = self.chat.entries()[r.first_entry.min(i)..].iter().map(Entry::text).collect();
         let applied = current && variants.len() == 1 && first.feasible();
-        self.finished.insert(i, Finished { source: r.source, ops: r.ops, variants, command: r.command, applied });
-        self.chat.focus();
-    }
-
-    /// One result: applied when it is free and the room did not change meanwhile; the
-    /// conflict choices when it was not carried out as said.
-    fn offer_result(&self, r: &Running, v: &Variant, current: bool, tx: &CommandSender) -> (Vec<String>, Vec<(Choice, String)>, Vec<Card>) {
-        let lines: Vec<String> = v.reports.iter().map(|x| x.message.clone()).collect();
-        let mut choices = Vec::new();
-        if !current {
-            choices.push((Choice::ApplyStale, "the room changed meanwhile: apply anyway".to_string()));
-            return (lines, choices, Vec::new());
-        }
-        if v.feasible() {
+        let f = Finished { source: r.source, ops: r.ops, command: r.command, chat, applied, variants };
+        if applied {
+            let v = &f.variants[0];
             let select = v.changed.iter().flatten().last().cloned();
-            tx.send(Command::ApplyScene { scene: v.scene.clone(), label: format!("chat: {}", r.command), select, replacing: false });
+            tx.send(Command::ApplyScene { scene: v.scene.clone(), info: f.node(Some(v.seed)), chat: f.chat.clone(), select, replacing: false });
         }
-        if v.reports.iter().any(|x| !x.obstacles.is_empty()) {
-            if v.feasible() {
-                choices.push((Choice::Keep, "keep this result".into()));
-            }
-            if exact_scene(&r.source, &r.ops).is_some() {
-                choices.push((Choice::Exact, "apply exactly as asked (overlapping)".into()));
-            }
-            if moved_with_obstacle(&r.source, &r.ops, v).is_some() {
-                choices.push((Choice::MoveObstacle, "also move what is in the way".into()));
-            }
-        }
-        (lines, choices, Vec::new())
-    }
-
-    /// Several variants: nothing is applied; each is a card to pick (with its picture).
-    fn offer_variants(&self, variants: &[Variant], current: bool) -> (Vec<String>, Vec<(Choice, String)>, Vec<Card>) {
-        let cards = variants.iter().map(|v| Card { seed: v.seed, lines: v.reports.iter().map(|x| x.message.clone()).collect() }).collect();
-        let mut lines = vec![format!("{} variants: hover to see one in 3D, click to keep it", variants.len())];
-        if !current {
-            lines.push("the room changed meanwhile: picking one applies it anyway".into());
-        }
-        (lines, Vec::new(), cards)
+        self.finished.insert(i, f);
+        self.chat.focus();
     }
 
     fn choose(&mut self, doc: &Document, tx: &CommandSender, message: usize, choice: Choice) {
         let Some(f) = self.finished.get(&message) else { return };
-        let label = format!("chat: {}", f.command);
+        let seed = match choice {
+            Choice::Variant(k) => f.variants.get(k),
+            _ => f.variants.first(),
+        }
+        .map(|v| v.seed);
         let scene = match choice {
             Choice::Keep => None,
             Choice::Exact => exact_scene(&f.source, &f.ops),
@@ -279,7 +281,7 @@ impl EditLoop {
         };
         if let Some(s) = scene {
             // Replaces the applied result (if it is still the current step) rather than stack on it.
-            tx.send(Command::ApplyScene { scene: s, label, select: None, replacing: f.applied });
+            tx.send(Command::ApplyScene { scene: s, info: f.node(seed), chat: f.chat.clone(), select: None, replacing: f.applied });
         }
         // The variants not picked are dropped.
         if let (Choice::Variant(k), Some(f)) = (choice, self.finished.get_mut(&message))
@@ -289,6 +291,39 @@ impl EditLoop {
         }
         self.chat.decide(message);
     }
+}
+
+/// One result (applied by the caller when it is free and the room did not change meanwhile):
+/// its lines, and the conflict choices when it was not carried out as said.
+fn offer_result(r: &Running, v: &Variant, current: bool) -> (Vec<String>, Vec<(Choice, String)>, Vec<Card>) {
+    let lines: Vec<String> = v.reports.iter().map(|x| x.message.clone()).collect();
+    let mut choices = Vec::new();
+    if !current {
+        choices.push((Choice::ApplyStale, "the room changed meanwhile: apply anyway".to_string()));
+        return (lines, choices, Vec::new());
+    }
+    if v.reports.iter().any(|x| !x.obstacles.is_empty()) {
+        if v.feasible() {
+            choices.push((Choice::Keep, "keep this result".into()));
+        }
+        if exact_scene(&r.source, &r.ops).is_some() {
+            choices.push((Choice::Exact, "apply exactly as asked (overlapping)".into()));
+        }
+        if moved_with_obstacle(&r.source, &r.ops, v).is_some() {
+            choices.push((Choice::MoveObstacle, "also move what is in the way".into()));
+        }
+    }
+    (lines, choices, Vec::new())
+}
+
+/// Several variants: nothing is applied; each is a card to pick (with its picture).
+fn offer_variants(variants: &[Variant], current: bool) -> (Vec<String>, Vec<(Choice, String)>, Vec<Card>) {
+    let cards = variants.iter().map(|v| Card { seed: v.seed, lines: v.reports.iter().map(|x| x.message.clone()).collect() }).collect();
+    let mut lines = vec![format!("{} variants: hover to see one in 3D, click to keep it", variants.len())];
+    if !current {
+        lines.push("the room changed meanwhile: picking one applies it anyway".into());
+    }
+    (lines, Vec::new(), cards)
 }
 
 /// What an edit changed from `source` to `result`, carried over to `current` (a room that

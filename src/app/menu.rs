@@ -23,9 +23,10 @@ fn file_menu(ui: &mut egui::Ui, recent: &[PathBuf], tx: &CommandSender) {
             tx.send(c);
         }
     };
-    item(ui, "Open…  (Ctrl+O)", Command::Open(None));
-    item(ui, "Save  (Ctrl+S)", Command::Save { ask: false });
-    item(ui, "Save as…  (Ctrl+Shift+S)", Command::Save { ask: true });
+    item(ui, "Open project or scene…  (Ctrl+O)", Command::Open(None));
+    item(ui, "Save project  (Ctrl+S)", Command::Save { ask: false });
+    item(ui, "Save project as…  (Ctrl+Shift+S)", Command::Save { ask: true });
+    item(ui, "Save scene as…", Command::SaveScene);
     ui.menu_button("Open recent", |ui| {
         if recent.is_empty() {
             ui.label("(none yet)");

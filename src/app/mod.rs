@@ -3,7 +3,7 @@
 //! (viewport, inspector, catalog, chat, timeline, status, menu) has its own small file and
 //! state. Data flows one way: a panel sends a [`command::Command`] (a manual [`edit::Edit`], or
 //! a chat command that [`edit_loop`] hands to the [`worker`], whose result comes back as a
-//! command) → the app handles the queue once per frame → new scene → [`history::History`] →
+//! command) → the app handles the queue once per frame → new node of the project's [`crate::project::HistoryTree`] →
 //! renderer.
 
 pub mod catalog_panel;
@@ -12,7 +12,7 @@ pub mod command;
 pub mod document;
 pub mod edit;
 pub mod edit_loop;
-pub mod history;
+pub mod history_panel;
 pub mod inspector;
 pub mod menu;
 pub mod recent;
@@ -35,6 +35,9 @@ use command::{Command, CommandReceiver, CommandSender};
 use document::Document;
 use edit::Edit;
 use view::ViewState;
+
+/// What a file dialog that did not appear leaves us to say.
+const NO_DIALOG: &str = "no file chosen (if no dialog appeared: install xdg-desktop-portal or zenity)";
 
 /// How often, at most, the worker's progress is drawn.
 const WORKER_REDRAW: std::time::Duration = std::time::Duration::from_millis(100);
@@ -65,8 +68,17 @@ pub struct EditRoomApp {
     status_file: status::StatusFile,
     /// The chat, the worker and the timeline.
     edits: edit_loop::EditLoop,
-    /// The left panel shows the inspector (true) or the catalog.
-    inspector_tab: bool,
+    history_panel: history_panel::HistoryPanel,
+    /// What the left panel shows.
+    tab: Tab,
+    /// The document's change count at the last recovery write, and when that was.
+    autosaved: Option<u64>,
+    last_autosave: std::time::Instant,
+    /// A recovery file left by a crashed session, offered at start.
+    recovery_offer: Option<crate::project::recovery::Offer>,
+    /// The checked-out node and the tree's size last frame (a walk in the tree shows that
+    /// branch's chat).
+    last_node: (usize, usize),
     last_selection: Option<String>,
     /// When the 3D view last took a new denoising step.
     last_overlay: std::time::Instant,
@@ -79,11 +91,23 @@ pub struct EditRoomApp {
     continuous: bool,
 }
 
+/// The left panel's tabs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Tab {
+    Inspector,
+    Catalog,
+    History,
+}
+
 /// What to open at start.
 #[derive(Debug, Clone)]
 pub enum Startup {
+    /// The bundled bedroom; a recovery file left by a crash is offered.
     Demo,
+    /// A project or a scene file.
     File(PathBuf),
+    /// The newest recovery file, without asking (`editroom --recover`).
+    Recover,
 }
 
 impl EditRoomApp {
@@ -131,7 +155,12 @@ impl EditRoomApp {
             // most: a frame on a software rasterizer takes both cores the worker needs. Input
             // still gets its frames at once.
             edits: edit_loop::EditLoop::new(Arc::new(move || ctx.request_repaint_after(WORKER_REDRAW)), planner, note),
-            inspector_tab: true,
+            history_panel: history_panel::HistoryPanel::default(),
+            tab: Tab::Inspector,
+            autosaved: Some(0),
+            last_autosave: std::time::Instant::now(),
+            recovery_offer: None,
+            last_node: (0, 1),
             last_selection: None,
             last_overlay: std::time::Instant::now(),
             fps: edit_loop::FrameRate::default(),
@@ -140,8 +169,14 @@ impl EditRoomApp {
             frame_ms: 0.0,
             continuous: std::env::var("EDITROOM_CONTINUOUS_REPAINT").is_ok_and(|v| v == "1"),
         };
-        if let Startup::File(p) = startup {
-            app.open_file(&p);
+        let offers = crate::project::recovery::offers();
+        match startup {
+            Startup::File(p) => app.open_file(&p),
+            Startup::Recover => match offers.first() {
+                Some(o) => app.restore(o.clone()),
+                None => app.status_line = "nothing to recover".into(),
+            },
+            Startup::Demo => app.recovery_offer = offers.into_iter().next(),
         }
         app
     }
@@ -197,48 +232,11 @@ impl EditRoomApp {
 
     fn handle(&mut self, ctx: &egui::Context, c: Command) {
         match c {
-            Command::Edit(e) => match self.doc.execute(&e) {
-                Ok(change) => {
-                    if let Some(sel) = change.select {
-                        self.view.select(sel, self.doc.scene());
-                    }
-                    self.status_line = change.label;
-                }
-                Err(m) => self.status_line = format!("cannot: {m}"),
-            },
-            Command::Preview(s) => self.doc.preview(s),
-            Command::CommitPreview(label) => match self.doc.commit_preview(&label) {
-                Ok(true) => self.status_line = label,
-                Ok(false) => {}
-                Err(m) => self.status_line = format!("cannot: {m}"),
-            },
-            Command::CancelPreview => self.doc.cancel_preview(),
-            Command::ApplyScene { scene, label, select, replacing } => {
-                if replacing && self.doc.history().undo_label() == Some(label.as_str()) {
-                    self.doc.undo();
-                }
-                if self.doc.apply_scene(scene, label.clone()) {
-                    if select.is_some() {
-                        self.view.select(select, self.doc.scene());
-                    }
-                    self.status_line = label;
-                }
-            }
-            Command::Undo => {
-                if let Some(l) = self.doc.undo() {
-                    self.status_line = format!("undo {l}");
-                }
-            }
-            Command::Redo => {
-                if let Some(l) = self.doc.redo() {
-                    self.status_line = format!("redo {l}");
-                }
-            }
-            Command::Select(id) => self.view.select(id, self.doc.scene()),
             Command::Open(p) => self.request_open(p),
             Command::Save { ask } => {
                 self.save(ask);
             }
+            Command::SaveScene => self.save_scene(),
             Command::ImportModel { path, category } => match catalog_panel::import_file(&mut self.catalog, &path, category) {
                 Ok(id) => {
                     self.status_line = format!("imported {} as {id}", path.display());
@@ -246,14 +244,85 @@ impl EditRoomApp {
                 }
                 Err(e) => self.status_line = format!("import failed: {e}"),
             },
-            Command::SetCamera(cam) => self.view.set_camera(cam),
-            Command::SetView(v) => self.viewport.show_preset(v),
-            Command::SetRenderOptions(r) => self.view.set_render(r),
-            Command::SetSnap(on) => self.view.set_snap(on),
-            Command::SetOverlay(o) => self.view.set_overlay(o),
-            Command::Highlight(id) => self.view.set_highlight(id),
-            Command::Status(s) => self.status_line = s,
             Command::Quit => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+            Command::Status(s) => self.status_line = s,
+            c => {
+                if !self.handle_view(&c) {
+                    self.handle_edit(c);
+                }
+            }
+        }
+    }
+
+    /// Commands that change only the view; false for any other.
+    fn handle_view(&mut self, c: &Command) -> bool {
+        match c {
+            Command::Select(id) => self.view.select(id.clone(), self.doc.scene()),
+            Command::SetCamera(cam) => self.view.set_camera(*cam),
+            Command::SetView(v) => self.viewport.show_preset(*v),
+            Command::SetRenderOptions(r) => self.view.set_render(*r),
+            Command::SetSnap(on) => self.view.set_snap(*on),
+            Command::SetOverlay(o) => self.view.set_overlay(o.clone()),
+            Command::Highlight(id) => self.view.set_highlight(id.clone()),
+            Command::Compare(pair) => self.view.set_compare(*pair),
+            _ => return false,
+        }
+        true
+    }
+
+    /// Commands that change the document: each is one node of the history tree, a walk in it,
+    /// or a preview.
+    fn handle_edit(&mut self, c: Command) {
+        let said = match c {
+            Command::Edit(e) => match self.doc.execute(&e) {
+                Ok(change) => {
+                    if let Some(sel) = change.select {
+                        self.view.select(sel, self.doc.scene());
+                    }
+                    Some(change.label)
+                }
+                Err(m) => Some(format!("cannot: {m}")),
+            },
+            Command::Preview(s) => {
+                self.doc.preview(s);
+                None
+            }
+            Command::CommitPreview(label) => match self.doc.commit_preview(&label) {
+                Ok(true) => Some(label),
+                Ok(false) => None,
+                Err(m) => Some(format!("cannot: {m}")),
+            },
+            Command::CancelPreview => {
+                self.doc.cancel_preview();
+                None
+            }
+            Command::ApplyScene { scene, info, chat, select, replacing } => {
+                if replacing && self.doc.history().undo_label() == Some(info.label.as_str()) {
+                    self.doc.undo();
+                }
+                let label = info.label.clone();
+                self.doc.apply_scene(scene, info, chat).then(|| {
+                    if select.is_some() {
+                        self.view.select(select, self.doc.scene());
+                    }
+                    label
+                })
+            }
+            Command::Undo => self.doc.undo().map(|l| format!("undo {l}")),
+            Command::Redo => self.doc.redo().map(|l| format!("redo {l}")),
+            Command::Checkout(id) => self.doc.checkout(id).then(|| format!("checked out node {id}")),
+            Command::RenameNode(id, name) => {
+                self.doc.rename(id, name);
+                None
+            }
+            Command::StarNode(id, on) => {
+                self.doc.star(id, on);
+                None
+            }
+            _ => None,
+        };
+        if let Some(s) = said {
+            self.status_line = s;
         }
     }
 
@@ -267,23 +336,20 @@ impl EditRoomApp {
     }
 
     fn open(&mut self, path: Option<PathBuf>) {
-        match path.or_else(|| self.pick_file()) {
+        let picked = path.or_else(|| rfd::FileDialog::new().add_filter("EditRoom project or scene", &["editroom", "json"]).pick_file());
+        match picked {
             Some(p) => self.open_file(&p),
-            None => self.status_line = "no file chosen (if no dialog appeared: install xdg-desktop-portal or zenity)".into(),
+            None => self.status_line = NO_DIALOG.into(),
         }
     }
 
-    fn pick_file(&self) -> Option<PathBuf> {
-        rfd::FileDialog::new().add_filter("EditRoom scene", &["json"]).pick_file()
-    }
-
-    /// Replaces the document with a file's scene (the old one stays on failure).
+    /// Opens a project, or a scene file as a new project (the old document stays on failure).
     fn open_file(&mut self, p: &Path) {
-        match Document::open(p) {
-            Ok(doc) => {
-                self.doc = doc;
-                self.view.select(None, self.doc.scene());
-                self.viewport.show_preset(ViewPreset::Iso);
+        let is_project = p.extension().is_some_and(|e| e == "editroom");
+        let opened = if is_project { Document::open_project(p) } else { Document::open_scene(p).map(|d| (d, None, None)) };
+        match opened {
+            Ok((doc, selection, camera)) => {
+                self.replace_document(doc, selection, camera);
                 self.status_line = format!("opened {}", p.display());
                 self.recent.remember(p);
             }
@@ -291,20 +357,34 @@ impl EditRoomApp {
         }
     }
 
-    /// Saves; returns false when cancelled or failed.
+    /// A new document with its saved selection and camera (or the iso view).
+    fn replace_document(&mut self, doc: Document, selection: Option<String>, camera: Option<crate::render::OrbitCamera>) {
+        self.doc = doc;
+        self.view.select(selection, self.doc.scene());
+        self.view.set_compare(None);
+        match camera {
+            Some(c) => self.view.set_camera(c),
+            None => self.viewport.show_preset(ViewPreset::Iso),
+        }
+        self.edits.show_branch(self.doc.history().branch_chat());
+        self.autosaved = None;
+    }
+
+    /// Saves the project; returns false when cancelled or failed.
     fn save(&mut self, ask: bool) -> bool {
         let path = match self.doc.path() {
             Some(p) if !ask => Some(p.to_path_buf()),
             _ => {
-                let name = self.doc.path().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "room.room.json".into());
-                rfd::FileDialog::new().add_filter("EditRoom scene", &["json"]).set_file_name(name).save_file()
+                let stem = self.doc.scene_path().or(self.doc.path()).and_then(|p| p.file_name()).map(|n| n.to_string_lossy().replace(".room.json", "").replace(".editroom", "")).unwrap_or_else(|| "room".into());
+                rfd::FileDialog::new().add_filter("EditRoom project", &["editroom"]).set_file_name(format!("{stem}.editroom")).save_file()
             }
         };
         let Some(p) = path else {
-            self.status_line = "not saved: no file chosen (if no dialog appeared: install xdg-desktop-portal or zenity)".into();
+            self.status_line = format!("not saved: {NO_DIALOG}");
             return false;
         };
-        match self.doc.save_as(&p) {
+        let project = self.doc.to_project(self.view.selection(), *self.view.camera());
+        match self.doc.save_project(&p, &project) {
             Ok(()) => {
                 self.status_line = format!("saved {}", p.display());
                 self.recent.remember(&p);
@@ -315,6 +395,19 @@ impl EditRoomApp {
                 false
             }
         }
+    }
+
+    /// File → Save scene as…: the shown room as a scene file.
+    fn save_scene(&mut self) {
+        let name = self.doc.scene_path().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "room.room.json".into());
+        let Some(p) = rfd::FileDialog::new().add_filter("EditRoom scene", &["json"]).set_file_name(name).save_file() else {
+            self.status_line = format!("not saved: {NO_DIALOG}");
+            return;
+        };
+        self.status_line = match self.doc.save_scene(&p) {
+            Ok(()) => format!("saved the scene to {}", p.display()),
+            Err(e) => format!("save failed: {e}"),
+        };
     }
 
     fn shortcuts(&mut self, ctx: &egui::Context) {
@@ -387,7 +480,8 @@ impl EditRoomApp {
         let live = self.edits.busy();
         let due = self.last_overlay.elapsed().as_secs_f32() >= LIVE_REDRAW_S;
         if !live || !self.view.software_renderer() || due {
-            let shown = self.edits.shown();
+            let compared = self.view.compare().and_then(|(a, b)| history_panel::compare_overlay(self.doc.history(), a, b));
+            let shown = self.edits.shown().or(compared);
             if shown.as_ref() != self.view.overlay() {
                 self.tx.send(Command::SetOverlay(shown));
                 self.last_overlay = std::time::Instant::now();
@@ -404,22 +498,25 @@ impl EditRoomApp {
     fn tools(&mut self, ui: &mut egui::Ui) {
         let selection = self.view.selection().map(str::to_string);
         if selection.is_some() && selection != self.last_selection {
-            self.inspector_tab = true;
+            self.tab = Tab::Inspector;
         }
         self.last_selection = selection;
         ui.horizontal(|ui| {
-            ui.selectable_value(&mut self.inspector_tab, true, "Inspector");
-            ui.selectable_value(&mut self.inspector_tab, false, "Catalog");
+            ui.selectable_value(&mut self.tab, Tab::Inspector, "Inspector");
+            ui.selectable_value(&mut self.tab, Tab::Catalog, "Catalog");
+            ui.selectable_value(&mut self.tab, Tab::History, "History");
         });
         ui.separator();
-        if self.inspector_tab {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                self.inspector.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx);
-                ui.separator();
-                status::problems(ui, &self.doc, &self.tx);
-            });
-        } else {
-            self.catalog_panel.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx);
+        match self.tab {
+            Tab::Inspector => {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    self.inspector.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx);
+                    ui.separator();
+                    status::problems(ui, &self.doc, &self.tx);
+                });
+            }
+            Tab::Catalog => self.catalog_panel.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx),
+            Tab::History => self.history_panel.ui(ui, &self.doc, &self.tx),
         }
     }
 
@@ -432,12 +529,85 @@ impl EditRoomApp {
             scene: crate::scene::io::to_value(self.doc.scene()),
             job: status::JobStatus { state: state.into(), stage: stage.into(), step, total },
             chat,
-            history: status::HistoryStatus { entries: self.doc.history().len(), current: self.doc.history().cursor() },
+            history: status::HistoryStatus { entries: self.doc.history().len(), current: self.doc.history().current_id(), branches: self.doc.history().branches() },
+            recovery: status::RecoveryStatus { offered: self.recovery_offer.is_some(), nodes: self.recovery_offer.as_ref().map_or(0, |o| o.nodes) },
             fps: self.fps.ui_fps(),
             view_fps: self.fps.view_fps(),
             ui_ms: self.frame_ms.round() as u32,
             focus,
         }
+    }
+
+    /// Restores a recovery file as the document (unsaved: it has no project file yet).
+    fn restore(&mut self, offer: crate::project::recovery::Offer) {
+        match crate::project::recovery::take(&offer) {
+            Ok(p) => {
+                let (selection, camera) = (p.selection.clone(), p.camera);
+                self.replace_document(Document::from_project(p, None), selection, camera);
+                self.status_line = format!("restored {} nodes from {}", self.doc.history().len(), offer.path.display());
+                self.autosaved = None;
+            }
+            Err(e) => self.status_line = format!("could not restore {}: {e}", offer.path.display()),
+        }
+    }
+
+    /// At start, after a crash: restore the unsaved work or not.
+    fn recovery_dialog(&mut self, ctx: &egui::Context) {
+        let Some(offer) = self.recovery_offer.clone() else { return };
+        let mut choice = None;
+        egui::Modal::new(egui::Id::unique("recovery")).show(ctx, |ui| {
+            ui.heading("Restore unsaved work?");
+            ui.label(format!("EditRoom did not close cleanly last time. A recovery file is left: {}.", crate::project::recovery::describe(&offer, crate::project::tree::now())));
+            ui.horizontal(|ui| {
+                if ui.button("Restore").clicked() {
+                    choice = Some(true);
+                }
+                if ui.button("Not now").on_hover_text("kept for one more start").clicked() {
+                    choice = Some(false);
+                }
+            });
+        });
+        match choice {
+            Some(true) => {
+                self.recovery_offer = None;
+                self.restore(offer);
+            }
+            Some(false) => {
+                self.recovery_offer = None;
+                crate::project::recovery::decline(&offer);
+            }
+            None => {}
+        }
+    }
+
+    /// After every committed change (and at most every 30 s during a drag) the project goes to
+    /// this process's recovery file, atomically.
+    fn autosave(&mut self) {
+        let changed = self.autosaved != Some(self.doc.changes());
+        let dragging = self.doc.previewing() && self.last_autosave.elapsed().as_secs() >= 30;
+        if !(changed || dragging) || self.recovery_offer.is_some() {
+            return;
+        }
+        let project = self.doc.to_project(self.view.selection(), *self.view.camera());
+        match crate::project::recovery::write(&project) {
+            Ok(_) => self.autosaved = Some(self.doc.changes()),
+            Err(e) => {
+                tracing::warn!("recovery file not written: {e}");
+                self.autosaved = Some(self.doc.changes());
+            }
+        }
+        self.last_autosave = std::time::Instant::now();
+    }
+
+    /// A walk in the tree (undo, redo, checkout) shows the chat of the branch now checked out;
+    /// a new node keeps the chat as it is.
+    fn follow_branch(&mut self) {
+        let t = self.doc.history();
+        let now = (t.current_id(), t.len());
+        if now.0 != self.last_node.0 && now.1 == self.last_node.1 {
+            self.edits.show_branch(t.branch_chat());
+        }
+        self.last_node = now;
     }
 
     fn confirm_dialog(&mut self, ctx: &egui::Context) {
@@ -513,10 +683,13 @@ impl eframe::App for EditRoomApp {
         let (triangles, rendered) = Self::render_stats(frame);
         self.panels(ui, triangles);
         self.confirm_dialog(&ctx);
+        self.recovery_dialog(&ctx);
         if self.handle_commands(&ctx) {
             // Show what the commands changed.
             ctx.request_repaint();
         }
+        self.follow_branch();
+        self.autosave();
 
         let title = self.doc.title();
         if title != self.last_title {
@@ -533,6 +706,11 @@ impl eframe::App for EditRoomApp {
         }
         let ms = started.elapsed().as_secs_f32() * 1000.0;
         self.frame_ms = if self.frame_ms == 0.0 { ms } else { self.frame_ms * 0.8 + ms * 0.2 };
+    }
+
+    /// A clean close: the recovery file is not needed.
+    fn on_exit(&mut self) {
+        crate::project::recovery::remove_own();
     }
 }
 

@@ -96,6 +96,7 @@ pub struct LiveStatus {
     /// The last chat messages, as text.
     pub chat: Vec<String>,
     pub history: HistoryStatus,
+    pub recovery: RecoveryStatus,
     /// UI frames in the last second.
     pub fps: usize,
     /// 3D-view redraws in the last second.
@@ -114,10 +115,19 @@ pub struct JobStatus {
     pub total: usize,
 }
 
+/// The history tree: nodes, the checked-out one, and leaves (one per branch).
 #[derive(Serialize, PartialEq, Clone, Debug, Default)]
 pub struct HistoryStatus {
     pub entries: usize,
     pub current: usize,
+    pub branches: usize,
+}
+
+/// A recovery file offered at start, and how many nodes it holds.
+#[derive(Serialize, PartialEq, Clone, Debug, Default)]
+pub struct RecoveryStatus {
+    pub offered: bool,
+    pub nodes: usize,
 }
 
 /// Writes the status file when `EDITROOM_STATUS_FILE` is set and something changed.

@@ -15,6 +15,7 @@ pub struct ViewState {
     overlay: Option<Overlay>,
     highlight: Option<String>,
     software_renderer: bool,
+    compare: Option<(usize, usize)>,
 }
 
 impl ViewState {
@@ -27,6 +28,7 @@ impl ViewState {
             overlay: None,
             highlight: None,
             software_renderer,
+            compare: None,
         }
     }
 
@@ -70,6 +72,15 @@ impl ViewState {
     /// The 3D view runs on a software rasterizer (draw less, at lower resolution while dragging).
     pub fn software_renderer(&self) -> bool {
         self.software_renderer
+    }
+
+    /// The history nodes being compared (A, B).
+    pub fn compare(&self) -> Option<(usize, usize)> {
+        self.compare
+    }
+
+    pub(super) fn set_compare(&mut self, c: Option<(usize, usize)>) {
+        self.compare = c;
     }
 
     /// Selects `id` if `scene` has it (else nothing).

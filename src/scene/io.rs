@@ -107,7 +107,7 @@ pub fn to_value(scene: &Scene) -> Value {
 
 /// Rewrites every float as the shortest decimal that reads back as the same f32 (`to_value`
 /// widens f32 to f64, which would save 0.55 as 0.550000011920929).
-fn shortest_f32(v: &mut Value) {
+pub(crate) fn shortest_f32(v: &mut Value) {
     match v {
         Value::Number(n) if n.is_f64() => {
             let f = n.as_f64().unwrap_or_default() as f32;
