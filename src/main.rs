@@ -345,7 +345,7 @@ fn main() -> ExitCode {
             eval(editroom::eval::EvalArgs { room, pairs, seed, mode, editors, out, models, candidates, settle: !no_settle, rooms, conflicts })
         }
         Some(Command::Edit { scene, command, ops, out, mode, seed, steps, ddpm, candidates, no_settle, trace, report, allow_collisions, planner, models }) => {
-            let opts = editroom::model::editor::EditOptions { mode, seed, graph_steps: steps, layout_steps: steps, ddpm, candidates, settle: !no_settle, cancel: None };
+            let opts = editroom::model::editor::EditOptions { mode, seed, graph_steps: steps, layout_steps: steps, ddpm, candidates, settle: !no_settle, cancel: None, guidance: None };
             let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
             let files = EditFiles { out: &out, trace: trace.as_deref(), report: report.as_deref(), allow_collisions };
             match edit(&scene, command.as_deref(), ops.as_deref(), &files, &opts, &planner, &models) {

@@ -437,6 +437,7 @@ fn three_commands_two_undos_a_branch_a_checkout_and_a_compare() {
     h.run_steps(2);
     assert_eq!(h.state().doc().history().current_id(), 3);
     assert_eq!(h.state().doc().scene(), &scenes[3]);
+    assert!(h.state().edits().timeline.len() >= 20, "node 3's denoising trace is kept: {} steps", h.state().edits().timeline.len());
     // Compare node 3 (A) with node 4 (B): listed, and drawn as ghosts over B.
     let a_buttons: Vec<_> = h.get_all_by_label("A").collect();
     assert_eq!(a_buttons.len(), 5, "one A per node");
@@ -453,4 +454,88 @@ fn three_commands_two_undos_a_branch_a_checkout_and_a_compare() {
     assert_eq!(overlay.scene, branch, "B's room drawn normally");
     assert_eq!(overlay.ghosts.len(), 3, "A's boxes of the three objects that differ");
     assert!(h.state().doc().title().contains('●'), "an unsaved project: {}", h.state().doc().title());
+    // "again" on node 1 runs its command on node 0 with another seed: a sibling of node 1.
+    h.get_by_label("stop comparing").click();
+    h.run_steps(2);
+    h.get_all_by_label("again").next().expect("a chat node").click();
+    h.run_steps(2);
+    wait_for_job(&mut h);
+    let t = h.state().doc().history();
+    assert_eq!((t.len(), t.current_id()), (6, 5), "{}", chat_text(&h));
+    let (n1, n5) = (t.node(1).unwrap(), t.node(5).unwrap());
+    assert_eq!(n5.parent, Some(0));
+    assert_eq!(n5.info.command, n1.info.command);
+    assert_ne!(n5.info.seed, n1.info.seed);
+}
+
+#[test]
+fn settings_are_applied_stored_and_shown_in_their_window() {
+    use editroom::app::settings::{Settings, settings_file};
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    let s = Settings { variants: 1, seed: Some(42), snap_move: 0.25, layout_steps: Some(6), ..Settings::default() };
+    h.state().send(Command::ApplySettings(Box::new(s.clone())));
+    h.run_steps(2);
+    assert_eq!(h.state().view().snap_steps()[0], 0.25);
+    let stored = settings_file().expect("a config folder");
+    assert_eq!(Settings::load_from(&stored), (s.clone(), None), "written to the settings file");
+    // A fixed seed: the command's result says seed 42; six layout steps are recorded.
+    type_command(&mut h, "move the desk 20 cm back");
+    wait_for_job(&mut h);
+    assert!(chat_text(&h).contains("seed 42"), "{}", chat_text(&h));
+    let layout = h.state().edits().timeline.len();
+    assert!(layout <= 15 + 6 + 2, "{layout} steps recorded with 6 layout steps");
+    // The window opens from the Edit menu on a copy of the settings; Apply keeps them.
+    h.get_by_label("Edit").click();
+    h.run_steps(3);
+    h.get_by_label("Settings…").click();
+    h.run_steps(5);
+    assert!(h.query_by_label("Apply").is_some(), "the settings window is open");
+    h.get_by_label("Apply").click();
+    h.run_steps(2);
+    assert!(h.query_by_label("Apply").is_none(), "closed after Apply");
+    assert_eq!(Settings::load_from(&stored).0, s);
+    std::fs::remove_file(stored).unwrap();
+}
+
+#[test]
+fn a_saved_project_reopens_with_its_tree_current_node_selection_and_camera() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bedroom.editroom");
+    let mut h = harness();
+    h.state().send(Command::Edit(editroom::app::edit::Edit::Delete { id: "stool-1".into() }));
+    h.run_steps(1);
+    h.state().send(Command::Edit(editroom::app::edit::Edit::Delete { id: "wardrobe-1".into() }));
+    h.run_steps(1);
+    h.state().send(Command::Undo);
+    h.state().send(Command::Select(Some("desk-1".into())));
+    h.state().send(Command::RenameNode(2, Some("no wardrobe".into())));
+    let mut cam = *h.state().view().camera();
+    cam.yaw += 0.7;
+    cam.distance = 5.5;
+    h.state().send(Command::SetCamera(cam));
+    h.run_steps(2);
+    assert!(h.state().doc().title().contains('●'));
+    h.state().send(Command::SaveTo(path.clone()));
+    h.run_steps(2);
+    assert_eq!(h.state().doc().title(), "bedroom.editroom — EditRoom", "{}", h.state().status_line());
+    let saved = h.state().doc().history().clone();
+
+    let mut h2 = harness();
+    h2.state().send(Command::Open(Some(path.clone())));
+    h2.run_steps(3);
+    let t = h2.state().doc().history();
+    assert_eq!(t.len(), 3);
+    assert_eq!(t.current_id(), 1, "the checked-out node");
+    assert_eq!(t.node(2).unwrap().title(), "no wardrobe");
+    for (a, b) in saved.nodes().iter().zip(t.nodes()) {
+        assert_eq!((&a.scene, &a.info, a.parent), (&b.scene, &b.info, b.parent));
+    }
+    assert_eq!(h2.state().view().selection(), Some("desk-1"));
+    assert_eq!(*h2.state().view().camera(), cam, "the camera exactly");
+    assert!(!h2.state().doc().dirty());
+    // Redo from node 1 goes to node 2 as it did before the save.
+    h2.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    h2.run_steps(2);
+    assert_eq!(h2.state().doc().history().current_id(), 2);
 }

@@ -30,6 +30,8 @@ pub enum Command {
     Redo,
     /// Checks out a node of the history tree.
     Checkout(usize),
+    /// Runs a chat node's command again on its parent with another seed: a sibling.
+    Rerun(usize),
     RenameNode(usize, Option<String>),
     StarNode(usize, bool),
     /// Compares two nodes (differences listed and drawn), or stops comparing.
@@ -40,6 +42,8 @@ pub enum Command {
     Open(Option<PathBuf>),
     /// Saves the project to its file, or asks for one (`ask`: always ask, "Save project as…").
     Save { ask: bool },
+    /// Saves the project to this file (scripts and tests; the menu asks with a dialog).
+    SaveTo(PathBuf),
     /// Writes the shown scene to a scene file (asks where).
     SaveScene,
     /// Imports a model file into the catalog as an item of `category`.
@@ -53,6 +57,10 @@ pub enum Command {
     SetOverlay(Option<Overlay>),
     /// An object to highlight (a chat chip under the pointer).
     Highlight(Option<String>),
+    /// Opens the settings window.
+    ShowSettings,
+    /// New settings: stored, and applied to the planner, the editor and snapping.
+    ApplySettings(Box<super::settings::Settings>),
     /// A line for the status bar.
     Status(String),
     /// Closes the window (asks first when there are unsaved changes).

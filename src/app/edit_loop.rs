@@ -3,7 +3,7 @@
 //! revision that is no longer current is offered, not applied; a result that collides is never
 //! applied without the designer's say-so.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, VecDeque};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -15,6 +15,7 @@ use super::thumbnails::Thumbnailer;
 use super::timeline::{Overlay, Timeline};
 use super::worker::{Event, Job, JobInput, ModelRunner, PlannerSetting, Variant, Worker};
 use crate::catalog::Catalog;
+use crate::model::editor::{EditOptions, TraceStep};
 use crate::project::{NodeInfo, Origin};
 use crate::ops::conflict::{exact_numeric, is_free, WALL};
 use crate::ops::EditOp;
@@ -26,6 +27,8 @@ struct Running {
     command: String,
     /// The chat entry of the designer's message (the job's messages follow it).
     first_entry: usize,
+    /// The editor settings the job ran with, for its history node.
+    settings: String,
     source: Scene,
     ops: Vec<EditOp>,
     /// "op 2/3 · layout step 9/15", for the status bar and the status file.
@@ -42,6 +45,7 @@ struct Finished {
     command: String,
     /// The chat lines of the job, stored with the node its result becomes.
     chat: Vec<String>,
+    settings: String,
     /// The result was applied as the message was posted (a choice replaces it).
     applied: bool,
 }
@@ -53,7 +57,7 @@ impl Finished {
         info.command = Some(self.command.clone());
         info.plan = self.ops.clone();
         info.seed = seed;
-        info.settings = Some(format!("mode preserve, {} variant(s)", self.variants.len().max(1)));
+        info.settings = Some(format!("{}, {} variant(s)", self.settings, self.variants.len().max(1)));
         info
     }
 }
@@ -65,8 +69,21 @@ pub struct EditLoop {
     running: Option<Running>,
     finished: HashMap<usize, Finished>,
     next_seed: u64,
+    /// Every command uses this seed (Settings: fixed seed); else `next_seed` counts up.
+    fixed_seed: Option<u64>,
+    /// How the models edit (Settings).
+    edit: EditOptions,
+    planner: PlannerSetting,
+    wake: Arc<dyn Fn() + Send + Sync>,
     thumbnails: Thumbnailer,
+    /// The last finished edit's trace, until its result becomes a node.
+    last_trace: Option<(Scene, Vec<(usize, TraceStep)>)>,
+    /// The traces of the last few chat nodes (older ones can be recomputed from their seed).
+    traces: VecDeque<(usize, Scene, Vec<(usize, TraceStep)>)>,
 }
+
+/// Chat nodes whose denoising trace is kept in memory.
+const KEPT_TRACES: usize = 5;
 
 /// One line per op plan: "translate double_bed-1 left 0.50 m".
 fn chip(op: &EditOp) -> Chip {
@@ -98,12 +115,71 @@ impl EditLoop {
     /// The worker with the bundled models and `planner`; `note` (why a planner asked for is
     /// not used) opens the chat.
     pub fn new(wake: Arc<dyn Fn() + Send + Sync>, planner: PlannerSetting, note: Option<String>) -> EditLoop {
-        let runner = Box::new(ModelRunner::with_planner(crate::model::bundle::models_dir(), planner));
+        let runner = Box::new(ModelRunner::with_planner(crate::model::bundle::models_dir(), planner.clone()));
         let mut chat = ChatPanel::default();
         if let Some(n) = note {
             chat.push(Entry::Error(n));
         }
-        EditLoop { worker: Worker::spawn(runner, wake.clone()), chat, timeline: Timeline::default(), running: None, finished: HashMap::new(), next_seed: 1, thumbnails: Thumbnailer::spawn(wake) }
+        let seed = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs() % 100_000).unwrap_or(1);
+        EditLoop {
+            worker: Worker::spawn(runner, wake.clone()),
+            chat,
+            timeline: Timeline::default(),
+            running: None,
+            finished: HashMap::new(),
+            next_seed: seed,
+            fixed_seed: None,
+            edit: EditOptions::default(),
+            planner,
+            wake: wake.clone(),
+            thumbnails: Thumbnailer::spawn(wake),
+            last_trace: None,
+            traces: VecDeque::new(),
+        }
+    }
+
+    /// The result of the last edit became history node `node`: keep its trace with it.
+    pub fn keep_trace(&mut self, node: usize) {
+        if let Some((source, steps)) = self.last_trace.take() {
+            self.traces.retain(|(n, ..)| *n != node);
+            self.traces.push_back((node, source, steps));
+            while self.traces.len() > KEPT_TRACES {
+                self.traces.pop_front();
+            }
+        }
+    }
+
+    /// The timeline shows node `node`'s trace when it is kept, else nothing.
+    pub fn show_trace_of(&mut self, node: usize) {
+        if self.busy() {
+            return;
+        }
+        match self.traces.iter().find(|(n, ..)| *n == node) {
+            Some((_, source, steps)) => self.timeline.load(source.clone(), steps.clone()),
+            None => self.timeline.abandon(),
+        }
+    }
+
+    /// The planner the worker asks.
+    pub fn planner(&self) -> &PlannerSetting {
+        &self.planner
+    }
+
+    /// Takes the settings that concern the editing loop. A new planner starts a new worker
+    /// (the models load again at its first job); it waits while a job runs.
+    pub fn configure(&mut self, s: &super::settings::Settings, planner: PlannerSetting) -> Result<(), String> {
+        if planner != self.planner {
+            if self.busy() {
+                return Err("the planner changes once the running edit is done".into());
+            }
+            let runner = Box::new(ModelRunner::with_planner(crate::model::bundle::models_dir(), planner.clone()));
+            self.worker = Worker::spawn(runner, self.wake.clone());
+            self.planner = planner;
+        }
+        self.edit = s.edit_options();
+        self.fixed_seed = s.seed;
+        self.chat.variants = s.variants;
+        Ok(())
     }
 
     /// What the 3D view should show over the scene: the variant card under the pointer, else
@@ -142,21 +218,38 @@ impl EditLoop {
         self.worker.cancel();
     }
 
+    /// Runs `command` again on the checked-out node with a seed other than `seed`.
+    pub fn rerun(&mut self, doc: &Document, view: &ViewState, command: String, seed: Option<u64>) {
+        if self.busy() {
+            self.chat.push(Entry::Error("an edit is running; re-run it when it is done".into()));
+            return;
+        }
+        if seed == Some(self.fixed_seed.unwrap_or(self.next_seed)) {
+            self.next_seed += 1;
+            self.fixed_seed = self.fixed_seed.map(|s| s.wrapping_add(1));
+        }
+        self.chat.push(Entry::User(command.clone()));
+        self.submit(doc, view, command);
+    }
+
     fn submit(&mut self, doc: &Document, view: &ViewState, command: String) {
         let job = Job {
             id: 0,
             revision: doc.revision(),
             scene: doc.committed().clone(),
             input: JobInput::Command { text: command.clone(), selection: view.selection().map(str::to_string) },
-            seed: self.next_seed,
+            seed: self.fixed_seed.unwrap_or(self.next_seed),
             variants: self.chat.variants.clamp(1, 4),
+            edit: self.edit.clone(),
         };
         self.next_seed += 1;
         let source = job.scene.clone();
         match self.worker.submit(job) {
             Ok(id) => {
                 let first_entry = self.chat.entries().len().saturating_sub(1);
-                self.running = Some(Running { id, command, first_entry, source, ops: Vec::new(), stage: "planning", step: 0, total: 0 });
+                let e = &self.edit;
+                let settings = format!("mode {:?}, graph steps {:?}, layout steps {:?}, candidates {}, guidance {:?}", e.mode, e.graph_steps, e.layout_steps, e.candidates, e.guidance);
+                self.running = Some(Running { id, command, first_entry, settings, source, ops: Vec::new(), stage: "planning", step: 0, total: 0 });
                 self.chat.working("planning…".into(), None);
             }
             Err(e) => {
@@ -244,6 +337,7 @@ impl EditLoop {
         self.chat.end_working();
         let Some(first) = variants.first() else { return };
         self.timeline.finish(first.trace.clone());
+        self.last_trace = Some((r.source.clone(), first.trace.clone()));
         let current = revision == doc.revision() && !doc.previewing();
         let footer = format!("{:.2} s · seed {}{}", ms / 1e3, first.seed, if variants.len() > 1 { format!(" · {} variants", variants.len()) } else { String::new() });
         let (lines, choices, cards) = if variants.len() > 1 { offer_variants(&variants, current) } else { offer_result(&r, first, current) };
@@ -255,7 +349,7 @@ impl EditLoop {
         }
         let chat = self.chat.entries()[r.first_entry.min(i)..].iter().map(Entry::text).collect();
         let applied = current && variants.len() == 1 && first.feasible();
-        let f = Finished { source: r.source, ops: r.ops, command: r.command, chat, applied, variants };
+        let f = Finished { source: r.source, ops: r.ops, command: r.command, chat, settings: r.settings, applied, variants };
         if applied {
             let v = &f.variants[0];
             let select = v.changed.iter().flatten().last().cloned();

@@ -83,6 +83,9 @@ impl HistoryPanel {
             } else if r.clicked() {
                 tx.send(Command::Checkout(id));
             }
+            if n.info.command.is_some() && ui.small_button("again").on_hover_text("run this command again on its parent with another seed (a sibling)").clicked() {
+                tx.send(Command::Rerun(id));
+            }
             ui.selectable_value(&mut self.a, Some(id), "A").on_hover_text("compare from this node");
             ui.selectable_value(&mut self.b, Some(id), "B").on_hover_text("compare to this node");
         });

@@ -64,8 +64,13 @@ fn edit_menu(ui: &mut egui::Ui, doc: &Document, view: &ViewState, tx: &CommandSe
         tx.send(Command::Edit(Edit::Delete { id: sel.unwrap_or_default() }));
     }
     let mut snap = view.snap();
-    if ui.checkbox(&mut snap, "Snap to grid and 15°  (G)").changed() {
+    if ui.checkbox(&mut snap, "Snap to the grid and angle steps  (G)").changed() {
         tx.send(Command::SetSnap(snap));
+    }
+    ui.separator();
+    if ui.button("Settings…").clicked() {
+        ui.close();
+        tx.send(Command::ShowSettings);
     }
 }
 

@@ -16,6 +16,8 @@ pub mod history_panel;
 pub mod inspector;
 pub mod menu;
 pub mod recent;
+pub mod settings;
+pub mod settings_window;
 pub mod status;
 pub mod thumbnails;
 pub mod timeline;
@@ -69,6 +71,8 @@ pub struct EditRoomApp {
     /// The chat, the worker and the timeline.
     edits: edit_loop::EditLoop,
     history_panel: history_panel::HistoryPanel,
+    settings: settings::Settings,
+    settings_window: settings_window::SettingsWindow,
     /// What the left panel shows.
     tab: Tab,
     /// The document's change count at the last recovery write, and when that was.
@@ -111,15 +115,18 @@ pub enum Startup {
 }
 
 impl EditRoomApp {
-    /// Builds the app with the planner the environment names (the offline rules planner by
-    /// default); installs the renderer when the context runs on wgpu.
+    /// Builds the app with the stored settings and the planner they and the environment name
+    /// (the offline rules planner by default); installs the renderer when the context runs on
+    /// wgpu.
     pub fn new(cc: &eframe::CreationContext<'_>, startup: Startup, catalog: Arc<Catalog>) -> EditRoomApp {
-        let (planner, note) = worker::PlannerSetting::from_env();
-        EditRoomApp::with_planner(cc, startup, catalog, planner, note)
+        let (s, warning) = settings::Settings::load();
+        let (planner, note) = s.planner(&|k| std::env::var(k).ok());
+        EditRoomApp::with_planner(cc, startup, catalog, planner, note.or(warning))
     }
 
     /// [`new`](Self::new) with a given planner; `note` opens the chat (why a planner is not used).
     pub fn with_planner(cc: &eframe::CreationContext<'_>, startup: Startup, catalog: Arc<Catalog>, planner: worker::PlannerSetting, note: Option<String>) -> EditRoomApp {
+        let (stored, _) = settings::Settings::load();
         let mut software = false;
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             // 4× MSAA on a GPU; none on a software rasterizer, where it costs more than the rest.
@@ -156,6 +163,8 @@ impl EditRoomApp {
             // still gets its frames at once.
             edits: edit_loop::EditLoop::new(Arc::new(move || ctx.request_repaint_after(WORKER_REDRAW)), planner, note),
             history_panel: history_panel::HistoryPanel::default(),
+            settings: settings::Settings::default(),
+            settings_window: settings_window::SettingsWindow::default(),
             tab: Tab::Inspector,
             autosaved: Some(0),
             last_autosave: std::time::Instant::now(),
@@ -169,6 +178,7 @@ impl EditRoomApp {
             frame_ms: 0.0,
             continuous: std::env::var("EDITROOM_CONTINUOUS_REPAINT").is_ok_and(|v| v == "1"),
         };
+        app.apply_settings(stored, false);
         let offers = crate::project::recovery::offers();
         match startup {
             Startup::File(p) => app.open_file(&p),
@@ -236,6 +246,9 @@ impl EditRoomApp {
             Command::Save { ask } => {
                 self.save(ask);
             }
+            Command::SaveTo(p) => {
+                self.save_to(&p);
+            }
             Command::SaveScene => self.save_scene(),
             Command::ImportModel { path, category } => match catalog_panel::import_file(&mut self.catalog, &path, category) {
                 Ok(id) => {
@@ -246,6 +259,9 @@ impl EditRoomApp {
             },
             Command::Quit => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
             Command::Status(s) => self.status_line = s,
+            Command::ShowSettings => self.settings_window.show(&self.settings),
+            Command::Rerun(id) => self.rerun(id),
+            Command::ApplySettings(s) => self.apply_settings(*s, true),
             c => {
                 if !self.handle_view(&c) {
                     self.handle_edit(c);
@@ -300,10 +316,13 @@ impl EditRoomApp {
                 if replacing && self.doc.history().undo_label() == Some(info.label.as_str()) {
                     self.doc.undo();
                 }
-                let label = info.label.clone();
+                let (label, from_chat) = (info.label.clone(), info.origin == crate::project::Origin::Chat);
                 self.doc.apply_scene(scene, info, chat).then(|| {
                     if select.is_some() {
                         self.view.select(select, self.doc.scene());
+                    }
+                    if from_chat {
+                        self.edits.keep_trace(self.doc.history().current_id());
                     }
                     label
                 })
@@ -363,7 +382,10 @@ impl EditRoomApp {
         self.view.select(selection, self.doc.scene());
         self.view.set_compare(None);
         match camera {
-            Some(c) => self.view.set_camera(c),
+            Some(c) => {
+                self.view.set_camera(c);
+                self.viewport.keep_camera();
+            }
             None => self.viewport.show_preset(ViewPreset::Iso),
         }
         self.edits.show_branch(self.doc.history().branch_chat());
@@ -383,11 +405,16 @@ impl EditRoomApp {
             self.status_line = format!("not saved: {NO_DIALOG}");
             return false;
         };
+        self.save_to(&p)
+    }
+
+    /// Writes the project, with the selection and the camera, to `p` (atomically).
+    fn save_to(&mut self, p: &Path) -> bool {
         let project = self.doc.to_project(self.view.selection(), *self.view.camera());
-        match self.doc.save_project(&p, &project) {
+        match self.doc.save_project(p, &project) {
             Ok(()) => {
                 self.status_line = format!("saved {}", p.display());
-                self.recent.remember(&p);
+                self.recent.remember(p);
                 true
             }
             Err(e) => {
@@ -473,10 +500,10 @@ impl EditRoomApp {
     }
 
     /// What the 3D view shows of the denoising: every scrubbed step at once; live steps at
-    /// most every `LIVE_REDRAW_S` on a software rasterizer, where one 3D frame costs ~0.1 s
+    /// most every `LIVE_REDRAW_S` (twice a second) on a software rasterizer, where one 3D frame costs ~0.1 s
     /// and the UI must keep its frame rate (steps in between are skipped).
     fn update_overlay(&mut self) {
-        const LIVE_REDRAW_S: f32 = 0.25;
+        const LIVE_REDRAW_S: f32 = 0.5;
         let live = self.edits.busy();
         let due = self.last_overlay.elapsed().as_secs_f32() >= LIVE_REDRAW_S;
         if !live || !self.view.software_renderer() || due {
@@ -536,6 +563,41 @@ impl EditRoomApp {
             ui_ms: self.frame_ms.round() as u32,
             focus,
         }
+    }
+
+    /// Checks out a chat node's parent and runs its command again there: the result is a
+    /// sibling of the node.
+    fn rerun(&mut self, id: usize) {
+        let Some(n) = self.doc.history().node(id) else { return };
+        let (Some(parent), Some(command), seed) = (n.parent, n.info.command.clone(), n.info.seed) else { return };
+        if self.edits.busy() {
+            self.status_line = "an edit is running".into();
+            return;
+        }
+        self.doc.cancel_preview();
+        self.doc.checkout(parent);
+        self.follow_branch();
+        self.edits.rerun(&self.doc, &self.view, command, seed);
+    }
+
+    /// Takes new settings: the editing loop's (planner, editor, variants, seed) and snapping;
+    /// `store`: also write them to the settings file.
+    fn apply_settings(&mut self, s: settings::Settings, store: bool) {
+        let (planner, note) = s.planner(&|k| std::env::var(k).ok());
+        let keep_planner = !store;
+        let planner = if keep_planner { self.edits.planner().clone() } else { planner };
+        if let Err(e) = self.edits.configure(&s, planner) {
+            self.status_line = e;
+        }
+        self.view.set_snap_steps([s.snap_move, s.snap_angle, s.snap_scale]);
+        if store {
+            self.status_line = match settings::settings_file().map(|p| s.save(&p)) {
+                Some(Ok(())) => note.unwrap_or_else(|| "settings saved".into()),
+                Some(Err(e)) => format!("settings not saved: {e}"),
+                None => "settings not saved: no config folder (set EDITROOM_CONFIG_DIR or HOME)".into(),
+            };
+        }
+        self.settings = s;
     }
 
     /// Restores a recovery file as the document (unsaved: it has no project file yet).
@@ -606,6 +668,7 @@ impl EditRoomApp {
         let now = (t.current_id(), t.len());
         if now.0 != self.last_node.0 && now.1 == self.last_node.1 {
             self.edits.show_branch(t.branch_chat());
+            self.edits.show_trace_of(now.0);
         }
         self.last_node = now;
     }
@@ -684,6 +747,7 @@ impl eframe::App for EditRoomApp {
         self.panels(ui, triangles);
         self.confirm_dialog(&ctx);
         self.recovery_dialog(&ctx);
+        self.settings_window.ui(&ctx, &self.tx);
         if self.handle_commands(&ctx) {
             // Show what the commands changed.
             ctx.request_repaint();

@@ -115,6 +115,12 @@ impl Timeline {
         self.pos = self.steps.len().saturating_sub(1);
     }
 
+    /// A kept trace of an earlier edit (its history node was checked out), ready to scrub.
+    pub fn load(&mut self, source: Scene, steps: Vec<(usize, TraceStep)>) {
+        let pos = steps.len().saturating_sub(1);
+        *self = Timeline { source: Some(source), steps, pos, ..Default::default() };
+    }
+
     /// The job failed or was cancelled: nothing to show.
     pub fn abandon(&mut self) {
         *self = Timeline::default();

@@ -16,6 +16,7 @@ pub struct ViewState {
     highlight: Option<String>,
     software_renderer: bool,
     compare: Option<(usize, usize)>,
+    snap_steps: [f32; 3],
 }
 
 impl ViewState {
@@ -29,6 +30,7 @@ impl ViewState {
             highlight: None,
             software_renderer,
             compare: None,
+            snap_steps: [0.1, 15.0, 0.05],
         }
     }
 
@@ -72,6 +74,15 @@ impl ViewState {
     /// The 3D view runs on a software rasterizer (draw less, at lower resolution while dragging).
     pub fn software_renderer(&self) -> bool {
         self.software_renderer
+    }
+
+    /// What drags snap to: metres, degrees, scale fraction.
+    pub fn snap_steps(&self) -> [f32; 3] {
+        self.snap_steps
+    }
+
+    pub(super) fn set_snap_steps(&mut self, s: [f32; 3]) {
+        self.snap_steps = s;
     }
 
     /// The history nodes being compared (A, B).

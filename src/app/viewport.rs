@@ -5,7 +5,8 @@
 //! * click: select (ray picking against meshes, then boxes); click on nothing: deselect
 //! * double-click: focus the camera on the object
 //! * left-drag an object: move it on the floor; Shift+drag or the round handle: rotate;
-//!   Ctrl+drag or the square handle: scale. Snapping (10 cm, 15°, 5 %) is on unless toggled;
+//!   Ctrl+drag or the square handle: scale. Snapping (10 cm, 15°, 5 % unless the settings say
+//!   otherwise) is on unless toggled;
 //!   holding Alt inverts it for one drag. Each completed drag is one undo step.
 
 use std::sync::Arc;
@@ -24,9 +25,6 @@ use crate::render::pick::{self, Hit, Ray};
 use crate::render::{FrameInput, OrbitCamera, ViewPreset};
 use crate::scene::{Object, Scene};
 
-const MOVE_SNAP: f32 = 0.1;
-const ANGLE_SNAP: f32 = 15.0;
-const SCALE_SNAP: f32 = 0.05;
 const HANDLE_RADIUS: f32 = 9.0;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,6 +101,11 @@ impl Viewport {
     /// Applies `v` to the camera on the next frame (when the aspect ratio is known).
     pub fn show_preset(&mut self, v: ViewPreset) {
         self.pending_view = Some(v);
+    }
+
+    /// Keeps the camera as it is (a project opened with its own camera).
+    pub fn keep_camera(&mut self) {
+        self.pending_view = None;
     }
 
     /// The object under a screen position (meshes first, then boxes).
@@ -311,14 +314,15 @@ impl Viewport {
             _ => o.bottom().max(0.0),
         };
         let Some(p) = self.ray_at(camera, pos).and_then(|r| pick::ray_plane_y(&r, floor_y)) else { return };
+        let [move_snap, angle_snap, scale_snap] = f.view.snap_steps();
         let mut s = f.doc.committed().clone();
         let Some(x) = s.get_mut(id) else { return };
         match drag.kind {
             DragKind::Move { offset, .. } => {
                 let (mut px, mut pz) = (p.x + offset[0], p.z + offset[1]);
                 if snap {
-                    px = (px / MOVE_SNAP).round() * MOVE_SNAP;
-                    pz = (pz / MOVE_SNAP).round() * MOVE_SNAP;
+                    px = (px / move_snap).round() * move_snap;
+                    pz = (pz / move_snap).round() * move_snap;
                 }
                 x.position[0] = px;
                 x.position[2] = pz;
@@ -326,14 +330,14 @@ impl Viewport {
             DragKind::Rotate { start_angle, start_yaw } => {
                 let mut yaw = start_yaw + (angle_around(o, p) - start_angle);
                 if snap {
-                    yaw = (yaw / ANGLE_SNAP).round() * ANGLE_SNAP;
+                    yaw = (yaw / angle_snap).round() * angle_snap;
                 }
                 x.yaw = wrap_degrees(yaw);
             }
             DragKind::Scale { start_dist, start_size, bottom } => {
                 let mut k = (dist_xz(o, p) / start_dist).clamp(0.2, 5.0);
                 if snap {
-                    k = ((k / SCALE_SNAP).round() * SCALE_SNAP).max(SCALE_SNAP);
+                    k = ((k / scale_snap).round() * scale_snap).max(scale_snap);
                 }
                 x.size = start_size.map(|v| v * k);
                 // Floor-standing things stay on the floor; lamps keep their top.

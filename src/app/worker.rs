@@ -28,19 +28,6 @@ pub enum PlannerSetting {
 }
 
 impl PlannerSetting {
-    /// `EDITROOM_PLANNER=llm` asks the server the environment names (`EDITROOM_LLM_URL`, …);
-    /// anything else is the rules planner. The note says why an LLM asked for is not used.
-    pub fn from_env() -> (PlannerSetting, Option<String>) {
-        let wanted = std::env::var("EDITROOM_PLANNER").unwrap_or_default();
-        if !matches!(wanted.trim().to_ascii_lowercase().as_str(), "llm" | "openai") {
-            return (PlannerSetting::Rules, None);
-        }
-        match LlmSettings::from_env() {
-            Some(s) => (PlannerSetting::Llm(s), None),
-            None => (PlannerSetting::Rules, Some("EDITROOM_PLANNER=llm but no server is set (EDITROOM_LLM_URL); using the offline rules planner".into())),
-        }
-    }
-
     /// How the chat names the planner that answered `plan`.
     pub fn label(&self, plan: &crate::planner::Plan) -> String {
         match self {
@@ -73,8 +60,11 @@ pub struct Job {
     pub scene: Scene,
     pub input: JobInput,
     pub seed: u64,
-    /// Seeds `seed, seed + 1, …`: that many results to choose from (1–4).
+    /// Seeds `seed, seed + 1000, …`: that many results to choose from (1–4).
     pub variants: usize,
+    /// How the models edit (mode, steps, guidance, candidates); the seed and the cancel flag
+    /// are the job's own.
+    pub edit: EditOptions,
 }
 
 /// One result of a job: the edited scene, per op its report and changed id, and the trace of
@@ -208,7 +198,7 @@ impl Runner for ModelRunner {
         let mut results = Vec::with_capacity(variants);
         for v in 0..variants {
             let seed = job.seed.wrapping_add(v as u64 * 1000);
-            let opts = EditOptions { seed, cancel: Some(flag.clone()), ..Default::default() };
+            let opts = EditOptions { seed, cancel: Some(flag.clone()), ..job.edit.clone() };
             let n = ops.len();
             let outcomes = models.edit_all(&job.scene, &ops, &opts, &mut |p| {
                 if cancel.load(Ordering::Relaxed) {
@@ -341,7 +331,7 @@ mod tests {
     }
 
     fn job(input: JobInput) -> Job {
-        Job { id: 0, revision: 7, scene: bedroom(), input, seed: 3, variants: 1 }
+        Job { id: 0, revision: 7, scene: bedroom(), input, seed: 3, variants: 1, edit: EditOptions::default() }
     }
 
     /// Events of job `id` until its final one (bounded wait).

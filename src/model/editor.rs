@@ -88,6 +88,17 @@ pub struct EditOptions {
     /// Set from another thread to stop the edit within one denoising step (the edit then
     /// fails with "cancelled" and changes nothing).
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Classifier-free guidance scales instead of the models' defaults.
+    pub guidance: Option<Guidance>,
+}
+
+/// Classifier-free guidance scales: the graph model's text and source conditions, the layout
+/// model's condition (the models' defaults are 1.5, 2.0 and 1.2).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Guidance {
+    pub text: f32,
+    pub source: f32,
+    pub layout: f32,
 }
 
 /// The message of an edit stopped through `EditOptions::cancel`.
@@ -107,7 +118,7 @@ pub const SETTLE_MAX_SHIFT: f32 = 0.25;
 
 impl Default for EditOptions {
     fn default() -> Self {
-        EditOptions { mode: EditMode::Preserve, seed: 0, graph_steps: None, layout_steps: None, ddpm: false, candidates: 4, settle: true, cancel: None }
+        EditOptions { mode: EditMode::Preserve, seed: 0, graph_steps: None, layout_steps: None, ddpm: false, candidates: 4, settle: true, cancel: None, guidance: None }
     }
 }
 
@@ -384,7 +395,10 @@ impl RoomEditor {
         let gcfg = self.graph.config();
         let dev = Device::Cpu;
         let source = GraphTensors::from_slots(&vec![inputs.src_graph.clone(); rc], &dev)?;
-        let gopts = GraphSampleOptions { steps: opts.graph_steps.unwrap_or(gcfg.graph_sample_steps).clamp(1, gcfg.graph_steps), ..GraphSampleOptions::from_config(gcfg) };
+        let mut gopts = GraphSampleOptions { steps: opts.graph_steps.unwrap_or(gcfg.graph_sample_steps).clamp(1, gcfg.graph_steps), ..GraphSampleOptions::from_config(gcfg) };
+        if let Some(g) = opts.guidance {
+            (gopts.text_guidance, gopts.source_guidance) = (g.text, g.source);
+        }
         let gcond = self.condition(&self.graph_tok, gcfg.op_conditioning, &inputs.text, &inputs.gopv, &inputs.flags, rc)?;
         let keep_b = vec![inputs.keep.clone(); rc];
         let mut reports = Vec::new();
@@ -426,11 +440,14 @@ impl RoomEditor {
         let target = GraphTensors::from_slots(graphs, &dev)?;
         let (dims, values): (Vec<_>, Vec<_>) = graphs.iter().zip(pins).map(|(g, p)| self.layout_hold(inputs, opts.mode, g, p)).unzip();
         let values = boxes_tensor(&values, &dev)?;
-        let lopts = LayoutSampleOptions {
+        let mut lopts = LayoutSampleOptions {
             steps: opts.layout_steps.unwrap_or(lcfg.layout_sample_steps).clamp(1, lcfg.layout_train_steps),
             sampler: if opts.ddpm { LayoutSamplerKind::Ddpm } else { LayoutSamplerKind::Ddim },
             ..LayoutSampleOptions::from_config(lcfg)
         };
+        if let Some(g) = opts.guidance {
+            lopts.guidance = g.layout;
+        }
         let lcond = self.condition(&self.layout_tok, lcfg.op_conditioning, &inputs.text, &inputs.lopv, &inputs.flags, rc)?;
         let mut reports = Vec::new();
         let mode = LayoutMode::Inpaint { dims: &dims, values: &values };
