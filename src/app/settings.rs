@@ -97,6 +97,9 @@ impl Settings {
             },
             Err(e) => return warn(e.to_string()),
         };
+        if !text.trim_start().starts_with('{') {
+            return warn("not a JSON object".into());
+        }
         match serde_json::from_str::<Settings>(&text) {
             Ok(s) if s.format != FORMAT => warn(format!("format is \"{}\", expected \"{FORMAT}\"", s.format)),
             Ok(s) => match s.check() {

@@ -148,8 +148,10 @@ mod tests {
         assert!(s16 * 10 < s32 * 6, "f16 file is about half: {s16} vs {s32}");
         let (m4, _) = load(dir.path(), "g16", &dev, |vb, c: &EditorConfig| GraphDiffusion::new(vb, c)).unwrap();
         let got = graph_out(&m4, &cfg);
+        // Relative to the outputs' scale: the weights are random, and so is the size of the logits.
         let max = want.iter().zip(&got).map(|(a, b)| (a - b).abs()).fold(0f32, f32::max);
-        assert!(max < 0.05, "f16 round trip drifts by {max}");
+        let scale = want.iter().map(|a| a.abs()).fold(1f32, f32::max);
+        assert!(max < 0.01 * scale, "f16 round trip drifts by {max} (outputs up to {scale})");
         // f16 → f32 → f16 → f32 is exact: loading the f16 file again gives the same model.
         let (m5, _) = load(dir.path(), "g16", &dev, |vb, c: &EditorConfig| GraphDiffusion::new(vb, c)).unwrap();
         assert_eq!(graph_out(&m5, &cfg), got);
