@@ -453,6 +453,9 @@ fn three_commands_two_undos_a_branch_a_checkout_and_a_compare() {
     let overlay = h.state().view().overlay().cloned().expect("the comparison is drawn");
     assert_eq!(overlay.scene, branch, "B's room drawn normally");
     assert_eq!(overlay.ghosts.len(), 3, "A's boxes of the three objects that differ");
+    if let Some(dir) = std::env::var_os("EDITROOM_TEST_SHOTS") {
+        h.render().unwrap().save(std::path::Path::new(&dir).join("app-history-compare.png")).unwrap();
+    }
     assert!(h.state().doc().title().contains('●'), "an unsaved project: {}", h.state().doc().title());
     // "again" on node 1 runs its command on node 0 with another seed: a sibling of node 1.
     h.get_by_label("stop comparing").click();

@@ -234,7 +234,8 @@ impl Viewport {
         };
         // On a software rasterizer, drags and denoising steps (translucent boxes) render at half
         // resolution (4× fewer pixels); the full picture returns when the drag or edit ends.
-        let reduced = f.view.software_renderer() && (self.drag.is_some() || overlay.is_some());
+        let denoising = overlay.is_some() && f.view.compare().is_none();
+        let reduced = f.view.software_renderer() && (self.drag.is_some() || denoising);
         let scale = if reduced { 0.5 } else { 1.0 } * self.pixels_per_point;
         let size = [(rect.width() * scale).round().max(1.0) as u32, (rect.height() * scale).round().max(1.0) as u32];
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, SceneCallback { input, catalog: f.catalog.clone(), size }));
