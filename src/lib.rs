@@ -4,6 +4,7 @@
 //! benchmarks drive it headless.
 
 pub mod atomic_file;
+pub mod read_file;
 pub mod scene;
 pub mod ops;
 pub mod report;

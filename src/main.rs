@@ -507,7 +507,7 @@ fn load_ops(s: &scene::Scene, command: Option<&str>, ops_file: Option<&std::path
             Ok(plan.ops)
         }
         (None, Some(f)) => {
-            let text = std::fs::read_to_string(f).map_err(|e| anyhow::anyhow!("{}: {e}", f.display()))?;
+            let text = editroom::read_file::read_text(f, 1024 * 1024)?;
             editroom::ops::parse_ops(&text).map_err(|e| anyhow::anyhow!("{}: {e}", f.display()))
         }
         (None, None) => anyhow::bail!("give --command or --ops"),

@@ -200,3 +200,53 @@ fn cli_check_and_graph_on_demo_rooms() {
     assert!(edges.iter().any(|e| e["subject"] == "double_bed-1" && e["relation"] == "below" && e["object"] == "pendant_lamp-1"));
     assert!(edges.iter().any(|e| e["subject"] == "nightstand-1" && e["relation"] == "left of" && e["object"] == "double_bed-1"));
 }
+
+/// Runs the CLI with a deadline: a command that blocks (on a FIFO, say) fails the test.
+fn cli_within(args: &[&str], seconds: u64) -> std::process::Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_editroom")).args(args).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(seconds);
+    while child.try_wait().unwrap().is_none() {
+        if std::time::Instant::now() > deadline {
+            child.kill().unwrap();
+            panic!("editroom {args:?} did not finish in {seconds} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn special_files_duplicate_keys_a_bom_and_control_characters() {
+    let dir = tempfile::tempdir().unwrap();
+    // A FIFO, a device and a folder are refused at once, each error said once.
+    let fifo = dir.path().join("pipe.room.json");
+    let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+    // SAFETY: a valid NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+    for (path, want) in [(fifo.to_str().unwrap(), "not a regular file (a FIFO)"), ("/dev/zero", "not a regular file (a device)"), (dir.path().to_str().unwrap(), "not a regular file (a directory)")] {
+        for cmd in ["check", "graph"] {
+            let out = cli_within(&[cmd, path], 20);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(1), "{cmd} {path}: {err}");
+            assert!(err.contains(want) && err.matches(want).count() == 1, "{cmd} {path}: {err}");
+        }
+    }
+    let out = cli_within(&["check", dir.path().join("missing.room.json").to_str().unwrap()], 20);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("No such file or directory").count(), 1, "the I/O error once: {err}");
+    // A second "objects" key would empty the room: refused.
+    let text = good().to_string();
+    let dup = text.replacen("\"objects\":", "\"objects\": [], \"objects\":", 1);
+    let e = scene::from_json_str(&dup).unwrap_err().to_string();
+    assert!(e.contains("the key \"objects\" appears twice in one object"), "{e}");
+    let op_dup = r#"{"op":"remove","target":"a-1","target":"b-1"}"#;
+    assert!(editroom::ops::parse_ops(op_dup).unwrap_err().contains("appears twice"));
+    // A byte-order mark is fine.
+    let bom = dir.path().join("bom.room.json");
+    std::fs::write(&bom, format!("\u{feff}{text}")).unwrap();
+    assert_eq!(scene::load(&bom).unwrap().objects.len(), 2);
+    // An ANSI escape in an id is refused (it would be echoed to the terminal).
+    let (path, message) = error_of(|v| v["objects"][0]["id"] = json!("bed\u{1b}[31m-1"));
+    assert_eq!(path, "$.objects[0].id");
+    assert!(message.contains("must be printable") && message.contains("U+001B"), "{message}");
+}

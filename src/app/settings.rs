@@ -88,17 +88,15 @@ impl Settings {
 
     pub fn load_from(path: &Path) -> (Settings, Option<String>) {
         let warn = |e: String| (Settings::default(), Some(format!("{}: {e}; using the default settings", path.display())));
-        let text = match std::fs::metadata(path) {
-            Ok(m) if !m.is_file() => return warn("not a regular file".into()),
-            Ok(m) if m.len() > 1024 * 1024 => return warn("larger than 1 MB".into()),
-            Ok(_) => match std::fs::read_to_string(path) {
-                Ok(t) => t,
-                Err(e) => return warn(e.to_string()),
-            },
-            Err(e) => return warn(e.to_string()),
+        let text = match crate::read_file::read_text(path, 1024 * 1024) {
+            Ok(t) => t,
+            Err(e) => return (Settings::default(), Some(format!("{e}; using the default settings"))),
         };
         if !text.trim_start().starts_with('{') {
             return warn("not a JSON object".into());
+        }
+        if let Err(e) = crate::scene::io::unique_keys(&text) {
+            return warn(e);
         }
         match serde_json::from_str::<Settings>(&text) {
             Ok(s) if s.format != FORMAT => warn(format!("format is \"{}\", expected \"{FORMAT}\"", s.format)),

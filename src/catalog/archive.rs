@@ -38,8 +38,11 @@ pub struct ZipSource {
 
 impl ZipSource {
     pub fn open(path: &Path, limits: &Limits) -> Result<ZipSource, ImportError> {
-        let io = |source| ImportError::Io { path: path.to_path_buf(), source };
+        let io = |e: std::io::Error| ImportError::Io { path: path.to_path_buf(), message: e.to_string() };
         let meta = std::fs::metadata(path).map_err(io)?;
+        if !meta.is_file() {
+            return Err(ImportError::Io { path: path.to_path_buf(), message: "not a regular file".into() });
+        }
         if meta.len() > limits.max_file_bytes {
             return Err(ImportError::TooLarge {
                 what: path.display().to_string(),
@@ -173,7 +176,7 @@ impl FileSource for DirSource {
     fn read(&self, path: &str) -> Result<Vec<u8>, ImportError> {
         let full = join_confined(&self.root, path)?;
         // A symlink could still point outside; resolve and re-check.
-        let canon_root = self.root.canonicalize().map_err(|source| ImportError::Io { path: self.root.clone(), source })?;
+        let canon_root = self.root.canonicalize().map_err(|e| ImportError::Io { path: self.root.clone(), message: e.to_string() })?;
         let canon = full.canonicalize().map_err(|_| ImportError::Missing(full.display().to_string()))?;
         if !canon.starts_with(&canon_root) {
             return Err(ImportError::UnsafePath(path.to_string()));

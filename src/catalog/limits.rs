@@ -54,8 +54,9 @@ impl Default for Limits {
 /// Why a furniture file could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum ImportError {
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    /// The I/O error as text (not a source: an error chain would print it twice).
+    #[error("{path}: {message}")]
+    Io { path: PathBuf, message: String },
     #[error("{what} is {size} bytes, over the {limit}-byte limit")]
     TooLarge { what: String, size: u64, limit: u64 },
     #[error("{what}: {count} is over the limit of {limit}")]
@@ -129,16 +130,12 @@ pub fn join_confined(root: &Path, confined: &str) -> Result<PathBuf, ImportError
 
 /// Reads a whole file, refusing files over `limit` bytes (checked while reading too).
 pub fn read_file_capped(path: &Path, limit: u64) -> Result<Vec<u8>, ImportError> {
-    use std::io::Read;
-    let io = |source| ImportError::Io { path: path.to_path_buf(), source };
-    let f = std::fs::File::open(path).map_err(io)?;
-    let mut bytes = Vec::new();
-    f.take(limit + 1).read_to_end(&mut bytes).map_err(io)?;
-    if bytes.len() as u64 > limit {
-        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(bytes.len() as u64);
-        return Err(ImportError::TooLarge { what: path.display().to_string(), size, limit });
-    }
-    Ok(bytes)
+    use crate::read_file::ReadError;
+    crate::read_file::read_regular(path, limit).map_err(|e| match e {
+        ReadError::TooLarge { path, size, limit } => ImportError::TooLarge { what: path.display().to_string(), size, limit },
+        ReadError::NotRegular { path, kind } => ImportError::Io { path, message: format!("not a regular file ({kind})") },
+        ReadError::Io { path, message } => ImportError::Io { path, message },
+    })
 }
 
 #[cfg(test)]

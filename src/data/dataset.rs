@@ -219,7 +219,8 @@ pub fn generate(
 /// Reads a folder's `dataset.json`.
 pub fn read_manifest(dir: &Path) -> Result<Manifest, DataError> {
     let path = dir.join(MANIFEST_FILE);
-    let text = std::fs::read_to_string(&path).map_err(|e| DataError::io(&path, e))?;
+    // A manifest is a few kB; a FIFO or device in its place is refused, not waited on.
+    let text = crate::read_file::read_text(&path, 16 * 1024 * 1024).map_err(|e| DataError::invalid(path.display().to_string(), e.reason()))?;
     let m: Manifest =
         serde_json::from_str(&text).map_err(|e| DataError::invalid(path.display().to_string(), e.to_string()))?;
     if m.format != MANIFEST_FORMAT || m.version != MANIFEST_VERSION {
@@ -234,6 +235,11 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, DataError> {
 /// Streams the pairs of a `pairs.jsonl` file (or of a dataset folder's), validating each line.
 pub fn read_pairs(path: &Path) -> Result<PairReader, DataError> {
     let path = if path.is_dir() { path.join(PAIRS_FILE) } else { path.to_path_buf() };
+    if let Ok(m) = std::fs::metadata(&path)
+        && !m.is_file()
+    {
+        return Err(DataError::invalid(path.display().to_string(), "not a regular file"));
+    }
     let file = File::open(&path).map_err(|e| DataError::io(&path, e))?;
     Ok(PairReader { reader: BufReader::with_capacity(1 << 20, file), path, line: 0, buf: String::new() })
 }

@@ -30,8 +30,9 @@ use std::path::PathBuf;
 /// Everything that can go wrong reading or writing dataset files.
 #[derive(Debug, thiserror::Error)]
 pub enum DataError {
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    /// The I/O error as text (not a source: an error chain would print it twice).
+    #[error("{path}: {message}")]
+    Io { path: PathBuf, message: String },
     #[error("{path}: {message}")]
     Invalid { path: String, message: String },
     #[error("embedded data is broken (a build bug): {0}")]
@@ -44,7 +45,7 @@ pub enum DataError {
 
 impl DataError {
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> DataError {
-        DataError::Io { path: path.into(), source }
+        DataError::Io { path: path.into(), message: source.to_string() }
     }
 
     pub(crate) fn invalid(path: impl Into<String>, message: impl Into<String>) -> DataError {

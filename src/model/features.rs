@@ -44,8 +44,9 @@ pub const POOLING: &str = "mean of the token states over the attention mask, the
 /// Problems reading, computing or writing the feature table.
 #[derive(Debug, thiserror::Error)]
 pub enum FeaturesError {
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    /// The I/O error as text (not a source: an error chain would print it twice).
+    #[error("{path}: {message}")]
+    Io { path: PathBuf, message: String },
     #[error("description features: {0}")]
     Invalid(String),
     #[error(transparent)]
@@ -266,10 +267,10 @@ impl DescriptionFeatures {
     /// Writes both files into `dir` (created if needed), each atomically.
     pub fn write(&self, dir: &Path) -> Result<(PathBuf, PathBuf), FeaturesError> {
         let (bytes, json) = self.to_files()?;
-        std::fs::create_dir_all(dir).map_err(|source| FeaturesError::Io { path: dir.to_path_buf(), source })?;
+        std::fs::create_dir_all(dir).map_err(|e| FeaturesError::Io { path: dir.to_path_buf(), message: e.to_string() })?;
         let (st, js) = (dir.join(SAFETENSORS_NAME), dir.join(JSON_NAME));
-        crate::atomic_file::write_atomic(&st, &bytes).map_err(|source| FeaturesError::Io { path: st.clone(), source })?;
-        crate::atomic_file::write_atomic(&js, json.as_bytes()).map_err(|source| FeaturesError::Io { path: js.clone(), source })?;
+        crate::atomic_file::write_atomic(&st, &bytes).map_err(|e| FeaturesError::Io { path: st.clone(), message: e.to_string() })?;
+        crate::atomic_file::write_atomic(&js, json.as_bytes()).map_err(|e| FeaturesError::Io { path: js.clone(), message: e.to_string() })?;
         Ok((st, js))
     }
 
@@ -400,7 +401,7 @@ pub fn collect_descriptions(assets: &Path) -> Result<(Vec<FeatureSource>, BTreeM
     }
 
     let catalog_path = assets.join("catalog/catalog.json");
-    let bytes = std::fs::read(&catalog_path).map_err(|source| FeaturesError::Io { path: catalog_path.clone(), source })?;
+    let bytes = std::fs::read(&catalog_path).map_err(|e| FeaturesError::Io { path: catalog_path.clone(), message: e.to_string() })?;
     let catalog: crate::catalog::BundledCatalog =
         serde_json::from_slice(&bytes).map_err(|e| invalid(format!("{}: {e}", catalog_path.display())))?;
     for item in &catalog.items {
@@ -409,7 +410,7 @@ pub fn collect_descriptions(assets: &Path) -> Result<(Vec<FeatureSource>, BTreeM
 
     let scenes_dir = assets.join("scenes");
     let mut scenes: Vec<PathBuf> = std::fs::read_dir(&scenes_dir)
-        .map_err(|source| FeaturesError::Io { path: scenes_dir.clone(), source })?
+        .map_err(|e| FeaturesError::Io { path: scenes_dir.clone(), message: e.to_string() })?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.to_string_lossy().ends_with(".room.json"))
         .collect();

@@ -226,6 +226,7 @@ impl EditOp {
 
 /// Parses an op JSON array (or a single op object).
 pub fn parse_ops(text: &str) -> Result<Vec<EditOp>, String> {
+    crate::scene::io::unique_keys(text).map_err(|e| format!("not valid op JSON: {e}"))?;
     let v: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("not valid JSON: {e}"))?;
     let items = match v {
         serde_json::Value::Array(a) => a,

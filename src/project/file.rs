@@ -4,12 +4,12 @@
 //! path of the first problem. Nothing in it is executed. Saving is atomic, and a loaded project
 //! saves back byte for byte.
 
-use std::io::Read;
 use std::path::Path;
 
 use serde_json::{Map, Value, json};
 
 use super::tree::{HistoryTree, NodeInfo};
+use crate::read_file::ReadError;
 use crate::render::OrbitCamera;
 use crate::scene::io::{self as scene_io, SceneError};
 
@@ -31,14 +31,13 @@ pub struct Project {
 
 #[derive(Debug, thiserror::Error)]
 pub enum ProjectError {
-    #[error("{path}: {source}")]
-    Io { path: String, source: std::io::Error },
-    #[error("{path}: not a regular file")]
+    /// The I/O error as text (not a source: an error chain would print it twice).
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    #[error("{path}: not a regular file; give the path of a project file")]
     NotAFile { path: String },
     #[error("{path}: file is {size} bytes, larger than the {limit}-byte limit for a project file")]
     TooLarge { path: String, size: u64, limit: u64 },
-    #[error("not a text file: invalid UTF-8 at byte {0}")]
-    NotText(usize),
     #[error("not valid JSON: {0}")]
     Syntax(String),
     #[error("{path}: {message}")]
@@ -54,28 +53,19 @@ impl Project {
         Project { tree, selection: None, camera: None }
     }
 
-    /// Reads and validates a project file.
+    /// Reads and validates a project file (a regular file of at most 128 MB).
     pub fn load(path: &Path) -> Result<Project, ProjectError> {
-        let shown = path.display().to_string();
-        let io_err = |source| ProjectError::Io { path: shown.clone(), source };
-        let meta = std::fs::metadata(path).map_err(io_err)?;
-        if !meta.is_file() {
-            return Err(ProjectError::NotAFile { path: shown });
-        }
-        if meta.len() > MAX_PROJECT_BYTES {
-            return Err(ProjectError::TooLarge { path: shown, size: meta.len(), limit: MAX_PROJECT_BYTES });
-        }
-        let mut bytes = Vec::new();
-        std::fs::File::open(path).map_err(io_err)?.take(MAX_PROJECT_BYTES + 1).read_to_end(&mut bytes).map_err(io_err)?;
-        if bytes.len() as u64 > MAX_PROJECT_BYTES {
-            return Err(ProjectError::TooLarge { path: shown, size: bytes.len() as u64, limit: MAX_PROJECT_BYTES });
-        }
-        let text = std::str::from_utf8(&bytes).map_err(|e| ProjectError::NotText(e.valid_up_to()))?;
-        Project::from_json_str(text)
+        let text = crate::read_file::read_text(path, MAX_PROJECT_BYTES).map_err(|e| match e {
+            ReadError::Io { path, message } => ProjectError::Io { path: path.display().to_string(), message },
+            ReadError::NotRegular { path, .. } => ProjectError::NotAFile { path: path.display().to_string() },
+            ReadError::TooLarge { path, size, limit } => ProjectError::TooLarge { path: path.display().to_string(), size, limit },
+        })?;
+        Project::from_json_str(&text)
     }
 
     pub fn from_json_str(text: &str) -> Result<Project, ProjectError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        scene_io::unique_keys(text).map_err(ProjectError::Syntax)?;
         let v: Value = serde_json::from_str(text).map_err(|e| ProjectError::Syntax(e.to_string()))?;
         from_value(&v)
     }
@@ -87,7 +77,7 @@ impl Project {
 
     /// Writes the project atomically: a refused or interrupted save leaves the old file.
     pub fn save(&self, path: &Path) -> Result<(), ProjectError> {
-        crate::atomic_file::write_atomic(path, self.to_json_string().as_bytes()).map_err(|source| ProjectError::Io { path: path.display().to_string(), source })
+        crate::atomic_file::write_atomic(path, self.to_json_string().as_bytes()).map_err(|e| ProjectError::Io { path: path.display().to_string(), message: e.to_string() })
     }
 }
 

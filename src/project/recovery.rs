@@ -26,7 +26,7 @@ pub fn own_file() -> Option<PathBuf> {
 pub fn write(project: &Project) -> Result<PathBuf, ProjectError> {
     let path = own_file().ok_or_else(|| ProjectError::Invalid { path: "recovery".into(), message: "no data folder (set EDITROOM_DATA_DIR or HOME)".into() })?;
     if let Some(d) = path.parent() {
-        std::fs::create_dir_all(d).map_err(|source| ProjectError::Io { path: d.display().to_string(), source })?;
+        std::fs::create_dir_all(d).map_err(|e| ProjectError::Io { path: d.display().to_string(), message: e.to_string() })?;
     }
     project.save(&path)?;
     Ok(path)
@@ -77,8 +77,12 @@ fn alive(pid: u32) -> bool {
 
 /// Recovery files of processes that are gone, newest first; unreadable ones are skipped.
 pub fn offers() -> Vec<Offer> {
-    let Some(d) = dir() else { return Vec::new() };
-    let Ok(entries) = std::fs::read_dir(&d) else { return Vec::new() };
+    dir().map(|d| offers_in(&d)).unwrap_or_default()
+}
+
+/// [`offers`] in folder `d`.
+pub fn offers_in(d: &Path) -> Vec<Offer> {
+    let Ok(entries) = std::fs::read_dir(d) else { return Vec::new() };
     let mut out: Vec<Offer> = entries
         .flatten()
         .filter_map(|e| {
@@ -147,5 +151,33 @@ mod tests {
         let o = Offer { path: PathBuf::from("x"), written: 1000, nodes: 12, declined: false };
         assert_eq!(describe(&o, 1180), "written 3 min ago, 12 nodes");
         assert!(is_recovery_file(Path::new("/tmp/recovery-9.editroom")));
+    }
+
+    #[test]
+    fn a_dead_process_file_is_offered_declining_keeps_it_once_and_live_ones_are_not_offered() {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap();
+        let project = Project::new(crate::project::HistoryTree::new(scene));
+        // Processes that have exited: their pids are free.
+        let gone = || {
+            let mut child = std::process::Command::new("true").spawn().unwrap();
+            let pid = child.id();
+            child.wait().unwrap();
+            pid
+        };
+        let (dead, dead_broken) = (gone(), gone());
+        project.save(&dir.path().join(format!("recovery-{dead}.editroom"))).unwrap();
+        project.save(&dir.path().join(format!("recovery-{}.editroom", std::process::id()))).unwrap();
+        std::fs::write(dir.path().join(format!("recovery-{dead_broken}.editroom")), "{ broken").unwrap();
+        let offers = offers_in(dir.path());
+        assert_eq!(offers.len(), 1, "only the dead process's readable file: {offers:?}");
+        assert_eq!((offers[0].nodes, offers[0].declined), (1, false));
+        decline(&offers[0]);
+        let again = offers_in(dir.path());
+        assert_eq!(again.len(), 1, "declined once: offered at the next start too");
+        assert!(again[0].declined && again[0].path.to_string_lossy().ends_with(".declined.editroom"));
+        decline(&again[0]);
+        assert!(offers_in(dir.path()).is_empty(), "declined twice: removed");
+        assert!(dir.path().join(format!("recovery-{}.editroom", std::process::id())).exists(), "a live process's file stays");
     }
 }

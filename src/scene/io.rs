@@ -5,8 +5,9 @@
 //! JSON path (`$.objects[2].size[1]: must be > 0, got -0.5`).
 
 use serde_json::{Map, Value};
-use std::io::Read;
 use std::path::{Path, PathBuf};
+
+use crate::read_file::ReadError;
 
 use super::{Category, FORMAT, Object, Room, RoomType, Scene, VERSION};
 use crate::atomic_file::write_atomic;
@@ -16,8 +17,11 @@ pub const MAX_SCENE_BYTES: u64 = 8 * 1024 * 1024;
 
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    /// The I/O error as text (not a source: an error chain would print it twice).
+    #[error("{path}: {message}")]
+    Io { path: PathBuf, message: String },
+    #[error("{path}: not a regular file ({kind}); give the path of a scene file")]
+    NotRegular { path: PathBuf, kind: &'static str },
     #[error("{path}: file is {size} bytes, larger than the {limit}-byte limit for a scene file")]
     TooLarge { path: PathBuf, size: u64, limit: u64 },
     #[error("not a text file: invalid UTF-8 at byte {0}")]
@@ -32,27 +36,68 @@ fn invalid(path: impl Into<String>, message: impl Into<String>) -> SceneError {
     SceneError::Invalid { path: path.into(), message: message.into() }
 }
 
-/// Loads and validates a scene file.
+/// Loads and validates a scene file (a regular file; a byte-order mark is allowed).
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
-    let io_err = |source| SceneError::Io { path: path.to_path_buf(), source };
-    let file = std::fs::File::open(path).map_err(io_err)?;
-    let mut bytes = Vec::new();
-    file.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes).map_err(io_err)?;
-    if bytes.len() as u64 > MAX_SCENE_BYTES {
-        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(bytes.len() as u64);
-        return Err(SceneError::TooLarge { path: path.to_path_buf(), size, limit: MAX_SCENE_BYTES });
-    }
-    let text = std::str::from_utf8(&bytes).map_err(|e| SceneError::NotText(e.valid_up_to()))?;
+    let bytes = crate::read_file::read_regular(path, MAX_SCENE_BYTES).map_err(|e| match e {
+        ReadError::Io { path, message } => SceneError::Io { path, message },
+        ReadError::NotRegular { path, kind } => SceneError::NotRegular { path, kind },
+        ReadError::TooLarge { path, size, limit } => SceneError::TooLarge { path, size, limit },
+    })?;
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
+    let text = std::str::from_utf8(bytes).map_err(|e| SceneError::NotText(e.valid_up_to()))?;
     from_json_str(text)
 }
 
 /// Parses and validates scene JSON text.
 pub fn from_json_str(text: &str) -> Result<Scene, SceneError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if let Some(i) = text.find('\0') {
         return Err(SceneError::NotText(i));
     }
+    unique_keys(text).map_err(SceneError::Syntax)?;
     let value: Value = serde_json::from_str(text).map_err(|e| SceneError::Syntax(e.to_string()))?;
     from_value(&value)
+}
+
+/// Refuses JSON in which an object has the same key twice (a parser keeps the last one, so a
+/// second `"objects": []` would silently empty the room). Scene, project, settings and op
+/// files all go through it.
+pub fn unique_keys(text: &str) -> Result<(), String> {
+    use serde::de::{Deserialize, Deserializer, Error, MapAccess, SeqAccess, Visitor};
+    struct Keys;
+    struct KeysVisitor;
+    impl<'de> Visitor<'de> for KeysVisitor {
+        type Value = Keys;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("JSON")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Keys, A::Error> {
+            let mut seen = std::collections::HashSet::new();
+            while let Some(k) = map.next_key::<String>()? {
+                if !seen.insert(k.clone()) {
+                    return Err(A::Error::custom(format!("the key \"{k}\" appears twice in one object")));
+                }
+                map.next_value::<Keys>()?;
+            }
+            Ok(Keys)
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Keys, A::Error> {
+            while seq.next_element::<Keys>()?.is_some() {}
+            Ok(Keys)
+        }
+        fn visit_bool<E>(self, _: bool) -> Result<Keys, E> { Ok(Keys) }
+        fn visit_i64<E>(self, _: i64) -> Result<Keys, E> { Ok(Keys) }
+        fn visit_u64<E>(self, _: u64) -> Result<Keys, E> { Ok(Keys) }
+        fn visit_f64<E>(self, _: f64) -> Result<Keys, E> { Ok(Keys) }
+        fn visit_str<E>(self, _: &str) -> Result<Keys, E> { Ok(Keys) }
+        fn visit_unit<E>(self) -> Result<Keys, E> { Ok(Keys) }
+    }
+    impl<'de> Deserialize<'de> for Keys {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Keys, D::Error> {
+            d.deserialize_any(KeysVisitor)
+        }
+    }
+    serde_json::from_str::<Keys>(text).map(|_| ()).map_err(|e| e.to_string())
 }
 
 /// Validates a parsed JSON value and converts it to a scene.
@@ -130,7 +175,7 @@ pub fn to_json_string(scene: &Scene) -> String {
 pub fn save(path: &Path, scene: &Scene) -> Result<(), SceneError> {
     validate(scene)?;
     write_atomic(path, to_json_string(scene).as_bytes())
-        .map_err(|source| SceneError::Io { path: path.to_path_buf(), source })
+        .map_err(|e| SceneError::Io { path: path.to_path_buf(), message: e.to_string() })
 }
 
 fn room_from(v: &Value, path: &str) -> Result<Room, SceneError> {
@@ -187,6 +232,10 @@ fn object_from(v: &Value, path: &str, room_type: RoomType) -> Result<Object, Sce
     }
     if id.len() > 200 {
         return Err(invalid(format!("{path}.id"), "longer than 200 characters"));
+    }
+    if let Some(c) = id.chars().find(|c| c.is_control()) {
+        // Echoing it would let a file drive the terminal (ANSI escapes).
+        return Err(invalid(format!("{path}.id"), format!("must be printable (it holds the control character U+{:04X})", c as u32)));
     }
     let cat_path = format!("{path}.category");
     let category: Category = as_str(required(m, path, "category")?, &cat_path)?
