@@ -4,7 +4,8 @@
 
 use std::fs::{self, File};
 use std::io::{self, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Writes `bytes` to `path` atomically (temporary sibling file, fsync, rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
@@ -18,7 +19,80 @@ pub fn write_atomic_volatile(path: &Path, bytes: &[u8]) -> io::Result<()> {
     write_replacing(path, bytes, false)
 }
 
+/// Replacing read-only files is refused unless this is set (`--force`).
+static FORCE: AtomicBool = AtomicBool::new(false);
+
+/// Lets writes replace read-only files (the CLI's `--force`).
+pub fn allow_read_only(on: bool) {
+    FORCE.store(on, Ordering::Relaxed);
+}
+
+/// The file a path names after following symlinks (the path itself when it is not one). A
+/// write then replaces the link's target and keeps the link.
+fn resolve(path: &Path) -> io::Result<PathBuf> {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let target = fs::read_link(&p)?;
+                p = if target.is_absolute() { target } else { p.parent().unwrap_or(Path::new(".")).join(target) };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(io::Error::other("too many levels of symbolic links"))
+}
+
+/// Removes `.NAME.tmp-PID` files left in `dir` by writers of `name` that were killed.
+fn remove_stale_temporaries(dir: &Path, name: &str) {
+    let prefix = format!(".{name}.tmp-");
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let file = e.file_name();
+        let Some(pid) = file.to_str().and_then(|f| f.strip_prefix(&prefix)).and_then(|p| p.parse::<u32>().ok()) else { continue };
+        if pid != std::process::id() && !process_alive(pid) {
+            let _ = fs::remove_file(e.path());
+        }
+    }
+}
+
+fn process_alive(pid: u32) -> bool {
+    #[cfg(unix)]
+    {
+        // SAFETY: signal 0 only asks whether the process exists.
+        let r = unsafe { libc::kill(pid as libc::pid_t, 0) };
+        r == 0 || io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = pid;
+        true
+    }
+}
+
+/// Whether a write to `path` could go ahead: its folder exists and it is not a folder, a
+/// device or (without `--force`) a read-only file. Commands check every output first, so
+/// nothing is written when one of them would fail.
+pub fn check_writable(path: &Path) -> io::Result<()> {
+    let path = resolve(path)?;
+    if let Ok(m) = fs::metadata(&path) {
+        if !m.is_file() {
+            return Err(io::Error::new(io::ErrorKind::InvalidInput, "not a regular file; give the path of a file to write"));
+        }
+        if m.permissions().readonly() && !FORCE.load(Ordering::Relaxed) {
+            return Err(io::Error::new(io::ErrorKind::PermissionDenied, "the file is read-only; not replaced (--force replaces it)"));
+        }
+    }
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => Err(io::Error::new(io::ErrorKind::NotFound, format!("the folder {} does not exist", d.display()))),
+        _ => Ok(()),
+    }
+}
+
 fn write_replacing(path: &Path, bytes: &[u8], durable: bool) -> io::Result<()> {
+    let path = &resolve(path)?;
+    check_writable(path)?;
+    let old = fs::metadata(path).ok();
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -26,10 +100,17 @@ fn write_replacing(path: &Path, bytes: &[u8], durable: bool) -> io::Result<()> {
     let name = path
         .file_name()
         .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "path has no file name"))?;
+    if durable {
+        remove_stale_temporaries(dir, &name.to_string_lossy());
+    }
     let tmp = dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
     let result = (|| {
         let mut f = File::create(&tmp)?;
         f.write_all(bytes)?;
+        // The replacement keeps the old file's permissions (a forced 0444 file stays 0444).
+        if let Some(m) = &old {
+            f.set_permissions(m.permissions())?;
+        }
         if durable {
             f.sync_all()?;
         }
@@ -61,5 +142,36 @@ mod tests {
         let p = dir.path().join("missing-dir").join("a.json");
         assert!(write_atomic(&p, b"x").is_err());
         assert!(!p.exists());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn read_only_targets_symlinks_and_stale_temporaries() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        // A read-only file is refused and left as it was.
+        let ro = dir.path().join("ro.json");
+        fs::write(&ro, b"old").unwrap();
+        fs::set_permissions(&ro, fs::Permissions::from_mode(0o444)).unwrap();
+        let e = write_atomic(&ro, b"new").unwrap_err();
+        assert!(e.to_string().contains("read-only"), "{e}");
+        assert_eq!(fs::read(&ro).unwrap(), b"old");
+        // Through a symlink: the target is replaced, the link stays a link.
+        let target = dir.path().join("target.json");
+        fs::write(&target, b"one").unwrap();
+        let link = dir.path().join("link.json");
+        std::os::unix::fs::symlink("target.json", &link).unwrap();
+        write_atomic(&link, b"two").unwrap();
+        assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(fs::read(&target).unwrap(), b"two");
+        // A killed writer's temporary is cleaned by the next write of that file.
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let dead = child.id();
+        child.wait().unwrap();
+        let stale = dir.path().join(format!(".a.json.tmp-{dead}"));
+        fs::write(&stale, b"half").unwrap();
+        write_atomic(&dir.path().join("a.json"), b"whole").unwrap();
+        assert!(!stale.exists());
+        assert!(write_atomic(dir.path(), b"x").is_err(), "a folder is not replaced");
     }
 }

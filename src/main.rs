@@ -13,6 +13,9 @@ struct Cli {
     /// Restore the newest recovery file left by a crash, without asking (the app).
     #[arg(long)]
     recover: bool,
+    /// Replace output files even when they are read-only.
+    #[arg(long, global = true)]
+    force: bool,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -303,6 +306,7 @@ enum DataCommand {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    editroom::atomic_file::allow_read_only(cli.force);
     // The editor's tensors are small (bedroom: 24 nodes): one thread beats two (519 vs 711 ms
     // per edit in `bench edit`), so editing commands use one unless RAYON_NUM_THREADS says; in
     // the app that also leaves the other core to the UI while the worker denoises.
@@ -526,6 +530,16 @@ fn edit(
     models: &std::path::Path,
 ) -> anyhow::Result<bool> {
     let s = scene::load(scene_path)?;
+    // Every output is checked before anything is computed or written.
+    for p in std::iter::once(files.out).chain(files.report) {
+        editroom::atomic_file::check_writable(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    }
+    if let Some(dir) = files.trace
+        && dir.exists()
+        && !dir.is_dir()
+    {
+        anyhow::bail!("{}: --trace needs a folder, and this is a file", dir.display());
+    }
     let ops = load_ops(&s, command, ops_file, planner)?;
     eprintln!("{}", serde_json::to_string(&ops)?);
     let mut m = editroom::model::bundle::Models::load(models)?;
@@ -559,7 +573,7 @@ fn edit(
     let last = &outcomes.last().ok_or_else(|| anyhow::anyhow!("no ops"))?.scene;
     scene::save(files.out, last)?;
     if let Some(dir) = files.trace {
-        let n = editroom::model::bundle::write_trace(dir, &outcomes)?;
+        let n = editroom::model::bundle::write_trace(dir, &outcomes).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
         eprintln!("trace: {n} scenes in {}", dir.display());
     }
     println!("{}", report::SceneSummary::of(last).render(&files.out.display().to_string()));

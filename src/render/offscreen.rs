@@ -191,6 +191,10 @@ pub fn render_scene_file(
     catalog: &Catalog,
 ) -> anyhow::Result<String> {
     anyhow::ensure!((16..=8192).contains(&width) && (16..=8192).contains(&height), "width and height must be 16…8192 pixels");
+    // The output is checked before anything is drawn or written: an unsupported format must
+    // not leave an empty file where a picture was.
+    let png = out.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    anyhow::ensure!(png, "{}: only PNG output is supported (give a file name ending in .png)", out.display());
     let scene = crate::scene::load(scene_path)?;
     let camera = super::OrbitCamera::preset(&scene, view, width as f32 / height as f32);
     let mut input = FrameInput::new(scene, camera);
@@ -201,7 +205,9 @@ pub fn render_scene_file(
     let t = Instant::now();
     let img = off.render(&input, catalog, width, height)?;
     let ms = t.elapsed().as_secs_f64() * 1000.0;
-    img.save(out).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut bytes, image::ImageFormat::Png).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
+    crate::atomic_file::write_atomic(out, bytes.get_ref()).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
     Ok(format!("{} → {} ({width}×{height}, {} objects, {} triangles, {:.0} ms on {})", scene_path.display(), out.display(), input.scene.objects.len(), off.renderer.stats.triangles, ms, off.describe()))
 }
 
