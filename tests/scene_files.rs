@@ -250,3 +250,23 @@ fn special_files_duplicate_keys_a_bom_and_control_characters() {
     assert_eq!(path, "$.objects[0].id");
     assert!(message.contains("must be printable") && message.contains("U+001B"), "{message}");
 }
+
+#[test]
+fn physical_bounds_and_caps() {
+    let (path, message) = error_of(|v| v["objects"][0]["size"][0] = json!(1e20));
+    assert_eq!(path, "$.objects[0].size[0]");
+    assert_eq!(message, "1e20 m is not a physical size (at most 100 m)");
+    let (path, message) = error_of(|v| v["objects"][1]["position"][2] = json!(5000.0));
+    assert_eq!((path.as_str(), message.as_str()), ("$.objects[1].position[2]", "5000 m is not a position in a room (at most 1000 m from its centre)"));
+    let (_, message) = error_of(|v| v["objects"][1]["yaw"] = json!(1e308));
+    assert_eq!(message, "1e308 is out of range", "scientific notation, not 309 digits");
+    let (path, message) = error_of(|v| {
+        let one = v["objects"][1].clone();
+        v["objects"] = json!((0..1001).map(|i| { let mut o = one.clone(); o["id"] = json!(format!("nightstand-{i}")); o }).collect::<Vec<_>>());
+    });
+    assert_eq!(path, "$.objects");
+    assert!(message.starts_with("1001 objects, more than the limit of 1000"), "{message}");
+    let many: Vec<_> = (0..33).map(|_| json!({"op": "remove", "target": "nightstand-1"})).collect();
+    let e = editroom::ops::parse_ops(&json!(many).to_string()).unwrap_err();
+    assert_eq!(e, "33 ops, more than the limit of 32 per command");
+}

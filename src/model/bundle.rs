@@ -117,6 +117,9 @@ impl Models {
         opts: &super::editor::EditOptions,
         progress: &mut dyn FnMut(OpProgress),
     ) -> Result<Vec<super::editor::EditOutcome>> {
+        if ops.len() > crate::ops::MAX_OPS {
+            candle_core::bail!("{} ops, more than the limit of {} per command", ops.len(), crate::ops::MAX_OPS);
+        }
         let editor = self.editor(scene.room.room_type)?;
         let mut current = scene.clone();
         let mut out = Vec::with_capacity(ops.len());

@@ -224,7 +224,11 @@ impl EditOp {
     }
 }
 
-/// Parses an op JSON array (or a single op object).
+/// Ops one command may hold: a designer's command is a handful; each op is a pair of diffusions
+/// (about a third of a second), so a long list would run for minutes.
+pub const MAX_OPS: usize = 32;
+
+/// Parses an op JSON array (or a single op object) of at most [`MAX_OPS`] ops.
 pub fn parse_ops(text: &str) -> Result<Vec<EditOp>, String> {
     crate::scene::io::unique_keys(text).map_err(|e| format!("not valid op JSON: {e}"))?;
     let v: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("not valid JSON: {e}"))?;
@@ -233,6 +237,9 @@ pub fn parse_ops(text: &str) -> Result<Vec<EditOp>, String> {
         o @ serde_json::Value::Object(_) => vec![o],
         _ => return Err("expected an array of op objects".into()),
     };
+    if items.len() > MAX_OPS {
+        return Err(format!("{} ops, more than the limit of {MAX_OPS} per command", items.len()));
+    }
     items
         .into_iter()
         .enumerate()

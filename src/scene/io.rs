@@ -12,6 +12,14 @@ use crate::read_file::ReadError;
 use super::{Category, FORMAT, Object, Room, RoomType, Scene, VERSION};
 use crate::atomic_file::write_atomic;
 
+/// Objects a scene file may hold: far above any real room (3D-FRONT rooms hold at most a few
+/// dozen) and what the editor can handle in reasonable time and memory.
+pub const MAX_OBJECTS: usize = 1000;
+/// Physical bounds, in metres: a room or a piece of furniture at most `MAX_SIZE` along any
+/// axis, every position within `MAX_COORD` of the origin.
+pub const MAX_SIZE: f32 = 100.0;
+pub const MAX_COORD: f32 = 1000.0;
+
 /// Scene files are a few kilobytes; anything far larger is not a scene.
 pub const MAX_SCENE_BYTES: u64 = 8 * 1024 * 1024;
 
@@ -121,6 +129,9 @@ pub fn from_value(v: &Value) -> Result<Scene, SceneError> {
     let Value::Array(items) = objects_v else {
         return Err(invalid("$.objects", format!("expected an array, got {}", kind(objects_v))));
     };
+    if items.len() > MAX_OBJECTS {
+        return Err(invalid("$.objects", format!("{} objects, more than the limit of {MAX_OBJECTS} per room", items.len())));
+    }
     let mut objects: Vec<Object> = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let path = format!("$.objects[{i}]");
@@ -253,6 +264,11 @@ fn object_from(v: &Value, path: &str, room_type: RoomType) -> Result<Object, Sce
         Some(a) => Some(as_str(a, &format!("{path}.asset"))?.to_string()),
     };
     let position = numbers::<3>(required(m, path, "position")?, &format!("{path}.position"))?;
+    for (i, x) in position.iter().enumerate() {
+        if x.abs() > MAX_COORD {
+            return Err(invalid(format!("{path}.position[{i}]"), format!("{} m is not a position in a room (at most {MAX_COORD} m from its centre)", short_number(*x))));
+        }
+    }
     let size = positive_vec3(required(m, path, "size")?, &format!("{path}.size"))?;
     let yaw = match m.get("yaw") {
         None => 0.0,
@@ -284,7 +300,7 @@ fn finite(v: &Value, path: &str) -> Result<f32, SceneError> {
     let x = v.as_f64().ok_or_else(|| invalid(path, format!("expected a number, got {}", kind(v))))?;
     let f = x as f32;
     if !f.is_finite() {
-        return Err(invalid(path, format!("{x} is out of range")));
+        return Err(invalid(path, format!("{} is out of range", short_number(x))));
     }
     Ok(f)
 }
@@ -307,10 +323,20 @@ fn positive_vec3(v: &Value, path: &str) -> Result<[f32; 3], SceneError> {
     let s = numbers::<3>(v, path)?;
     for (i, x) in s.iter().enumerate() {
         if *x <= 0.0 {
-            return Err(invalid(format!("{path}[{i}]"), format!("must be > 0, got {x}")));
+            return Err(invalid(format!("{path}[{i}]"), format!("must be > 0, got {}", short_number(*x))));
+        }
+        if *x > MAX_SIZE {
+            return Err(invalid(format!("{path}[{i}]"), format!("{} m is not a physical size (at most {MAX_SIZE} m)", short_number(*x))));
         }
     }
     Ok(s)
+}
+
+/// A number for a message: plain when it is of a sensible size, else in scientific notation
+/// (1e308 is not printed as 309 digits).
+fn short_number<T: Copy + Into<f64> + std::fmt::Display + std::fmt::LowerExp>(x: T) -> String {
+    let v: f64 = x.into();
+    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-4) { format!("{x:e}") } else { format!("{x}") }
 }
 
 fn kind(v: &Value) -> &'static str {
