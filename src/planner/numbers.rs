@@ -98,6 +98,59 @@ fn fraction_word(w: &str) -> Option<f64> {
     })
 }
 
+/// Why a command's numbers cannot be read exactly, quoting the words: a control character (an
+/// ANSI escape would otherwise leave "31" behind as a number), a number in scientific notation,
+/// a number word past what rooms need ("thousand"), or a unit too large for a room ("km").
+/// `None` when every number can be read as written.
+pub fn unreadable(command: &str) -> Option<String> {
+    if let Some(c) = command.chars().find(|c| c.is_control() && !matches!(c, '\n' | '\t')) {
+        return Some(format!("the command holds the control character U+{:04X}; type it again without it", c as u32));
+    }
+    let words: Vec<&str> = command.split_whitespace().collect();
+    for (i, w) in words.iter().enumerate() {
+        let bare = w.trim_matches(|c: char| !c.is_alphanumeric() && c != '.' && c != '-' && c != '+');
+        let lower = bare.to_lowercase();
+        let next = words.get(i + 1).map(|n| n.trim_matches(|c: char| !c.is_alphanumeric()).to_lowercase()).unwrap_or_default();
+        if scientific(&lower) {
+            let plain = lower.parse::<f64>().map(|v| format!(" ({v})")).unwrap_or_default();
+            return Some(format!("“{}”: write the number in plain digits{plain}", phrase(&words, i, &next)));
+        }
+        if matches!(lower.as_str(), "thousand" | "thousands" | "million" | "millions" | "billion" | "billions") {
+            let start = (0..i).rev().take_while(|&k| number_word(&words[k].to_lowercase())).last().unwrap_or(i);
+            return Some(format!("“{}” is out of range for a room", words[start..=(i + usize::from(unit_word(&next))).min(words.len() - 1)].join(" ")));
+        }
+        let km = matches!(lower.as_str(), "km" | "kms" | "kilometre" | "kilometres" | "kilometer" | "kilometers" | "mile" | "miles");
+        if km && i > 0 && (digits(&words[i - 1].to_lowercase()).is_some() || number_word(&words[i - 1].to_lowercase())) {
+            return Some(format!("“{} {w}”: give room distances in m, cm, mm, ft or inches", words[i - 1]));
+        }
+        let glued_km = ["km", "kms"].iter().find_map(|u| lower.strip_suffix(u)).filter(|n| digits(n).is_some());
+        if glued_km.is_some() {
+            return Some(format!("“{w}”: give room distances in m, cm, mm, ft or inches"));
+        }
+    }
+    None
+}
+
+/// "1e1", "2.5e-1", "3E+2".
+fn scientific(w: &str) -> bool {
+    let Some((m, e)) = w.split_once('e') else { return false };
+    let e = e.strip_prefix(['+', '-']).unwrap_or(e);
+    !m.is_empty() && m.chars().all(|c| c.is_ascii_digit() || c == '.') && m.chars().any(|c| c.is_ascii_digit()) && !e.is_empty() && e.chars().all(|c| c.is_ascii_digit())
+}
+
+fn number_word(w: &str) -> bool {
+    digits(w).is_some() || small_number(w).is_some() || tens(w).is_some() || matches!(w, "hundred" | "and" | "a")
+}
+
+fn unit_word(w: &str) -> bool {
+    length_unit(w, "").is_some() || angle_unit(w).is_some()
+}
+
+/// The number at `words[i]` with its unit, if the next word is one.
+fn phrase(words: &[&str], i: usize, next: &str) -> String {
+    if unit_word(next) { format!("{} {}", words[i], words[i + 1]) } else { words[i].to_string() }
+}
+
 /// A number written in digits: "30", "0.5", "-45", "3/4".
 pub fn digits(w: &str) -> Option<f64> {
     if w.is_empty() || w.len() > 24 {
@@ -366,6 +419,20 @@ mod tests {
         assert_eq!(q("a nightstand"), None);
         assert_eq!(q("one"), None);
         assert_eq!(q("2 in front"), Some((Quantity::Bare(2.0), 1)));
+    }
+
+    #[test]
+    fn numbers_it_cannot_read_exactly_are_errors_that_quote_the_words() {
+        let e = |s: &str| unreadable(s).unwrap_or_else(|| panic!("{s} was accepted"));
+        assert_eq!(e("move the bed 1e1 m left"), "“1e1 m”: write the number in plain digits (10)");
+        assert_eq!(e("move the bed 2.5e-1 m left"), "“2.5e-1 m”: write the number in plain digits (0.25)");
+        assert_eq!(e("move the bed ten thousand metres left"), "“ten thousand metres” is out of range for a room");
+        assert_eq!(e("move the bed 3 km left"), "“3 km”: give room distances in m, cm, mm, ft or inches");
+        assert_eq!(e("move the bed 3km left"), "“3km”: give room distances in m, cm, mm, ft or inches");
+        assert!(e("move the bed \u{1b}[31m left").contains("control character U+001B"));
+        for ok in ["move the bed 30 cm left", "rotate the desk 90 degrees", "move the bed one and a half metres left", "add a stool in front of the desk", "make the wardrobe 10% smaller", "move chair-1 0.5 m back", "move the bed two hundred millimetres left"] {
+            assert_eq!(unreadable(ok), None, "{ok}");
+        }
     }
 
     #[test]

@@ -134,7 +134,7 @@ fn checked_command(command: &str) -> Result<&str, PlanError> {
             parser::MAX_COMMAND_CHARS
         )));
     }
-    Ok(trimmed)
+    super::numbers::unreadable(trimmed).map_or(Ok(trimmed), |e| Err(PlanError::NotUnderstood(e)))
 }
 
 /// Puts the ops in the reference order, checks them against the scene in turn and drops
