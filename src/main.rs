@@ -425,7 +425,9 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // One line: a model error captured with RUST_BACKTRACE carries its stack trace.
+            let text = format!("{e:#}");
+            eprintln!("error: {}", text.lines().next().unwrap_or("failed"));
             ExitCode::from(1)
         }
     }

@@ -6,6 +6,9 @@ use crate::scene::collision::{collisions, out_of_room, signed_area};
 use crate::scene::graph::SceneGraph;
 use crate::scene::Scene;
 
+/// Collisions (and objects outside) listed one per line before the rest are counted.
+const MAX_LISTED: usize = 50;
+
 /// What `check` reports: the problems a designer must know about, with object ids.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneSummary {
@@ -48,11 +51,18 @@ impl SceneSummary {
         if scene.objects.len() > r.room_type.max_objects() {
             let _ = writeln!(t, "  warning: more objects than the editor models handle for a {}", r.room_type);
         }
-        for (a, b) in &collisions {
+        // Long lists are summarised: a file of a thousand stacked objects is not a million lines.
+        for (a, b) in collisions.iter().take(MAX_LISTED) {
             let _ = writeln!(t, "  warning: {a} collides with {b}");
         }
-        for a in &outside {
+        if collisions.len() > MAX_LISTED {
+            let _ = writeln!(t, "  warning: … and {} more collisions ({} in all)", collisions.len() - MAX_LISTED, collisions.len());
+        }
+        for a in outside.iter().take(MAX_LISTED) {
             let _ = writeln!(t, "  warning: {a} is not inside the room");
+        }
+        if outside.len() > MAX_LISTED {
+            let _ = writeln!(t, "  warning: … and {} more objects outside the room ({} in all)", outside.len() - MAX_LISTED, outside.len());
         }
         if collisions.is_empty() && outside.is_empty() {
             let _ = writeln!(t, "  ok: no collisions, everything inside the room");

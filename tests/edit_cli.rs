@@ -86,6 +86,12 @@ fn train_resume_then_edit() {
         let e = by_id(&edited, id).unwrap_or_else(|| panic!("{id} lost"));
         if id == "desk-1" {
             assert_eq!((&e["size"], &e["yaw"]), (&o["size"], &o["yaw"]), "a translate keeps size and yaw");
+            // Which way and how far: 0.5 m left (−x), or stopped short of an obstacle, never
+            // further and never off its line.
+            let (x0, z0) = (o["position"][0].as_f64().unwrap(), o["position"][2].as_f64().unwrap());
+            let (x1, z1) = (e["position"][0].as_f64().unwrap(), e["position"][2].as_f64().unwrap());
+            assert!(x1 - x0 <= -0.05 && x1 - x0 >= -0.52, "moved left by up to 0.5 m: {x0} -> {x1}");
+            assert!((z1 - z0).abs() < 1e-4, "and only left: {z0} -> {z1}");
         } else {
             assert_eq!(&e, o, "{id} must be untouched");
         }
@@ -104,6 +110,24 @@ fn train_resume_then_edit() {
     let removed = read_json(&out3);
     assert_eq!(removed["objects"].as_array().unwrap().len(), src["objects"].as_array().unwrap().len() - 1);
     assert!(by_id(&removed, "stool-1").is_none());
+
+    // A models folder whose config asks for a million nodes is refused, not an abort.
+    let huge = dir.path().join("huge-models");
+    std::fs::create_dir_all(huge.join("bedroom")).unwrap();
+    for f in ["vqvae.safetensors", "vqvae.json"] {
+        std::fs::copy(models.join(f), huge.join(f)).unwrap();
+    }
+    for f in ["graph.safetensors", "layout.json", "layout.safetensors"] {
+        std::fs::copy(ship.join(f), huge.join("bedroom").join(f)).unwrap();
+    }
+    let mut g = read_json(&ship.join("graph.json"));
+    g["max_nodes"] = serde_json::json!(1_000_000);
+    std::fs::write(huge.join("bedroom/graph.json"), g.to_string()).unwrap();
+    let out = editroom(&["edit", "--scene", scene, "--ops", ops.to_str().unwrap(), "--out", dir.path().join("h.room.json").to_str().unwrap(), "--models", huge.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("max_nodes = 1000000 is beyond what this build loads"), "{err}");
+    assert_eq!(err.lines().count(), 2, "the ops line, then one error line: {err}");
 
     // Bad input: an op on a missing object fails cleanly and writes nothing.
     std::fs::write(&ops, r#"[{"op":"remove","target":"piano-9"}]"#).unwrap();

@@ -1,6 +1,7 @@
 //! The run-time MiniLM encoder against the stored description features. Runs only when
 //! `EDITROOM_MINILM_DIR` names an installed all-MiniLM-L6-v2 (DESIGN §9); otherwise each test
-//! prints "skipped: EDITROOM_MINILM_DIR not set" and passes.
+//! prints "skipped: EDITROOM_MINILM_DIR not set" and passes, unless `EDITROOM_REQUIRE_MINILM` is
+//! set (CI), where a missing model fails.
 
 use std::path::PathBuf;
 
@@ -10,6 +11,8 @@ use editroom::model::minilm::{MINILM_DIM, MiniLm};
 fn model_dir() -> Option<PathBuf> {
     match std::env::var_os("EDITROOM_MINILM_DIR") {
         Some(v) if !v.is_empty() => Some(PathBuf::from(v)),
+        // CI provides the model and sets EDITROOM_REQUIRE_MINILM: there a missing one fails.
+        _ if std::env::var_os("EDITROOM_REQUIRE_MINILM").is_some() => panic!("EDITROOM_REQUIRE_MINILM is set but EDITROOM_MINILM_DIR is not"),
         _ => {
             println!("skipped: EDITROOM_MINILM_DIR not set");
             None

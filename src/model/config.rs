@@ -258,6 +258,36 @@ impl EditorConfig {
     }
 
     pub fn validate(&self) -> Result<(), String> {
+        // Bounds far above the shipped models' (12–24 nodes, width 128–256): a config that asks
+        // for a million nodes is refused before anything is allocated for it.
+        let bounds = [
+            ("max_nodes", self.max_nodes, 256),
+            ("num_classes", self.num_classes, 1024),
+            ("num_relations", self.num_relations, 64),
+            ("code_len", self.code_len, 64),
+            ("codebook_size", self.codebook_size, 65_536),
+            ("code_dim", self.code_dim, 4096),
+            ("width", self.width, 4096),
+            ("edge_width", self.edge_width, 4096),
+            ("heads", self.heads, 64),
+            ("layers", self.layers, 64),
+            ("ff_mult", self.ff_mult, 16),
+            ("edge_ff_mult", self.edge_ff_mult, 16),
+            ("t_dim", self.t_dim, 4096),
+            ("text_vocab", self.text_vocab, 1_000_000),
+            ("text_width", self.text_width, 4096),
+            ("text_layers", self.text_layers, 64),
+            ("text_heads", self.text_heads, 64),
+            ("max_text_len", self.max_text_len, 1024),
+            ("graph_steps", self.graph_steps, 100_000),
+            ("layout_train_steps", self.layout_train_steps, 100_000),
+        ];
+        if let Some((name, v, max)) = bounds.into_iter().find(|(_, v, max)| v > max) {
+            return Err(format!("{name} = {v} is beyond what this build loads (at most {max})"));
+        }
+        if self.heads == 0 || self.text_heads == 0 {
+            return Err("heads and text_heads must be at least 1".into());
+        }
         let checks = [
             (self.width.is_multiple_of(self.heads), "width must be a multiple of heads"),
             (self.text_width.is_multiple_of(self.text_heads), "text_width must be a multiple of text_heads"),
