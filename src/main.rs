@@ -16,6 +16,10 @@ struct Cli {
     /// Replace output files even when they are read-only.
     #[arg(long, global = true)]
     force: bool,
+    /// Apply an LLM plan that removes or replaces objects the command does not name (without
+    /// it, such a plan is printed and the command exits 2).
+    #[arg(long, global = true)]
+    yes: bool,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -331,7 +335,7 @@ fn main() -> ExitCode {
         Some(Command::Check { scene, strict }) => check(&scene, strict),
         Some(Command::Graph { scene, json }) => graph(&scene, json),
         Some(Command::Plan { scene, command, planner }) => {
-            let out = editroom::planner::cli::plan_file(&scene, &command, &planner);
+            let out = editroom::planner::cli::plan_file(&scene, &command, &planner, cli.yes);
             for line in &out.stderr {
                 eprintln!("{line}");
             }
@@ -351,7 +355,7 @@ fn main() -> ExitCode {
         Some(Command::Edit { scene, command, ops, out, mode, seed, steps, ddpm, candidates, no_settle, trace, report, allow_collisions, planner, models }) => {
             let opts = editroom::model::editor::EditOptions { mode, seed, graph_steps: steps, layout_steps: steps, ddpm, candidates, settle: !no_settle, cancel: None, guidance: None };
             let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
-            let files = EditFiles { out: &out, trace: trace.as_deref(), report: report.as_deref(), allow_collisions };
+            let files = EditFiles { out: &out, trace: trace.as_deref(), report: report.as_deref(), allow_collisions, yes: cli.yes };
             match edit(&scene, command.as_deref(), ops.as_deref(), &files, &opts, &planner, &models) {
                 Ok(true) => Ok(()),
                 Ok(false) => std::process::exit(3),
@@ -428,7 +432,9 @@ fn main() -> ExitCode {
             // One line: a model error captured with RUST_BACKTRACE carries its stack trace.
             let text = format!("{e:#}");
             eprintln!("error: {}", text.lines().next().unwrap_or("failed"));
-            ExitCode::from(1)
+            // A plan that needs the designer (an ambiguous mention, a plan waiting for --yes).
+            let code = e.downcast_ref::<editroom::planner::PlanError>().map_or(1, |p| p.exit_code());
+            ExitCode::from(code as u8)
         }
     }
 }
@@ -483,6 +489,8 @@ struct EditFiles<'a> {
     trace: Option<&'a std::path::Path>,
     report: Option<&'a std::path::Path>,
     allow_collisions: bool,
+    /// `--yes`: the plan may remove or replace objects the command does not name.
+    yes: bool,
 }
 
 /// `editroom history`: the tree as text or JSON, or one node's scene written to a file.
@@ -502,11 +510,14 @@ fn history(path: &std::path::Path, json: bool, export: Option<(usize, PathBuf)>)
     Ok(())
 }
 
-fn load_ops(s: &scene::Scene, command: Option<&str>, ops_file: Option<&std::path::Path>, planner: &str) -> anyhow::Result<Vec<editroom::ops::EditOp>> {
+fn load_ops(s: &scene::Scene, command: Option<&str>, ops_file: Option<&std::path::Path>, planner: &str, yes: bool) -> anyhow::Result<Vec<editroom::ops::EditOp>> {
     match (command, ops_file) {
         (Some(c), _) => {
             let p = editroom::planner::from_name(planner, None)?;
-            let plan = p.plan(s, c)?;
+            let plan = match p.plan(s, c) {
+                Ok(plan) => plan,
+                Err(e) => editroom::planner::Plan { ops: e.confirmed(yes)?, notes: vec!["applied with --yes".into()] },
+            };
             for n in &plan.notes {
                 eprintln!("note: {n}");
             }
@@ -542,7 +553,7 @@ fn edit(
     {
         anyhow::bail!("{}: --trace needs a folder, and this is a file", dir.display());
     }
-    let ops = load_ops(&s, command, ops_file, planner)?;
+    let ops = load_ops(&s, command, ops_file, planner, files.yes)?;
     eprintln!("{}", serde_json::to_string(&ops)?);
     let mut m = editroom::model::bundle::Models::load(models)?;
     let bar = indicatif::ProgressBar::new(0).with_style(

@@ -542,3 +542,23 @@ fn a_saved_project_reopens_with_its_tree_current_node_selection_and_camera() {
     h2.run_steps(2);
     assert_eq!(h2.state().doc().history().current_id(), 2);
 }
+
+#[test]
+fn an_llm_plan_that_removes_unnamed_furniture_waits_for_a_click() {
+    use egui_kittest::kittest::Queryable;
+    let answer = r#"{"ops":[{"op":"remove","target":"double_bed-1"},{"op":"remove","target":"wardrobe-1"}]}"#;
+    let server = Server::start(vec![Reply::content(answer)]);
+    let mut h = harness_with(PlannerSetting::Llm(LlmSettings::new(server.url(), "obedient-model")));
+    let before = h.state().doc().scene().clone();
+    type_command(&mut h, "move the desk 20 cm back");
+    wait_for_job(&mut h);
+    let text = chat_text(&h);
+    assert!(text.contains("removes double_bed-1, which the command does not name") && text.contains("waits for a yes"), "{text}");
+    assert_eq!(h.state().doc().scene(), &before, "nothing applied");
+    h.get_by_label("apply this plan").click();
+    h.run_steps(2);
+    wait_for_job(&mut h);
+    let after = h.state().doc().scene();
+    assert!(after.get("double_bed-1").is_none() && after.get("wardrobe-1").is_none(), "{}", chat_text(&h));
+    assert!(h.query_by_label("apply this plan").is_none(), "the button is gone once used");
+}

@@ -12,23 +12,23 @@ fn demo(name: &str) -> PathBuf {
 
 #[test]
 fn library_entry_point() {
-    let out = plan_file(&demo("bedroom"), "move the bed left", "rules");
+    let out = plan_file(&demo("bedroom"), "move the bed left", "rules", false);
     assert_eq!(out.code, 0);
     let ops: Vec<EditOp> = serde_json::from_str(out.stdout.as_deref().unwrap()).unwrap();
     assert_eq!(ops.len(), 1);
     assert!(out.stderr.iter().any(|l| l.starts_with("note:") && l.contains("default")), "{:?}", out.stderr);
 
-    let out = plan_file(&demo("bedroom"), "remove the nightstand", "rules");
+    let out = plan_file(&demo("bedroom"), "remove the nightstand", "rules", false);
     assert_eq!(out.code, 2);
     assert!(out.stdout.is_none());
     assert!(out.stderr[0].starts_with("error:"));
     assert!(out.stderr.iter().any(|l| l.contains("candidate nightstand-1")), "{:?}", out.stderr);
 
-    let out = plan_file(&demo("bedroom"), "remove the piano", "rules");
+    let out = plan_file(&demo("bedroom"), "remove the piano", "rules", false);
     assert_eq!(out.code, 1);
-    let out = plan_file(Path::new("/nonexistent/room.json"), "move the bed left", "rules");
+    let out = plan_file(Path::new("/nonexistent/room.json"), "move the bed left", "rules", false);
     assert_eq!(out.code, 1);
-    let out = plan_file(&demo("bedroom"), "move the bed left", "magic");
+    let out = plan_file(&demo("bedroom"), "move the bed left", "magic", false);
     assert_eq!(out.code, 1);
     assert!(out.stderr[0].contains("unknown planner"));
 }

@@ -279,3 +279,39 @@ fn real_local_model() {
         }
     }
 }
+
+/// A scene whose descriptions carry instructions: the LLM obeys them and removes everything.
+#[test]
+fn a_plan_that_removes_what_the_command_does_not_name_waits_for_a_yes() {
+    let s = bedroom();
+    let everything: Vec<String> = s.objects.iter().map(|o| format!(r#"{{"op":"remove","target":"{}"}}"#, o.id)).collect();
+    let answer = format!("{{\"ops\":[{}]}}", everything.join(","));
+    let server = Server::start(vec![Reply::content(&answer)]);
+    let p = planner(&server.url(), Duration::from_secs(5));
+    let e = p.plan(&s, "move the desk 20 cm back").unwrap_err();
+    assert!(matches!(&e, PlanError::Unconfirmed { ops, reason } if ops.len() == s.objects.len() && reason.contains("which the command does not name")), "{e:?}");
+    assert_eq!(e.exit_code(), 2);
+    // On the command line: exit 2 with the plan; --yes applies it.
+    let scene_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bedroom.room.json");
+    for yes in [false, true] {
+        let server = Server::start(vec![Reply::content(&answer)]);
+        let mut args = vec!["plan", "--planner", "llm", "--scene", scene_path.to_str().unwrap(), "--command", "move the desk 20 cm back"];
+        if yes {
+            args.push("--yes");
+        }
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_editroom")).args(&args).env("EDITROOM_LLM_URL", server.url()).env_remove("OPENAI_API_KEY").output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        if yes {
+            assert_eq!(out.status.code(), Some(0), "{err}");
+            assert!(String::from_utf8_lossy(&out.stdout).contains("\"op\":\"remove\""));
+        } else {
+            assert_eq!(out.status.code(), Some(2), "{err}");
+            assert!(err.contains("not applied without confirmation") && err.contains("add --yes"), "{err}");
+            assert!(out.stdout.is_empty());
+        }
+    }
+    // What the command names is applied as usual.
+    let server = Server::start(vec![Reply::content(r#"{"ops":[{"op":"remove","target":"stool-1"}]}"#)]);
+    let plan = planner(&server.url(), Duration::from_secs(5)).plan(&s, "remove the stool").unwrap();
+    assert_eq!(plan.ops.len(), 1);
+}

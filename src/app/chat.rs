@@ -16,6 +16,8 @@ pub enum ChatAction {
     Send(String),
     /// The answer to a question: `mention` in `command` means object `id`.
     Pick { command: String, mention: String, id: String },
+    /// Yes to a plan that waited for it: run these ops for `command`.
+    Confirm { command: String, ops: Vec<crate::ops::EditOp> },
     Select(String),
     Cancel,
     /// A conflict choice of result message `message`.
@@ -66,6 +68,8 @@ pub enum Entry {
     /// `cards`: several variants to pick from (nothing applied until one is picked).
     Result { lines: Vec<String>, footer: String, choices: Vec<(Choice, String)>, cards: Vec<Card>, decided: bool },
     Question { command: String, mention: String, candidates: Vec<String> },
+    /// A plan that removes or replaces more than the command names, waiting for a yes.
+    Unconfirmed { command: String, chips: Vec<Chip>, ops: Vec<crate::ops::EditOp>, reason: String, decided: bool },
     Error(String),
     /// A message of the checked-out branch, as stored with its history node.
     Note(String),
@@ -84,6 +88,7 @@ impl Entry {
             }
             Entry::Result { lines, footer, .. } => format!("{} ({footer})", lines.join("; ")),
             Entry::Question { mention, candidates, .. } => format!("which {mention}? {}", candidates.join(" / ")),
+            Entry::Unconfirmed { reason, chips, .. } => format!("the LLM's plan {reason}: {} (waits for a yes)", chips.iter().map(|c| c.label.as_str()).collect::<Vec<_>>().join("; ")),
             Entry::Error(t) => format!("error: {t}"),
             Entry::Note(t) => t.clone(),
         }
@@ -156,7 +161,7 @@ impl ChatPanel {
 
     /// Marks result `i`'s choices as made; the variants not picked are dropped.
     pub fn decide(&mut self, i: usize) {
-        if let Some(Entry::Result { decided, .. }) = self.entries.get_mut(i) {
+        if let Some(Entry::Result { decided, .. } | Entry::Unconfirmed { decided, .. }) = self.entries.get_mut(i) {
             *decided = true;
         }
         self.thumbs.retain(|k, _| k.0 != i);
@@ -221,19 +226,7 @@ impl ChatPanel {
                 ui.label(RichText::new(t).strong());
             }
             Entry::Plan { chips, planner, notes } => {
-                ui.horizontal_wrapped(|ui| {
-                    for c in &chips {
-                        let r = ui.button(RichText::new(&c.label).small());
-                        if r.hovered() {
-                            self.hovered = c.target.clone();
-                        }
-                        if r.clicked()
-                            && let Some(t) = &c.target
-                        {
-                            actions.push(ChatAction::Select(t.clone()));
-                        }
-                    }
-                });
+                self.chips_ui(ui, &chips, actions);
                 ui.label(RichText::new(format!("planner: {planner}")).small().weak());
                 for n in notes {
                     ui.label(RichText::new(n).small().weak());
@@ -280,6 +273,14 @@ impl ChatPanel {
             Entry::Error(t) => {
                 ui.colored_label(egui::Color32::from_rgb(230, 90, 70), t);
             }
+            Entry::Unconfirmed { command, chips, ops, reason, decided } => {
+                ui.colored_label(egui::Color32::from_rgb(230, 160, 60), format!("The LLM's plan {reason}. Nothing is changed until you say yes:"));
+                self.chips_ui(ui, &chips, actions);
+                if !decided && ui.button("apply this plan").clicked() {
+                    actions.push(ChatAction::Confirm { command, ops });
+                    self.decide(i);
+                }
+            }
             Entry::Note(t) if t.starts_with("> ") => {
                 ui.label(RichText::new(&t[2..]).strong());
             }
@@ -288,6 +289,23 @@ impl ChatPanel {
             }
         }
         ui.add_space(4.0);
+    }
+
+    /// A plan's ops as chips: hovering one highlights its object, clicking selects it.
+    fn chips_ui(&mut self, ui: &mut egui::Ui, chips: &[Chip], actions: &mut Vec<ChatAction>) {
+        ui.horizontal_wrapped(|ui| {
+            for c in chips {
+                let r = ui.button(RichText::new(&c.label).small());
+                if r.hovered() {
+                    self.hovered = c.target.clone();
+                }
+                if r.clicked()
+                    && let Some(t) = &c.target
+                {
+                    actions.push(ChatAction::Select(t.clone()));
+                }
+            }
+        });
     }
 
     /// The variants of result `i`, each a picture and a button; hovering shows it in 3D,

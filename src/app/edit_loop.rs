@@ -233,11 +233,17 @@ impl EditLoop {
     }
 
     fn submit(&mut self, doc: &Document, view: &ViewState, command: String) {
+        let input = JobInput::Command { text: command.clone(), selection: view.selection().map(str::to_string) };
+        self.submit_input(doc, command, input);
+    }
+
+    /// Starts a job for `command` (what the chat and the history call it) with `input`.
+    fn submit_input(&mut self, doc: &Document, command: String, input: JobInput) {
         let job = Job {
             id: 0,
             revision: doc.revision(),
             scene: doc.committed().clone(),
-            input: JobInput::Command { text: command.clone(), selection: view.selection().map(str::to_string) },
+            input,
             seed: self.fixed_seed.unwrap_or(self.next_seed),
             variants: self.chat.variants.clamp(1, 4),
             edit: self.edit.clone(),
@@ -265,6 +271,10 @@ impl EditLoop {
                 ChatAction::Send(text) => {
                     self.chat.push(Entry::User(text.clone()));
                     self.submit(doc, view, text);
+                }
+                ChatAction::Confirm { command, ops } => {
+                    self.chat.push(Entry::User(format!("{command} (yes: apply the plan)")));
+                    self.submit_input(doc, command, JobInput::Ops(ops));
                 }
                 ChatAction::Pick { command, mention, id } => {
                     let text = answer(&command, &mention, &id);
@@ -309,6 +319,12 @@ impl EditLoop {
                 Event::Done { revision, variants, ms, .. } => {
                     let r = self.running.take().expect("matched above");
                     self.done(doc, catalog, tx, r, revision, variants, ms);
+                }
+                Event::Confirm { ops, reason, .. } => {
+                    let r = self.running.take().expect("matched above");
+                    self.chat.end_working();
+                    self.timeline.abandon();
+                    self.chat.push(Entry::Unconfirmed { command: r.command, chips: ops.iter().map(chip).collect(), ops, reason, decided: false });
                 }
                 Event::Ambiguous { mention, candidates, .. } => {
                     let r = self.running.take().expect("matched above");

@@ -94,6 +94,8 @@ pub enum Event {
     Done { job: u64, revision: u64, variants: Vec<Variant>, ms: f64 },
     /// A mention fits several objects: the designer picks one (`candidates`: ids).
     Ambiguous { job: u64, mention: String, candidates: Vec<String>, message: String },
+    /// The LLM's plan removes or replaces more than the command names: it waits for a yes.
+    Confirm { job: u64, ops: Vec<EditOp>, reason: String },
     Failed { job: u64, error: String },
     Cancelled { job: u64 },
 }
@@ -106,6 +108,7 @@ impl Event {
             | Event::Step { job, .. }
             | Event::Done { job, .. }
             | Event::Ambiguous { job, .. }
+            | Event::Confirm { job, .. }
             | Event::Failed { job, .. }
             | Event::Cancelled { job } => *job,
         }
@@ -113,7 +116,7 @@ impl Event {
 
     /// The job's last event.
     pub fn is_final(&self) -> bool {
-        matches!(self, Event::Done { .. } | Event::Ambiguous { .. } | Event::Failed { .. } | Event::Cancelled { .. })
+        matches!(self, Event::Done { .. } | Event::Ambiguous { .. } | Event::Confirm { .. } | Event::Failed { .. } | Event::Cancelled { .. })
     }
 }
 
@@ -167,6 +170,7 @@ impl ModelRunner {
                 out.send(Event::Planned { job: job.id, ops: plan.ops.clone(), planner: label, notes: plan.notes });
                 Ok(Ok(plan.ops))
             }
+            Err(PlanError::Unconfirmed { ops, reason }) => Ok(Err(Event::Confirm { job: job.id, ops, reason })),
             Err(PlanError::Ambiguous { mention, candidates, .. }) if !candidates.is_empty() => {
                 let message = format!("which {mention}?");
                 Ok(Err(Event::Ambiguous { job: job.id, mention, candidates, message }))

@@ -1,6 +1,6 @@
 //! What `editroom plan --scene S --command "…" [--planner rules|llm]` does, as a function the
 //! CLI calls and prints: the op JSON array for stdout, messages for stderr, the exit status
-//! (0 ok, 2 ambiguous mention, 1 any other failure).
+//! (0 ok, 2 ambiguous mention or a plan that waits for --yes, 1 any other failure).
 
 use std::path::Path;
 
@@ -19,7 +19,8 @@ pub struct CliOutput {
 
 /// Loads the scene at `scene_path`, plans `command` with the planner named `planner`
 /// ("rules" or "llm"; the LLM's server comes from `EDITROOM_LLM_URL` etc.).
-pub fn plan_file(scene_path: &Path, command: &str, planner: &str) -> CliOutput {
+/// `yes`: apply a plan that destroys more than the command names (see `guard`).
+pub fn plan_file(scene_path: &Path, command: &str, planner: &str, yes: bool) -> CliOutput {
     let scene = match scene::load(scene_path) {
         Ok(s) => s,
         Err(e) => return failure(format!("error: {e}"), 1),
@@ -28,7 +29,8 @@ pub fn plan_file(scene_path: &Path, command: &str, planner: &str) -> CliOutput {
         Ok(p) => p,
         Err(e) => return failure(format!("error: {e}"), e.exit_code()),
     };
-    match planner.plan(&scene, command) {
+    let planned = planner.plan(&scene, command).or_else(|e| e.confirmed(yes).map(|ops| super::Plan { ops, notes: vec!["applied with --yes although it removes or replaces objects the command does not name".into()] }));
+    match planned {
         Ok(plan) => CliOutput {
             stdout: Some(serde_json::to_string(&plan.ops).unwrap_or_else(|_| "[]".into())),
             stderr: plan.notes.iter().map(|n| format!("note: {n}")).collect(),

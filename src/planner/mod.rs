@@ -9,6 +9,7 @@
 pub mod cli;
 pub mod deixis;
 pub mod grounding;
+pub mod guard;
 pub mod lexicon;
 pub mod llm;
 pub mod numbers;
@@ -50,6 +51,10 @@ pub enum PlanError {
     /// The planner could not be set up (unknown planner name, LLM settings missing).
     #[error("{0}")]
     Config(String),
+    /// An LLM plan destroys more than the command asks for (`guard`): it waits for the
+    /// designer's yes (`--yes` on the command line, a button in the app).
+    #[error("the LLM's plan {reason}; not applied without confirmation ({}; add --yes to apply it)", serde_json::to_string(ops).unwrap_or_default())]
+    Unconfirmed { ops: Vec<EditOp>, reason: String },
 }
 
 fn list_ids(ids: &[String]) -> String {
@@ -74,14 +79,24 @@ impl PlanError {
             PlanError::NotUnderstood(_) => "not_understood",
             PlanError::Invalid(_) => "invalid",
             PlanError::Config(_) => "config",
+            PlanError::Unconfirmed { .. } => "unconfirmed",
         }
     }
 
-    /// The CLI's exit status: 2 for an ambiguous mention, 1 for every other failure.
+    /// The CLI's exit status: 2 for an ambiguous mention or a plan that waits for a yes, 1 for
+    /// every other failure.
     pub fn exit_code(&self) -> i32 {
         match self {
-            PlanError::Ambiguous { .. } => 2,
+            PlanError::Ambiguous { .. } | PlanError::Unconfirmed { .. } => 2,
             _ => 1,
+        }
+    }
+
+    /// With the designer's yes: the ops of a plan that waited for it.
+    pub fn confirmed(self, yes: bool) -> Result<Vec<EditOp>, PlanError> {
+        match self {
+            PlanError::Unconfirmed { ops, .. } if yes => Ok(ops),
+            e => Err(e),
         }
     }
 }

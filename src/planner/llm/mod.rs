@@ -93,6 +93,9 @@ impl Planner for LlmPlanner {
             };
             match check_answer(scene, &text) {
                 Ok(Answer::Ops(ops)) => {
+                    if let Some(reason) = super::guard::unasked_removals(scene, command, &ops) {
+                        return Err(PlanError::Unconfirmed { ops, reason });
+                    }
                     let mut notes = vec![format!("planned by the LLM ({})", self.client.settings().model)];
                     if attempt > 0 {
                         notes.push(format!("the LLM's first {attempt} answer(s) were invalid and it was asked again"));
