@@ -8,7 +8,8 @@ use super::mesh::TextureImage;
 
 /// Decodes an image file's bytes into RGBA8, refusing oversized images and downscaling large ones.
 pub fn decode(name: &str, key: &str, bytes: &[u8], limits: &Limits) -> Result<TextureImage, ImportError> {
-    let err = |message: String| ImportError::Texture { name: name.to_string(), message };
+    // Decoders' messages can end in a newline or span lines: errors are one line.
+    let err = |message: String| ImportError::Texture { name: name.to_string(), message: message.split_whitespace().collect::<Vec<_>>().join(" ") };
     let mut reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| err(e.to_string()))?;
     match reader.format() {
         Some(image::ImageFormat::Png) | Some(image::ImageFormat::Jpeg) => {}

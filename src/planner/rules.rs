@@ -90,7 +90,10 @@ impl Planner for RulesPlanner {
     }
 
     fn plan(&self, scene: &Scene, command: &str) -> Result<Plan, PlanError> {
-        let trimmed = checked_command(command)?;
+        // A command typed over several lines (Shift+Enter) is one command; messages that quote
+        // it stay on one line.
+        let one_line = command.split_whitespace().collect::<Vec<_>>().join(" ");
+        let trimmed = checked_command(&one_line)?;
         if let Some(plan) = templates::plan(scene, trimmed) {
             return finish(scene, plan?);
         }
