@@ -40,4 +40,14 @@ fn inputs_the_fuzzer_found_stay_fixed() {
     let scene = editroom::scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bedroom.room.json")).unwrap();
     let e = editroom::planner::RulesPlanner::new().plan(&scene, &command).unwrap_err().to_string();
     assert!(command.contains('\n') && !e.contains('\n'), "{e:?}");
+    // JSON keys with a line break in them, echoed in the error's path or message.
+    let read = |f: &str| String::from_utf8_lossy(&std::fs::read(dir.join(f)).unwrap()).into_owned();
+    let errors = [
+        editroom::scene::io::from_json_str(&read("scene-newline-in-key.json")).unwrap_err().to_string(),
+        editroom::ops::parse_ops(&read("ops-newline-in-key.json")).unwrap_err(),
+        editroom::project::Project::from_json_str(&read("project-newline-in-key.json")).unwrap_err().to_string(),
+    ];
+    for e in errors {
+        assert!(!e.contains('\n') && e.contains("\\n"), "one line, the newline escaped: {e:?}");
+    }
 }

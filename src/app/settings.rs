@@ -104,7 +104,7 @@ impl Settings {
                 Ok(()) => (s, None),
                 Err(e) => warn(e),
             },
-            Err(e) => warn(format!("not valid settings: {e}")),
+            Err(e) => warn(format!("not valid settings: {}", crate::scene::io::printable(&e.to_string()))),
         }
     }
 

@@ -243,7 +243,7 @@ pub fn parse_ops(text: &str) -> Result<Vec<EditOp>, String> {
     items
         .into_iter()
         .enumerate()
-        .map(|(i, item)| serde_json::from_value(item).map_err(|e| format!("[{i}]: {e}")))
+        .map(|(i, item)| serde_json::from_value(item).map_err(|e| format!("[{i}]: {}", crate::scene::io::printable(&e.to_string()))))
         .collect()
 }
 

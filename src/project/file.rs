@@ -45,7 +45,7 @@ pub enum ProjectError {
 }
 
 fn invalid(path: impl Into<String>, message: impl Into<String>) -> ProjectError {
-    ProjectError::Invalid { path: path.into(), message: message.into() }
+    ProjectError::Invalid { path: scene_io::printable(&path.into()), message: scene_io::printable(&message.into()) }
 }
 
 impl Project {

@@ -41,7 +41,13 @@ pub enum SceneError {
 }
 
 fn invalid(path: impl Into<String>, message: impl Into<String>) -> SceneError {
-    SceneError::Invalid { path: path.into(), message: message.into() }
+    SceneError::Invalid { path: printable(&path.into()), message: printable(&message.into()) }
+}
+
+/// Text from a file made safe to print on one line: control characters (a newline in a JSON
+/// key, an ANSI escape) are written as escapes.
+pub fn printable(s: &str) -> String {
+    s.chars().map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() }).collect()
 }
 
 /// Loads and validates a scene file (a regular file; a byte-order mark is allowed).
@@ -83,7 +89,7 @@ pub fn unique_keys(text: &str) -> Result<(), String> {
             let mut seen = std::collections::HashSet::new();
             while let Some(k) = map.next_key::<String>()? {
                 if !seen.insert(k.clone()) {
-                    return Err(A::Error::custom(format!("the key \"{k}\" appears twice in one object")));
+                    return Err(A::Error::custom(format!("the key \"{}\" appears twice in one object", printable(&k))));
                 }
                 map.next_value::<Keys>()?;
             }
