@@ -584,6 +584,10 @@ fn edit(
         return Ok(false);
     }
     let last = &outcomes.last().ok_or_else(|| anyhow::anyhow!("no ops"))?.scene;
+    // The input passed validation; a result that does not is the edit's doing, not the file's.
+    if let Err(e) = scene::io::validate(last) {
+        anyhow::bail!("the edit's result is not a valid scene ({e}); nothing written to {}", files.out.display());
+    }
     scene::save(files.out, last)?;
     if let Some(dir) = files.trace {
         let n = editroom::model::bundle::write_trace(dir, &outcomes).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;

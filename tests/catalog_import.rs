@@ -305,3 +305,24 @@ fn gltf_glb_and_obj_import() {
     assert_eq!(cat.add_user_folder(&dir.path().join("user")), 1);
     assert_eq!(cat.get("import/lowpoly").unwrap().category, Category::Armchair);
 }
+
+/// A user's folder of models with big textures: scanning it at start reads geometry only; a
+/// model's textures are decoded (and downscaled) when it is first drawn.
+#[test]
+fn a_scanned_folder_decodes_textures_only_when_a_model_is_drawn() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("wardrobe");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::write(folder.join("big.png"), png(2048, 2048, [120, 80, 40, 255])).unwrap();
+    std::fs::write(folder.join("wood.mtl"), "newmtl wood\nKd 1 1 1\nmap_Kd big.png\n").unwrap();
+    for k in 0..8 {
+        std::fs::write(folder.join(format!("closet{k}.obj")), cube_obj("wood.mtl", "wood")).unwrap();
+    }
+    let mut c = Catalog::empty();
+    assert_eq!(c.add_user_folder(dir.path()), 8, "{:?}", c.warnings);
+    assert_eq!(c.loaded_meshes(), 0, "nothing decoded while scanning");
+    let mesh = c.mesh_of("import/closet3").unwrap();
+    assert_eq!(c.loaded_meshes(), 1, "only the model drawn");
+    let tex = mesh.parts.iter().find_map(|p| p.material.texture.clone()).expect("its texture, decoded now");
+    assert!(tex.width <= 1024 && tex.height <= 1024, "downscaled: {}×{}", tex.width, tex.height);
+}

@@ -96,6 +96,10 @@ fn load_bytes(src: &dyn FileSource, path: &str, bytes: &[u8], limits: &Limits) -
             return Err(ImportError::TooMany { what: "textures in one model".into(), count: images.len() as u64 + 1, limit: limits.max_textures_per_model as u64 });
         }
         let img = doc.images().nth(index).ok_or_else(|| fmt_err(path, "bad image index"))?;
+        if limits.skip_textures {
+            images.insert(index, None);
+            return Ok(None);
+        }
         let data = match img.source() {
             gltf::image::Source::View { view, .. } => {
                 let buf = &buffers[view.buffer().index()];

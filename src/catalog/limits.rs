@@ -31,6 +31,8 @@ pub struct Limits {
     pub max_textures_per_model: usize,
     /// Most furniture items one library may declare.
     pub max_items_per_library: usize,
+    /// Read geometry only (scanning a folder: textures are decoded when the model is drawn).
+    pub skip_textures: bool,
 }
 
 impl Default for Limits {
@@ -47,6 +49,7 @@ impl Default for Limits {
             texture_downscale_side: 1024,
             max_textures_per_model: 64,
             max_items_per_library: 5_000,
+            skip_textures: false,
         }
     }
 }

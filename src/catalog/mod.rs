@@ -395,7 +395,7 @@ impl Catalog {
                 self.warn(format!("{}: no category (put it in a folder named after one, or add a .json sidecar)", m.display()));
                 continue;
             };
-            match self.import_model(&m, category, &sidecar) {
+            match self.import_model_as(&m, category, &sidecar, false) {
                 Ok(_) => n += 1,
                 Err(e) => self.warn(format!("{}: {e}", m.display())),
             }
@@ -407,7 +407,16 @@ impl Catalog {
     /// loaded (and checked) now. Size: the sidecar's, else the model's extents (OBJ extents
     /// over 10 are taken as centimetres, over 1000 as millimetres).
     pub fn import_model(&mut self, path: &Path, category: Category, sidecar: &Sidecar) -> Result<String, ImportError> {
-        let (mesh, extents) = load_model_file(path, &self.limits)?;
+        self.import_model_as(path, category, sidecar, true)
+    }
+
+    /// [`import_model`](Self::import_model); `eager`: keep the loaded mesh now (an import the
+    /// designer just chose), else read the geometry only and load the whole model, textures
+    /// and all, when it is first drawn (a folder scanned at every start, which may hold big
+    /// textures no scene uses).
+    fn import_model_as(&mut self, path: &Path, category: Category, sidecar: &Sidecar, eager: bool) -> Result<String, ImportError> {
+        let limits = Limits { skip_textures: !eager, ..self.limits };
+        let (mesh, extents) = load_model_file(path, &limits)?;
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("model").to_string();
         let mut id = format!("import/{stem}");
         let mut k = 2;
@@ -422,7 +431,9 @@ impl Catalog {
             extents.map(|e| (e * unit).max(0.01))
         });
         let name = sidecar.name.clone().unwrap_or_else(|| stem.replace(['_', '-'], " "));
-        self.meshes.lock().unwrap_or_else(|p| p.into_inner()).insert(id.clone(), Arc::new(mesh));
+        if eager {
+            self.meshes.lock().unwrap_or_else(|p| p.into_inner()).insert(id.clone(), Arc::new(mesh));
+        }
         self.push(CatalogItem {
             id: id.clone(),
             description: sidecar.description.clone().unwrap_or_else(|| format!("a {} ({})", category.label(), name)),
@@ -511,6 +522,11 @@ impl Catalog {
     }
 
     /// Loads (once) and returns the mesh of an item that has its own.
+    /// Meshes loaded so far (the rest load when first drawn).
+    pub fn loaded_meshes(&self) -> usize {
+        self.meshes.lock().unwrap_or_else(|p| p.into_inner()).len()
+    }
+
     pub fn mesh_of(&self, id: &str) -> Result<Arc<Mesh>, String> {
         if let Some(m) = self.meshes.lock().unwrap_or_else(|p| p.into_inner()).get(id) {
             return Ok(m.clone());

@@ -132,6 +132,7 @@ fn convert_material(
                     return Err(ImportError::TooMany { what: "textures in one model".into(), count: cache.len() as u64 + 1, limit: limits.max_textures_per_model as u64 });
                 }
                 let t = match src.read(&path) {
+                    _ if limits.skip_textures => None,
                     Ok(bytes) => Some(Arc::new(texture::decode(&path, &format!("{key_prefix}/{path}"), &bytes, limits)?)),
                     Err(ImportError::Missing(m)) => {
                         tracing::warn!("texture {m} missing; using the plain colour");
