@@ -129,9 +129,22 @@ fn click_selects_delete_undo_redo_and_drag() {
     if let Some(dir) = std::env::var_os("EDITROOM_TEST_SHOTS") {
         img.save(std::path::Path::new(&dir).join("app-top.png")).unwrap();
     }
-    let rect = h.state().viewport().rect.unwrap();
-    let c = img.get_pixel(rect.center().x as u32, rect.center().y as u32).0;
-    assert!(c[0] > 40 || c[1] > 40 || c[2] > 40, "the 3D view is black: {c:?}");
+    // The picture itself: at each object's click target the window differs from the same view
+    // with the furniture deleted (a test an empty room would pass proves nothing).
+    let targets = h.state().click_targets();
+    let ids: Vec<String> = h.state().doc().scene().objects.iter().map(|o| o.id.clone()).collect();
+    for id in &ids {
+        h.state().send(Command::Edit(editroom::app::edit::Edit::Delete { id: id.clone() }));
+    }
+    h.run_steps(3);
+    assert!(h.state().doc().scene().objects.is_empty());
+    let empty = h.render().expect("render the empty room");
+    let differ = targets.values().filter(|p| {
+        let (x, y) = (p[0] as u32, p[1] as u32);
+        let (a, b) = (img.get_pixel(x, y).0, empty.get_pixel(x, y).0);
+        (0..3).any(|k| (a[k] as i32 - b[k] as i32).abs() > 10)
+    });
+    assert!(differ.count() * 10 >= targets.len() * 8, "most objects show where the app says they are");
 }
 
 #[test]

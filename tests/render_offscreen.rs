@@ -106,12 +106,19 @@ fn shaded_renders_show_furniture_not_a_blank_image() {
             assert!(diff * 3 >= n, "{name}: {} barely shows ({diff}/{n} pixels differ from the empty room)", o.id);
         }
     }
-    // The iso and front views render too.
+    // The iso and front views show the furniture too: compared with the empty room in the
+    // same view (a threshold an empty room would pass proves nothing).
+    let mut s = scene::load(&scene_path("living_room")).unwrap();
+    s.objects.clear();
+    let empty_scene = dir.path().join("living-empty.room.json");
+    scene::save(&empty_scene, &s).unwrap();
     for view in ["iso", "front"] {
         let out = dir.path().join(format!("living-{view}.png"));
+        let empty = dir.path().join(format!("living-{view}-empty.png"));
         render(&scene_path("living_room"), &out, view, "shaded", w, h);
-        let img = image::open(&out).unwrap().to_rgb8();
-        let mean: f64 = img.pixels().map(|p| p.0[1] as f64).sum::<f64>() / (w * h) as f64;
-        assert!(mean > 20.0, "{view} view is nearly black");
+        render(&empty_scene, &empty, view, "shaded", w, h);
+        let (a, b) = (image::open(&out).unwrap().to_rgb8(), image::open(&empty).unwrap().to_rgb8());
+        let differ = a.pixels().zip(b.pixels()).filter(|(p, q)| !close(p.0, q.0, 10)).count();
+        assert!(differ * 20 > (w * h) as usize, "{view} view: only {differ} pixels show furniture");
     }
 }
