@@ -20,10 +20,6 @@ impl SettingsWindow {
         self.error = None;
     }
 
-    pub fn is_open(&self) -> bool {
-        self.open
-    }
-
     pub fn ui(&mut self, ctx: &egui::Context, tx: &CommandSender) {
         if !self.open {
             return;
