@@ -231,6 +231,24 @@ fn special_files_duplicate_keys_a_bom_and_control_characters() {
             assert!(err.contains(want) && err.matches(want).count() == 1, "{cmd} {path}: {err}");
         }
     }
+    // A FIFO named like a model in the furniture folder, and one as a dataset's manifest.
+    let furniture = dir.path().join("furniture/wardrobe");
+    std::fs::create_dir_all(&furniture).unwrap();
+    let mk = |p: &Path| {
+        let c = std::ffi::CString::new(p.to_str().unwrap()).unwrap();
+        // SAFETY: a valid NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+    };
+    mk(&furniture.join("pipe.obj"));
+    let mut catalog = editroom::catalog::Catalog::empty();
+    assert_eq!(catalog.add_user_folder(&dir.path().join("furniture")), 0);
+    assert!(catalog.warnings.iter().any(|w| w.contains("not a regular file (a FIFO)")), "{:?}", catalog.warnings);
+    let data = dir.path().join("data");
+    std::fs::create_dir_all(&data).unwrap();
+    mk(&data.join("dataset.json"));
+    std::fs::copy(demo("bedroom"), data.join("scene-00000.room.json")).unwrap();
+    let out = cli_within(&["data", "stats", data.to_str().unwrap()], 20);
+    assert_eq!(out.status.code(), Some(0), "the stats without the manifest's figures, not a hang: {}", String::from_utf8_lossy(&out.stderr));
     let out = cli_within(&["check", dir.path().join("missing.room.json").to_str().unwrap()], 20);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.matches("No such file or directory").count(), 1, "the I/O error once: {err}");
