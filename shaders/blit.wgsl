@@ -23,3 +23,18 @@ fn vs_main(@builtin(vertex_index) i: u32) -> VOut {
 fn fs_main(in: VOut) -> @location(0) vec4<f32> {
     return textureSample(src, src_sampler, in.uv);
 }
+
+// For a target that is not sRGB (egui's window surface): the sampled colour is linear, so it
+// is encoded here, as an sRGB target would do in hardware.
+fn encode(c: f32) -> f32 {
+    if c <= 0.0031308 {
+        return c * 12.92;
+    }
+    return 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+
+@fragment
+fn fs_encode(in: VOut) -> @location(0) vec4<f32> {
+    let c = textureSample(src, src_sampler, in.uv);
+    return vec4<f32>(encode(c.r), encode(c.g), encode(c.b), c.a);
+}

@@ -7,7 +7,7 @@
 #
 #   tests/xvfb_select.sh [path/to/editroom]      (default: target/debug/editroom)
 #
-# Needs (installed by .ci/run, not here): xvfb xdotool mesa-vulkan-drivers libvulkan1.
+# Needs (installed by .ci/run, not here): xvfb xdotool x11-apps (xwd) mesa-vulkan-drivers libvulkan1.
 # Every wait is bounded; exits non-zero on failure.
 set -euo pipefail
 
@@ -15,7 +15,7 @@ BIN=${1:-${CARGO_TARGET_DIR:-target}/debug/editroom}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 SCENE="$ROOT/assets/scenes/bedroom.room.json"
 [ -x "$BIN" ] || { echo "xvfb_select: no executable at $BIN" >&2; exit 2; }
-for tool in xvfb-run xdotool; do
+for tool in xvfb-run xdotool xwd python3; do
   command -v "$tool" >/dev/null || { echo "xvfb_select: $tool is not installed" >&2; exit 2; }
 done
 
@@ -81,6 +81,42 @@ xvfb-run -a -s "-screen 0 1280x800x24" bash -euo pipefail -c '
   xdotool key ctrl+z
   wait_for 30 "\"objects\": $N,"
   log "Ctrl+Z restored it"
+
+  # The picture itself: in the top view with category colours, the window pixel at each
+  # object click target has the colour of that object (xwd captures the real window).
+  xdotool key Escape
+  sleep 0.3
+  xdotool key t c
+  sleep 2
+  xwd -id "$WID" -silent >"$WORK/window.xwd"
+  python3 - "$WORK/window.xwd" "$EDITROOM_STATUS_FILE" <<PY
+import json, struct, sys
+data = open(sys.argv[1], "rb").read()
+h = struct.unpack(">25I", data[:100])
+header_size, width, height, byte_order, bpp, bpl, ncolors = h[0], h[4], h[5], h[7], h[11], h[12], h[19]
+rmask, gmask, bmask = h[14], h[15], h[16]
+pixels = data[header_size + 12 * ncolors:]
+def pixel(x, y):
+    off = y * bpl + x * (bpp // 8)
+    v = int.from_bytes(pixels[off:off + bpp // 8], "little" if byte_order == 0 else "big")
+    ch = lambda m: ((v & m) >> ((m & -m).bit_length() - 1)) * 255 // (m >> ((m & -m).bit_length() - 1))
+    return ch(rmask), ch(gmask), ch(bmask)
+st = json.load(open(sys.argv[2]))
+ok, bad = 0, []
+for oid, xy in st["targets"].items():
+    x, y = map(int, xy.split())
+    want = tuple(map(int, st["colors"][oid].split()))
+    got = pixel(x, y)
+    if max(abs(a - b) for a, b in zip(got, want)) <= 24:
+        ok += 1
+    else:
+        bad.append(f"{oid} at {x},{y}: {got} not {want}")
+n = len(st["targets"])
+print(f"xvfb_select: {ok}/{n} objects show their colour at their target", file=sys.stderr)
+assert st["targets"] and ok * 10 >= len(st["targets"]) * 8, bad
+PY
+  xdotool key c
+  sleep 0.5
 
   # The chat: focus it, type a command, Enter; the worker plans and edits; the result message
   # and the moved desk arrive in the status file.

@@ -83,7 +83,7 @@ fn view_menu(ui: &mut egui::Ui, view: &ViewState, tx: &CommandSender) {
     ui.separator();
     let mut r = view.render();
     ui.radio_value(&mut r.style, Style::Shaded, "Shaded");
-    ui.radio_value(&mut r.style, Style::Flat, "Category colours");
+    ui.radio_value(&mut r.style, Style::Flat, "Category colours  (C)");
     ui.radio_value(&mut r.style, Style::Boxes, "Boxes  (B)");
     ui.checkbox(&mut r.grid, "Grid");
     ui.checkbox(&mut r.shadows, "Shadows");

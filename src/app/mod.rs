@@ -401,10 +401,12 @@ impl EditRoomApp {
         if key(Key::G) {
             tx.send(Command::SetSnap(!self.view.snap()));
         }
-        if key(Key::B) {
-            let mut r = self.view.render();
-            r.style = if r.style == Style::Boxes { Style::Shaded } else { Style::Boxes };
-            tx.send(Command::SetRenderOptions(r));
+        for (k, style) in [(Key::B, Style::Boxes), (Key::C, Style::Flat)] {
+            if key(k) {
+                let mut r = self.view.render();
+                r.style = if r.style == style { Style::Shaded } else { style };
+                tx.send(Command::SetRenderOptions(r));
+            }
         }
     }
 

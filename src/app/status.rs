@@ -83,6 +83,9 @@ pub struct StatusReport {
     pub viewport: [f32; 4],
     /// For each object, a window pixel `"x y"` where a click selects it (checked by picking).
     pub targets: BTreeMap<String, String>,
+    /// For each object, its category colour `"r g b"` (sRGB): what the "Category colours"
+    /// style draws it in, so a window test can check the picture itself.
+    pub colors: BTreeMap<String, String>,
     #[serde(flatten)]
     pub live: LiveStatus,
 }
@@ -174,6 +177,15 @@ impl StatusFile {
             pixels_per_point: ppp,
             viewport: [rect.min.x * ppp, rect.min.y * ppp, rect.width() * ppp, rect.height() * ppp],
             targets: self.targets.iter().map(|(k, v)| (k.clone(), format!("{} {}", v[0].round() as i64, v[1].round() as i64))).collect(),
+            colors: doc
+                .scene()
+                .objects
+                .iter()
+                .map(|o| {
+                    let c = crate::render::category_color(o.category).map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8);
+                    (o.id.clone(), format!("{} {} {}", c[0], c[1], c[2]))
+                })
+                .collect(),
             live,
         };
         if self.last.as_ref() == Some(&report) {

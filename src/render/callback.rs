@@ -59,7 +59,9 @@ impl ViewportResources {
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
-                entry_point: Some("fs_main"),
+                // The renderer's image is sRGB (sampled as linear); egui's surface usually is not,
+                // and then the blit encodes the colours itself.
+                entry_point: Some(if render_state.target_format.is_srgb() { "fs_main" } else { "fs_encode" }),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState { format: render_state.target_format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
             }),
