@@ -56,7 +56,8 @@ fn remove_stale_temporaries(dir: &Path, name: &str) {
     }
 }
 
-fn process_alive(pid: u32) -> bool {
+/// Whether process `pid` exists (a writer that left a temporary, the owner of a recovery file).
+pub fn process_alive(pid: u32) -> bool {
     #[cfg(unix)]
     {
         // SAFETY: signal 0 only asks whether the process exists.

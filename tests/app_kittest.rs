@@ -501,6 +501,16 @@ fn settings_are_applied_stored_and_shown_in_their_window() {
     assert!(chat_text(&h).contains("seed 42"), "{}", chat_text(&h));
     let layout = h.state().edits().timeline.len();
     assert!(layout <= 15 + 6 + 2, "{layout} steps recorded with 6 layout steps");
+    // Re-running takes another seed for that job only; the fixed seed stays for the next command.
+    h.state().send(Command::Rerun(1));
+    h.run_steps(2);
+    wait_for_job(&mut h);
+    let t = h.state().doc().history();
+    assert_eq!((t.len(), t.node(2).unwrap().parent), (3, Some(0)));
+    assert_ne!(t.node(2).unwrap().info.seed, Some(42));
+    type_command(&mut h, "move the desk 10 cm back");
+    wait_for_job(&mut h);
+    assert_eq!(h.state().doc().history().current_node().info.seed, Some(42), "the fixed seed is kept");
     // The window opens from the Edit menu on a copy of the settings; Apply keeps them.
     h.get_by_label("Edit").click();
     h.run_steps(3);

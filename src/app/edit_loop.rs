@@ -224,27 +224,35 @@ impl EditLoop {
             self.chat.push(Entry::Error("an edit is running; re-run it when it is done".into()));
             return;
         }
-        if seed == Some(self.fixed_seed.unwrap_or(self.next_seed)) {
-            self.next_seed += 1;
-            self.fixed_seed = self.fixed_seed.map(|s| s.wrapping_add(1));
+        // Another seed for this job only: a fixed seed in the settings stays as it is.
+        let mut next = self.next_seed();
+        if seed == Some(next) {
+            next = next.wrapping_add(1);
         }
         self.chat.push(Entry::User(command.clone()));
-        self.submit(doc, view, command);
+        let input = JobInput::Command { text: command.clone(), selection: view.selection().map(str::to_string) };
+        self.submit_input(doc, command, input, next);
+    }
+
+    /// The seed the next command gets: the fixed one from the settings, else a new one.
+    fn next_seed(&self) -> u64 {
+        self.fixed_seed.unwrap_or(self.next_seed)
     }
 
     fn submit(&mut self, doc: &Document, view: &ViewState, command: String) {
         let input = JobInput::Command { text: command.clone(), selection: view.selection().map(str::to_string) };
-        self.submit_input(doc, command, input);
+        let seed = self.next_seed();
+        self.submit_input(doc, command, input, seed);
     }
 
     /// Starts a job for `command` (what the chat and the history call it) with `input`.
-    fn submit_input(&mut self, doc: &Document, command: String, input: JobInput) {
+    fn submit_input(&mut self, doc: &Document, command: String, input: JobInput, seed: u64) {
         let job = Job {
             id: 0,
             revision: doc.revision(),
             scene: doc.committed().clone(),
             input,
-            seed: self.fixed_seed.unwrap_or(self.next_seed),
+            seed,
             variants: self.chat.variants.clamp(1, 4),
             edit: self.edit.clone(),
         };
@@ -274,7 +282,8 @@ impl EditLoop {
                 }
                 ChatAction::Confirm { command, ops } => {
                     self.chat.push(Entry::User(format!("{command} (yes: apply the plan)")));
-                    self.submit_input(doc, command, JobInput::Ops(ops));
+                    let seed = self.next_seed();
+                    self.submit_input(doc, command, JobInput::Ops(ops), seed);
                 }
                 ChatAction::Pick { command, mention, id } => {
                     let text = answer(&command, &mention, &id);

@@ -120,14 +120,18 @@ impl EditRoomApp {
     /// (the offline rules planner by default); installs the renderer when the context runs on
     /// wgpu.
     pub fn new(cc: &eframe::CreationContext<'_>, startup: Startup, catalog: Arc<Catalog>) -> EditRoomApp {
-        let (s, warning) = settings::Settings::load();
-        let (planner, note) = s.planner(&|k| std::env::var(k).ok());
-        EditRoomApp::with_planner(cc, startup, catalog, planner, note.or(warning))
+        let (stored, warning) = settings::Settings::load();
+        let (planner, note) = stored.planner(&|k| std::env::var(k).ok());
+        EditRoomApp::build(cc, startup, catalog, planner, note.or(warning), stored)
     }
 
     /// [`new`](Self::new) with a given planner; `note` opens the chat (why a planner is not used).
     pub fn with_planner(cc: &eframe::CreationContext<'_>, startup: Startup, catalog: Arc<Catalog>, planner: worker::PlannerSetting, note: Option<String>) -> EditRoomApp {
         let (stored, _) = settings::Settings::load();
+        EditRoomApp::build(cc, startup, catalog, planner, note, stored)
+    }
+
+    fn build(cc: &eframe::CreationContext<'_>, startup: Startup, catalog: Arc<Catalog>, planner: worker::PlannerSetting, note: Option<String>, stored: settings::Settings) -> EditRoomApp {
         let mut software = false;
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             // 4× MSAA on a GPU; none on a software rasterizer, where it costs more than the rest.

@@ -11,7 +11,7 @@ use serde_json::{Map, Value, json};
 use super::tree::{HistoryTree, NodeInfo};
 use crate::read_file::ReadError;
 use crate::render::OrbitCamera;
-use crate::scene::io::{self as scene_io, SceneError};
+use crate::scene::io::{self as scene_io, SceneError, kind};
 
 pub const FORMAT: &str = "editroom-project";
 pub const VERSION: u64 = 1;
@@ -116,17 +116,6 @@ fn to_value(p: &Project) -> Value {
 
 fn object<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, ProjectError> {
     v.as_object().ok_or_else(|| invalid(path, format!("expected an object, got {}", kind(v))))
-}
-
-fn kind(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
-    }
 }
 
 fn only(m: &Map<String, Value>, path: &str, allowed: &[&str]) -> Result<(), ProjectError> {

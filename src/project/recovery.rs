@@ -60,19 +60,7 @@ fn parse_name(name: &str) -> Option<(u32, bool)> {
 }
 
 fn alive(pid: u32) -> bool {
-    if pid == std::process::id() {
-        return true;
-    }
-    #[cfg(unix)]
-    {
-        // SAFETY: signal 0 only asks whether the process exists.
-        let r = unsafe { libc::kill(pid as libc::pid_t, 0) };
-        r == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
-    }
-    #[cfg(not(unix))]
-    {
-        false
-    }
+    pid == std::process::id() || crate::atomic_file::process_alive(pid)
 }
 
 /// Recovery files of processes that are gone, newest first; unreadable ones are skipped.

@@ -28,10 +28,6 @@ pub enum Origin {
     Chat,
     /// A manual edit (drag, inspector, Delete, catalog add).
     Manual,
-    /// A model file imported into the catalog and placed.
-    Import,
-    /// The scene as saved.
-    Save,
 }
 
 /// What a node records besides its scene.

@@ -345,7 +345,8 @@ fn short_number<T: Copy + Into<f64> + std::fmt::Display + std::fmt::LowerExp>(x:
     if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-4) { format!("{x:e}") } else { format!("{x}") }
 }
 
-fn kind(v: &Value) -> &'static str {
+/// "a number", "an array", …: what a JSON value is, for messages.
+pub(crate) fn kind(v: &Value) -> &'static str {
     match v {
         Value::Null => "null",
         Value::Bool(_) => "a boolean",
