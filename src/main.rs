@@ -275,6 +275,10 @@ enum Command {
         /// Without it, a new home is written (walls around the floor, every object a piece).
         #[arg(long)]
         base: Option<PathBuf>,
+        /// The room of the base the scene came from (name or index), needed when rooms on
+        /// several levels have the scene's floor.
+        #[arg(long, requires = "base")]
+        room: Option<String>,
         #[arg(long)]
         out: PathBuf,
     },
@@ -491,7 +495,7 @@ fn main() -> ExitCode {
         #[cfg(feature = "gui")]
         Some(Command::Open { file }) => editroom::app::run_file(&file),
         Some(Command::Import { home, out, room, room_type }) => import_home(&home, &out, room, room_type),
-        Some(Command::Export { scene, format, base, out }) => export_scene(&scene, format, base.as_deref(), &out),
+        Some(Command::Export { scene, format, base, room, out }) => export_scene(&scene, format, base.as_deref(), room.as_deref(), &out),
         Some(Command::History { project, json, export, out }) => history(&project, json, export.zip(out)),
         Some(Command::Bench { what: Bench::Edit { runs, candidates, room, models } }) => bench_edit(runs, candidates, room, models),
         #[cfg(feature = "gui")]
@@ -610,15 +614,19 @@ fn import_home(home: &std::path::Path, out: &std::path::Path, room: Option<Strin
 }
 
 /// `editroom export`: a scene into its home (`sh3d`) or as a glTF scene (`glb`).
-fn export_scene(path: &std::path::Path, format: ExportFormat, base: Option<&std::path::Path>, out: &std::path::Path) -> anyhow::Result<()> {
+fn export_scene(path: &std::path::Path, format: ExportFormat, base: Option<&std::path::Path>, room: Option<&str>, out: &std::path::Path) -> anyhow::Result<()> {
     editroom::atomic_file::check_writable(out).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
     let s = scene::load(path)?;
     let catalog = editroom::catalog::Catalog::standard();
+    use editroom::interchange::sh3d_export;
     match format {
         ExportFormat::Sh3d => {
             let report = match base {
-                Some(base) => editroom::interchange::sh3d_export::export(base, &s, &catalog, out, catalog.limits())?,
-                None => editroom::interchange::sh3d_export::export_new(&s, &catalog, out)?,
+                Some(base) => {
+                    let choice = room.map_or(sh3d_export::RoomChoice::ByFloor, sh3d_export::RoomChoice::Named);
+                    sh3d_export::export(base, &s, choice, &catalog, out, catalog.limits())?
+                }
+                None => sh3d_export::export_new(&s, &catalog, out)?,
             };
             println!("{report}\nwrote {}", out.display());
         }

@@ -95,7 +95,7 @@ fn saving_back_changes_only_what_the_edit_changed() {
 
     // Unedited: Home.xml byte for byte, every other entry as it was, the stale `Home` dropped.
     let same = dir.path().join("same.sh3d");
-    let r = sh3d_export::export(&base, &living.scene, &catalog(), &same, &Limits::default()).unwrap();
+    let r = sh3d_export::export(&base, &living.scene, Default::default(), &catalog(), &same, &Limits::default()).unwrap();
     assert_eq!((r.changed, r.added, r.removed, r.unchanged), (0, 0, 0, 2));
     let before = entries(&base);
     let after = entries(&same);
@@ -118,7 +118,7 @@ fn saving_back_changes_only_what_the_edit_changed() {
     chair.yaw = -90.0;
     edited.objects.push(chair);
     let out = dir.path().join("edited.sh3d");
-    let r = sh3d_export::export(&base, &edited, &catalog(), &out, &Limits::default()).unwrap();
+    let r = sh3d_export::export(&base, &edited, Default::default(), &catalog(), &out, &Limits::default()).unwrap();
     assert_eq!((r.changed, r.added, r.removed, r.unchanged), (1, 1, 1, 0), "{r}");
     let xml = String::from_utf8(entries(&out).into_iter().find(|(n, _)| n == "Home.xml").unwrap().1).unwrap();
     let expected = HOME_XML
@@ -126,8 +126,11 @@ fn saving_back_changes_only_what_the_edit_changed() {
         .replace("  <pieceOfFurniture id='p1' catalogId='eTeks#sofa2' name='Sofa' model='sofa.obj' x='50' y='200' angle='4.712389' width='200' depth='86.5' height='88'/>\n", "");
     let (kept, added) = xml.split_at(xml.find("  <pieceOfFurniture id='pieceOfFurniture-editroom-armchair-1'").expect("the armchair appended"));
     assert_eq!(kept, &expected[..expected.len() - "</home>\n".len()]);
-    assert!(added.contains("name='Armchair' description='a green velvet armchair' creator='EditRoom' model='editroom-armchair-1.obj' x='350.0' y='320.0' elevation='0.0' angle='1.5707964' width='80.0' depth='80.0' height='80.0'"), "{added}");
-    assert!(entries(&out).iter().any(|(n, b)| n == "editroom-armchair-1.obj" && b.starts_with(b"# written by EditRoom\nv ")));
+    // The model entry is named by the mesh (one entry per mesh, shared by the pieces drawn with it).
+    let model = added.split("model='").nth(1).and_then(|m| m.split('\'').next()).unwrap();
+    assert!(model.starts_with("editroom-") && model.ends_with(".obj"), "{model}");
+    assert!(added.contains(&format!("name='Armchair' description='a green velvet armchair' creator='EditRoom' model='{model}' x='350.0' y='320.0' elevation='0.0' angle='1.5707964' width='80.0' depth='80.0' height='80.0'")), "{added}");
+    assert!(entries(&out).iter().any(|(n, b)| n == model && b.starts_with(b"# written by EditRoom\nv ")));
     // Read back, the edit is there exactly.
     let again = sh3d::open(&out, &Limits::default()).unwrap().import(&sh3d::ImportOptions { room: Some("0".into()), ..Default::default() }, &catalog()).unwrap();
     for o in &edited.objects {
@@ -139,7 +142,7 @@ fn saving_back_changes_only_what_the_edit_changed() {
     }
     // A scene from elsewhere has no room in this home.
     let bedroom = editroom::scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bedroom.room.json")).unwrap();
-    let e = sh3d_export::export(&base, &bedroom, &catalog(), &dir.path().join("x.sh3d"), &Limits::default()).unwrap_err().to_string();
+    let e = sh3d_export::export(&base, &bedroom, Default::default(), &catalog(), &dir.path().join("x.sh3d"), &Limits::default()).unwrap_err().to_string();
     assert!(e.contains("none of the home's rooms has this scene's floor"), "{e}");
     assert!(!dir.path().join("x.sh3d").exists());
 }
@@ -163,7 +166,7 @@ fn hostile_homes_are_refused_with_a_clear_error() {
         (1..10).map(|i| format!("<!ENTITY a{i} '{}'>", format!("&a{};", i - 1).repeat(10))).collect::<String>()
     );
     let e = err("laughs.sh3d", &[("Home.xml", laughs.as_bytes())]);
-    assert!(e.contains("Home.xml") && (e.contains("entity reference loop") || e.contains("XML nodes (elements, text and entity expansions), the limit")), "{e}");
+    assert!(e.contains("Home.xml") && e.contains("declares an XML entity"), "{e}");
     let many: String = (0..2_100_000).map(|_| "<a/>").collect();
     let e = err("huge.sh3d", &[("Home.xml", format!("<home>{many}</home>").as_bytes())]);
     assert!(e.contains("huge.sh3d: Home.xml") && e.contains("more than 2000000 XML nodes"), "{e}");

@@ -5,7 +5,10 @@
 #     3D reads the same furniture (centre, elevation, size, angle), every model loads;
 #  2. a multi-room home written by Sweet Home 3D's own writer: each room imported, its pieces
 #     agree with what Sweet Home 3D reads; the living room edited (a move, a removal, an add)
-#     and saved back into the home: Sweet Home 3D reads the edit, everything else unchanged.
+#     and saved back into the home: Sweet Home 3D reads the edit, everything else unchanged;
+#  3. a two-level home written by Sweet Home 3D (the same outline on both levels): the upstairs
+#     room imported alone, edited, exported (refused without --room, which tells the levels
+#     apart): Sweet Home 3D reads the upstairs edit and the ground floor unchanged.
 #
 #   tests/sh3d_roundtrip.sh [path/to/editroom]      (default: target/debug/editroom)
 set -euo pipefail
@@ -62,4 +65,30 @@ PY
 "$BIN" export "$WORK/living-edited.room.json" --format sh3d --base "$WORK/home.sh3d" --out "$WORK/home-edited.sh3d"
 "$SH3D" read "$WORK/home-edited.sh3d" --load-models > "$WORK/home-edited.json"
 python3 "$COMPARE" edited "$WORK/living.room.json" "$WORK/living-edited.room.json" "$WORK/home.json" "$WORK/home-edited.json" 5 5 595 595
+echo "== 3. Two levels with the same outline, written by Sweet Home 3D: the upstairs room edited"
+"$SH3D" write "$WORK/levels.sh3d" --levels > "$WORK/levels.json"
+"$BIN" import "$WORK/levels.sh3d" --room Study --type bedroom --out "$WORK/study.room.json" | tee "$WORK/import.txt"
+grep -q 'room 1 "Study" on level "Upstairs"' "$WORK/import.txt"
+echo '[{"op":"translate","target":"desk-1","direction":"right","distance":0.5}]' > "$WORK/desk.json"
+"$BIN" edit --scene "$WORK/study.room.json" --ops "$WORK/desk.json" --out "$WORK/study-edited.room.json" >/dev/null 2>&1
+# Without --room the export cannot tell the levels apart: refused, nothing written.
+if "$BIN" export "$WORK/study-edited.room.json" --format sh3d --base "$WORK/levels.sh3d" --out "$WORK/levels-edited.sh3d" 2> "$WORK/refused.txt"; then
+  echo "sh3d_roundtrip: an export that cannot tell two levels apart was not refused" >&2; exit 1
+fi
+grep -q 'choose one with --room' "$WORK/refused.txt" && [ ! -e "$WORK/levels-edited.sh3d" ]
+"$BIN" export "$WORK/study-edited.room.json" --format sh3d --base "$WORK/levels.sh3d" --room Study --out "$WORK/levels-edited.sh3d"
+"$SH3D" read "$WORK/levels-edited.sh3d" > "$WORK/levels-edited.json"
+python3 - "$WORK/levels.json" "$WORK/levels-edited.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+key = lambda p: (p["level"], p["name"])
+before, after = ({key(p): p for p in h["furniture"]} for h in (a, b))
+assert sorted(before) == sorted(after), (sorted(before), sorted(after))
+desk = ("Upstairs", "Desk")
+assert abs(after[desk]["x"] - before[desk]["x"] - 50) < 0.01, (before[desk], after[desk])
+assert {k: v for k, v in after[desk].items() if k != "x"} == {k: v for k, v in before[desk].items() if k != "x"}
+assert all(after[k] == before[k] for k in before if k != desk), "a piece the edit did not touch changed"
+assert a["rooms"] == b["rooms"] and a["walls"] == b["walls"]
+print(f"sh3d_roundtrip: two levels: the upstairs desk moved {after[desk]['x'] - before[desk]['x']:+.1f} cm in x, the ground floor's {len(before) - 1} pieces unchanged")
+PY
 echo "sh3d_roundtrip: ok"

@@ -63,7 +63,7 @@ impl EditRoomApp {
         let Ok(file) = sh3d::open(&home, self.catalog.limits()) else { return };
         let root = self.doc.history().node(0).map(|n| n.scene.clone());
         let Some(root) = root else { return };
-        let Ok(room) = sh3d_export::matching_room(&file, &root) else { return };
+        let Ok(room) = sh3d_export::matching_room(&file, &root, sh3d_export::RoomChoice::ImportedAs(&root), &self.catalog) else { return };
         let opts = sh3d::ImportOptions { room: Some(room.to_string()), room_type: Some(root.room.room_type) };
         if let Ok(mut imported) = file.import(&opts, &self.catalog) {
             self.use_home_models(&file, &mut imported);
@@ -101,8 +101,11 @@ impl EditRoomApp {
             return self.status_line = format!("not exported: {NO_DIALOG}");
         };
         let scene = self.doc.scene();
+        // The room as it was opened (the history's root) says which room of the home this is.
+        let root = self.doc.history().node(0).map(|n| n.scene.clone());
+        let choice = root.as_ref().map_or(sh3d_export::RoomChoice::ByFloor, sh3d_export::RoomChoice::ImportedAs);
         let written = match &base {
-            Some(b) => sh3d_export::export(b, scene, &self.catalog, &out, self.catalog.limits()),
+            Some(b) => sh3d_export::export(b, scene, choice, &self.catalog, &out, self.catalog.limits()),
             None => sh3d_export::export_new(scene, &self.catalog, &out),
         };
         self.status_line = match written {

@@ -32,6 +32,11 @@ pub struct ZipSource {
     entries: HashMap<String, (usize, u64)>,
     /// Lower-cased name → name, for case-insensitive references (Windows-made libraries).
     folded: HashMap<String, String>,
+    /// Confined name → the entry's name as stored (`./Home.xml` is stored, `Home.xml` confined).
+    raw: HashMap<String, String>,
+    /// Pairs of stored names that are one entry once confined or case-folded (a later entry
+    /// would shadow an earlier one), in archive order.
+    aliases: Vec<(String, String)>,
     limits: Limits,
     read_total: AtomicU64,
 }
@@ -61,7 +66,8 @@ impl ZipSource {
             });
         }
         let mut entries = HashMap::new();
-        let mut folded = HashMap::new();
+        let mut folded: HashMap<String, String> = HashMap::new();
+        let (mut raw, mut aliases) = (HashMap::new(), Vec::new());
         let mut declared_total = 0u64;
         for i in 0..archive.len() {
             let f = archive
@@ -96,7 +102,11 @@ impl ZipSource {
                     limit: limits.max_total_bytes,
                 });
             }
+            if let Some(earlier) = folded.get(&name.to_lowercase()).and_then(|n| raw.get(n)) {
+                aliases.push((String::clone(earlier), raw_name.clone()));
+            }
             folded.insert(name.to_lowercase(), name.clone());
+            raw.insert(name.clone(), raw_name);
             entries.insert(name, (i, size));
         }
         Ok(ZipSource {
@@ -104,6 +114,8 @@ impl ZipSource {
             archive: Mutex::new(archive),
             entries,
             folded,
+            raw,
+            aliases,
             limits: *limits,
             read_total: AtomicU64::new(0),
         })
@@ -112,6 +124,18 @@ impl ZipSource {
     /// The confined names of all file entries.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.entries.keys().map(|s| s.as_str())
+    }
+
+    /// The name as stored of the entry `path` resolves to (confined, maybe case-folded).
+    pub fn stored_name(&self, path: &str) -> Option<&str> {
+        let name = if self.entries.contains_key(path) { Some(path) } else { self.folded.get(&path.to_lowercase()).map(String::as_str) };
+        name.and_then(|n| self.raw.get(n)).map(String::as_str)
+    }
+
+    /// Stored names that are the same entry to this reader (`Home.xml` and `./Home.xml`, or
+    /// `HOME.XML`): tools that look names up exactly would see two files.
+    pub fn aliases(&self) -> &[(String, String)] {
+        &self.aliases
     }
 
     /// The uncompressed size an entry's header declares (the reader never reads past it).

@@ -37,7 +37,7 @@ pub enum DataError {
     Invalid { path: String, message: String },
     #[error("embedded data is broken (a build bug): {0}")]
     Embedded(String),
-    #[error("{0}")]
+    #[error(transparent)]
     Scene(#[from] crate::scene::SceneError),
     #[error("{0}")]
     Other(String),

@@ -27,9 +27,16 @@ impl std::fmt::Display for GlbReport {
     }
 }
 
-/// Writes `scene` as a `.glb`, atomically.
+/// Relations kept in each object's `extras`: those to its nearest objects (a room of a
+/// thousand objects has a million relations, which would make the file hundreds of MB).
+pub const MAX_RELATIONS_PER_OBJECT: usize = 8;
+
+/// Writes `scene` as a `.glb`, atomically, after reading the bytes back: every object must
+/// come back as a box with its id, class, centre and size (else an error, and nothing is
+/// written).
 pub fn export(scene: &Scene, catalog: &Catalog, out: &Path) -> std::io::Result<GlbReport> {
     let (bytes, report) = to_glb(scene, catalog)?;
+    verify(&bytes, scene).map_err(|m| std::io::Error::other(format!("the glTF export does not read back as the scene, so nothing was written: {m}")))?;
     crate::atomic_file::write_atomic(out, &bytes).map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", out.display())))?;
     Ok(report)
 }
@@ -37,13 +44,17 @@ pub fn export(scene: &Scene, catalog: &Catalog, out: &Path) -> std::io::Result<G
 /// The `.glb` bytes of a scene.
 pub fn to_glb(scene: &Scene, catalog: &Catalog) -> std::io::Result<(Vec<u8>, GlbReport)> {
     let mut b = Builder::default();
-    let floor = b.mesh("floor", &shell_mesh(crate::scene::shell::floor_vertices(&scene.room), [0.78, 0.72, 0.62, 1.0]))?;
+    let mut nodes = Vec::new();
+    if let Some(floor) = b.mesh("floor", &shell_mesh(crate::scene::shell::floor_vertices(&scene.room), [0.78, 0.72, 0.62, 1.0]))? {
+        nodes.push(json!({"name": "floor", "mesh": floor}));
+    }
     let eye = glam::Vec3::new(0.0, scene.room.height() / 2.0, 0.0);
     let (solid, faded) = crate::scene::shell::wall_vertices(&scene.room, eye);
-    let walls = b.mesh("walls", &shell_mesh([solid, faded].concat(), [0.93, 0.92, 0.9, 1.0]))?;
-    let mut nodes = vec![json!({"name": "floor", "mesh": floor}), json!({"name": "walls", "mesh": walls})];
-    let graph = crate::scene::graph::SceneGraph::build(scene);
-    let mut by_key: HashMap<String, usize> = HashMap::new();
+    if let Some(walls) = b.mesh("walls", &shell_mesh([solid, faded].concat(), [0.93, 0.92, 0.9, 1.0]))? {
+        nodes.push(json!({"name": "walls", "mesh": walls}));
+    }
+    let relations = nearest_relations(scene);
+    let mut by_key: HashMap<String, Option<usize>> = HashMap::new();
     for (i, o) in scene.objects.iter().enumerate() {
         let resolved = catalog.resolve_object(o);
         let mesh = match by_key.get(&resolved.key) {
@@ -54,8 +65,7 @@ pub fn to_glb(scene: &Scene, catalog: &Catalog) -> std::io::Result<(Vec<u8>, Glb
                 m
             }
         };
-        let relations: Vec<Value> = graph.edges().filter(|e| e.subject == i).map(|e| json!({"relation": e.relation, "object": scene.objects[e.object].id})).collect();
-        nodes.push(object_node(o, mesh, relations));
+        nodes.push(object_node(o, mesh, relations[i].clone()));
     }
     let room = json!({"type": scene.room.room_type, "size": scene.room.size, "floor": scene.room.floor_polygon()});
     let doc = json!({
@@ -77,16 +87,54 @@ pub fn to_glb(scene: &Scene, catalog: &Catalog) -> std::io::Result<(Vec<u8>, Glb
     Ok((bytes, report))
 }
 
-fn object_node(o: &Object, mesh: usize, relations: Vec<Value>) -> Value {
+/// Each object's scene-graph relations to its [`MAX_RELATIONS_PER_OBJECT`] nearest objects.
+fn nearest_relations(scene: &Scene) -> Vec<Vec<Value>> {
+    let graph = crate::scene::graph::SceneGraph::build(scene);
+    let mut by_subject: Vec<Vec<(f32, Value)>> = vec![Vec::new(); scene.objects.len()];
+    for e in graph.edges() {
+        let (a, b) = (&scene.objects[e.subject], &scene.objects[e.object]);
+        let d = (a.position[0] - b.position[0]).hypot(a.position[2] - b.position[2]);
+        by_subject[e.subject].push((d, json!({"relation": e.relation, "object": b.id})));
+    }
+    by_subject
+        .into_iter()
+        .map(|mut r| {
+            r.sort_by(|x, y| x.0.total_cmp(&y.0));
+            r.into_iter().take(MAX_RELATIONS_PER_OBJECT).map(|(_, v)| v).collect()
+        })
+        .collect()
+}
+
+/// The written file read back with [`read_boxes`]: every object, in order, with its id,
+/// class, centre and size within a millimetre.
+fn verify(bytes: &[u8], scene: &Scene) -> Result<(), String> {
+    let boxes = read_boxes(bytes)?;
+    if boxes.len() != scene.objects.len() {
+        return Err(format!("{} object boxes read back for {} objects", boxes.len(), scene.objects.len()));
+    }
+    let close = |a: [f32; 3], b: [f32; 3]| (0..3).all(|k| (a[k] - b[k]).abs() < 1e-3);
+    for b in &boxes {
+        let o = scene.get(&b.id).ok_or_else(|| format!("a box reads back with the id \"{}\", which the scene does not have", crate::scene::io::printable(&b.id)))?;
+        if b.category != o.category.name() || !close(b.position, o.position) || !close(b.size, o.size) {
+            return Err(format!("{} reads back as a {} at {:?} m, {:?} m large", o.id, b.category, b.position, b.size));
+        }
+    }
+    Ok(())
+}
+
+fn object_node(o: &Object, mesh: Option<usize>, relations: Vec<Value>) -> Value {
     let half = o.yaw.to_radians() / 2.0;
-    json!({
+    let mut node = json!({
         "name": o.id,
-        "mesh": mesh,
         "translation": o.position,
         "rotation": [0.0, half.sin(), 0.0, half.cos()],
         "scale": o.size,
         "extras": {"id": o.id, "category": o.category, "description": o.description, "asset": o.asset, "yaw": o.yaw, "relations": relations},
-    })
+    });
+    if let Some(m) = mesh {
+        node["mesh"] = json!(m);
+    }
+    node
 }
 
 /// Floor or wall triangles (unindexed) as a one-material mesh.
@@ -178,8 +226,12 @@ impl Builder {
         self.accessors.len() - 1
     }
 
-    /// One glTF mesh: shared vertex attributes, one primitive per part.
-    fn mesh(&mut self, name: &str, mesh: &Mesh) -> std::io::Result<usize> {
+    /// One glTF mesh: shared vertex attributes, one primitive per part; none for a mesh
+    /// without a triangle (glTF allows no empty accessors or meshes without primitives).
+    fn mesh(&mut self, name: &str, mesh: &Mesh) -> std::io::Result<Option<usize>> {
+        if mesh.vertices.is_empty() || !mesh.parts.iter().any(|p| p.count >= 3) {
+            return Ok(None);
+        }
         let positions: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| v.position).collect();
         let normals: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| unit_normal(v.normal)).collect();
         let uvs: Vec<[f32; 2]> = mesh.vertices.iter().map(|v| v.uv).collect();
@@ -198,7 +250,7 @@ impl Builder {
             primitives.push(json!({"attributes": attributes, "indices": idx, "material": material, "mode": 4}));
         }
         self.meshes.push(json!({"name": name, "primitives": primitives}));
-        Ok(self.meshes.len() - 1)
+        Ok(Some(self.meshes.len() - 1))
     }
 
     fn material(&mut self, m: &Material) -> std::io::Result<usize> {

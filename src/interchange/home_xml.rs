@@ -12,6 +12,12 @@ pub const MAX_XML_BYTES: u64 = 64 * 1024 * 1024;
 pub const MAX_XML_NODES: u32 = 2_000_000;
 /// Coordinates and sizes beyond this many centimetres (10 km) are refused.
 const MAX_CM: f32 = 1.0e6;
+/// Most attributes one element may have (Sweet Home 3D writes at most about 60 on a piece).
+pub const MAX_ATTRIBUTES_PER_ELEMENT: usize = 128;
+/// Most attributes in the whole file (a home of 20,000 pieces has about a million).
+pub const MAX_ATTRIBUTES: usize = 2_000_000;
+/// Longest text of one field printed in a message.
+const MAX_PRINTED: usize = 80;
 
 /// Which element a piece is: Sweet Home 3D's furniture, door-or-window or light.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,11 +60,14 @@ pub struct Piece {
     pub insert_at: usize,
 }
 
-/// A room: its name and floor polygon in centimetres.
+/// A room: its name, its level and its floor polygon in centimetres.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HomeRoom {
     pub name: Option<String>,
+    /// The id of its level (homes with several floors), as the file states it.
     pub level: Option<String>,
+    /// That level's name, for messages ("Upstairs"), or its id when it has none.
+    pub level_name: Option<String>,
     pub points: Vec<[f32; 2]>,
 }
 
@@ -73,11 +82,15 @@ impl HomeRoom {
         format!("{} ({:.1} m²)", self.label(index), self.area_m2())
     }
 
-    /// "\"Bedroom\"" or "room 2" for messages.
+    /// "2 \"Bedroom\"", "2 (unnamed)" or "2 \"Bedroom\" on level \"Upstairs\"" for messages.
     pub fn label(&self, index: usize) -> String {
-        match &self.name {
-            Some(n) => format!("{index} \"{}\"", crate::scene::io::printable(n)),
+        let name = match &self.name {
+            Some(n) => format!("{index} \"{}\"", printable_short(n)),
             None => format!("{index} (unnamed)"),
+        };
+        match &self.level_name {
+            Some(l) => format!("{name} on level \"{}\"", printable_short(l)),
+            None => name,
         }
     }
 }
@@ -107,12 +120,66 @@ impl HomeXml {
     }
 }
 
-/// Parses `Home.xml`. DTDs are allowed (with roxmltree's guards against entity expansion
-/// bombs); external entities are never fetched.
+/// A field of the file for a message: control characters escaped, at most 80 characters.
+pub fn printable_short(s: &str) -> String {
+    match s.char_indices().nth(MAX_PRINTED) {
+        Some((i, _)) => format!("{}…", crate::scene::io::printable(&s[..i])),
+        None => crate::scene::io::printable(s),
+    }
+}
+
+/// Parses `Home.xml`. A DOCTYPE is allowed, entity declarations are not (Sweet Home 3D never
+/// writes them, and an entity can make one element appear twice or expand a small file into
+/// gigabytes); external entities are never fetched. The work is bounded before parsing: at
+/// most [`MAX_ATTRIBUTES_PER_ELEMENT`] attributes an element and [`MAX_ATTRIBUTES`] in all.
 pub fn parse(text: String) -> Result<HomeXml, String> {
+    prescan(&text)?;
     let mut home = read(&text)?;
     home.text = text;
     Ok(home)
+}
+
+/// The checks that need no parser: no entity declarations, and attribute counts within the
+/// limits (a parser checks each new attribute against the element's others, so a flood of
+/// them costs quadratic time). Quotes are tracked so that values cannot hide markup.
+fn prescan(text: &str) -> Result<(), String> {
+    let line = |i: usize| text[..i].bytes().filter(|&b| b == b'\n').count() + 1;
+    if let Some(i) = text.find("<!ENTITY") {
+        return Err(format!("line {}: declares an XML entity; Sweet Home 3D never writes entities, so this file was not saved by it (refused: an entity can repeat an element or expand into gigabytes)", line(i)));
+    }
+    let (bytes, mut total) = (text.as_bytes(), 0usize);
+    let mut i = 0;
+    while let Some(off) = memchr_lt(&bytes[i..]) {
+        let start = i + off;
+        i = start + 1;
+        if matches!(bytes.get(i), Some(b'!' | b'?' | b'/')) {
+            continue;
+        }
+        let (mut quote, mut count) = (None, 0usize);
+        while let Some(&b) = bytes.get(i) {
+            i += 1;
+            match (quote, b) {
+                (Some(q), _) if b == q => quote = None,
+                (Some(_), _) => {}
+                (None, b'\'' | b'"') => quote = Some(b),
+                (None, b'=') => count += 1,
+                (None, b'>') => break,
+                _ => {}
+            }
+        }
+        if count > MAX_ATTRIBUTES_PER_ELEMENT {
+            return Err(format!("line {}: an element with {count} attributes, more than the limit of {MAX_ATTRIBUTES_PER_ELEMENT}", line(start)));
+        }
+        total += count;
+        if total > MAX_ATTRIBUTES {
+            return Err(format!("more than {MAX_ATTRIBUTES} attributes in all, the limit"));
+        }
+    }
+    Ok(())
+}
+
+fn memchr_lt(b: &[u8]) -> Option<usize> {
+    b.iter().position(|&c| c == b'<')
 }
 
 fn read(text: &str) -> Result<HomeXml, String> {
@@ -123,7 +190,7 @@ fn read(text: &str) -> Result<HomeXml, String> {
     })?;
     let root = doc.root_element();
     if root.tag_name().name() != "home" {
-        return Err(format!("the root element is <{}>, expected <home>", crate::scene::io::printable(root.tag_name().name())));
+        return Err(format!("the root element is <{}>, expected <home>", printable_short(root.tag_name().name())));
     }
     let at = |n: &roxmltree::Node| {
         let p = doc.text_pos_at(n.range().start);
@@ -131,11 +198,16 @@ fn read(text: &str) -> Result<HomeXml, String> {
     };
     let wall_height = optional_cm(&root, "wallHeight").map_err(|e| format!("{}: <home> {e}", at(&root)))?;
     let (mut level_heights, mut tallest_wall, mut walls, mut rooms, mut pieces) = (HashMap::new(), None::<f32>, 0, Vec::new(), Vec::new());
+    let mut level_names: HashMap<String, String> = HashMap::new();
     for n in root.descendants().filter(|n| n.is_element()) {
         let fail = |e: String| format!("{}: <{}> {e}", at(&n), n.tag_name().name());
         match n.tag_name().name() {
             "level" => {
-                if let (Some(id), Some(h)) = (n.attribute("id"), optional_cm(&n, "height").map_err(fail)?) {
+                let Some(id) = n.attribute("id") else { continue };
+                if level_names.insert(id.to_string(), n.attribute("name").unwrap_or(id).to_string()).is_some() {
+                    return Err(fail(format!("id=\"{}\" is the id of another level too", printable_short(id))));
+                }
+                if let Some(h) = optional_cm(&n, "height").map_err(fail)? {
                     level_heights.insert(id.to_string(), h);
                 }
             }
@@ -150,15 +222,34 @@ fn read(text: &str) -> Result<HomeXml, String> {
             _ => {}
         }
     }
-    let home_end = root.range().end.checked_sub("</home>".len()).filter(|&i| text[i..].starts_with("</home>")).unwrap_or(root.range().end);
+    // `get`: the byte 7 before the end may fall inside a multi-byte character (`<home name='€€'/>`).
+    let home_end = root.range().end.checked_sub("</home>".len()).filter(|&i| text.get(i..).is_some_and(|t| t.starts_with("</home>"))).unwrap_or(root.range().end);
+    for r in &mut rooms {
+        r.level_name = r.level.as_ref().map(|l| level_names.get(l).cloned().unwrap_or_else(|| l.clone()));
+    }
+    check_pieces_apart(text, &pieces)?;
     Ok(HomeXml { wall_height, level_heights, tallest_wall, walls, rooms, pieces, home_end, text: String::new() })
+}
+
+/// Each piece is its own run of bytes: one piece nested in another (Sweet Home 3D nests pieces
+/// only in a `furnitureGroup`) would make the export's patches overlap.
+fn check_pieces_apart(text: &str, pieces: &[Piece]) -> Result<(), String> {
+    let line = |i: usize| text[..i].bytes().filter(|&b| b == b'\n').count() + 1;
+    let mut ranges: Vec<&Range<usize>> = pieces.iter().map(|p| &p.element).collect();
+    ranges.sort_by_key(|r| (r.start, std::cmp::Reverse(r.end)));
+    for w in ranges.windows(2) {
+        if w[1].start < w[0].end {
+            return Err(format!("line {}: a piece inside another piece (line {}); Sweet Home 3D nests pieces only in a furnitureGroup", line(w[1].start), line(w[0].start)));
+        }
+    }
+    Ok(())
 }
 
 fn number(n: &roxmltree::Node, name: &str) -> Result<Option<f32>, String> {
     let Some(v) = n.attribute(name) else { return Ok(None) };
     match v.trim().parse::<f32>() {
         Ok(x) if x.is_finite() => Ok(Some(x)),
-        _ => Err(format!("{name}=\"{}\" is not a number", crate::scene::io::printable(v))),
+        _ => Err(format!("{name}=\"{}\" is not a number", printable_short(v))),
     }
 }
 
@@ -179,7 +270,7 @@ fn room(n: &roxmltree::Node) -> Result<HomeRoom, String> {
     for p in n.children().filter(|c| c.has_tag_name("point")) {
         points.push([required_cm(&p, "x")?, required_cm(&p, "y")?]);
     }
-    Ok(HomeRoom { name: n.attribute("name").map(str::to_string), level: n.attribute("level").map(str::to_string), points })
+    Ok(HomeRoom { name: n.attribute("name").map(str::to_string), level: n.attribute("level").map(str::to_string), level_name: None, points })
 }
 
 fn piece(n: &roxmltree::Node) -> Result<Piece, String> {
@@ -196,7 +287,9 @@ fn piece(n: &roxmltree::Node) -> Result<Piece, String> {
     if angle.abs() > 1000.0 {
         return Err(format!("angle={angle} is not an angle in radians"));
     }
-    let values: HashMap<String, Range<usize>> = n.attributes().map(|a| (a.name().to_string(), a.range_value())).collect();
+    // Only attributes without a namespace: `n:x='999'` is not Sweet Home 3D's `x`, and must not
+    // be the one the export rewrites.
+    let values: HashMap<String, Range<usize>> = n.attributes().filter(|a| a.namespace().is_none()).map(|a| (a.name().to_string(), a.range_value())).collect();
     // After the last attribute's closing quote, or after the tag name when there is none.
     let insert_at = n.attributes().map(|a| a.range_value().end + 1).max().unwrap_or(n.range().start + 1 + n.tag_name().name().len());
     Ok(Piece {

@@ -4,4 +4,5 @@
 pub mod home_xml;
 pub mod sh3d;
 pub mod sh3d_export;
+mod sh3d_verify;
 pub mod glb;

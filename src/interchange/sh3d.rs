@@ -20,7 +20,8 @@ use crate::scene::{Category, Object, Room, RoomType, Scene};
 /// Why a home could not be read or written.
 #[derive(Debug, thiserror::Error)]
 pub enum Sh3dError {
-    #[error("{0}")]
+    /// Transparent: the archive's message once (a source would print it twice in a chain).
+    #[error(transparent)]
     Archive(#[from] ImportError),
     #[error("{path}: Home.xml {message}")]
     Xml { path: PathBuf, message: String },
@@ -73,20 +74,38 @@ impl Imported {
             self.scene.objects.len()
         );
         if !self.not_imported.is_empty() {
-            let list: Vec<String> = self.not_imported.iter().map(|(n, why)| format!("{} ({why})", crate::scene::io::printable(n))).collect();
-            s += &format!("\nnot imported, kept in the home: {}", list.join(", "));
+            let list = self.not_imported.iter().map(|(n, why)| format!("{} ({why})", home_xml::printable_short(n)));
+            s += &format!("\nnot imported, kept in the home: {}", bounded_list(list, self.not_imported.len()));
         }
         if !self.without_model.is_empty() {
-            s += &format!("\nwithout a model in the file: {}", self.without_model.join(", "));
+            s += &format!("\nwithout a model in the file: {}", bounded_list(self.without_model.iter().cloned(), self.without_model.len()));
         }
         s
     }
+}
+
+/// Most items a listing in a message shows.
+const LISTED: usize = 20;
+
+/// The first [`LISTED`] items, comma-separated, and how many more there are.
+fn bounded_list(items: impl Iterator<Item = String>, count: usize) -> String {
+    let shown: Vec<String> = items.take(LISTED).collect();
+    if count > LISTED { format!("{} and {} more", shown.join(", "), count - LISTED) } else { shown.join(", ") }
 }
 
 /// Opens a `.sh3d` and parses its `Home.xml`.
 pub fn open(path: &Path, limits: &Limits) -> Result<Sh3dFile, Sh3dError> {
     let zip = ZipSource::open(path, limits)?;
     let invalid = |m: String| Sh3dError::Invalid(format!("{}: {m}", path.display()));
+    // Sweet Home 3D looks entries up by their exact stored names; EditRoom confines and
+    // case-folds them. Where the two could disagree about which bytes an entry is, refuse.
+    if let Some((a, b)) = zip.aliases().first() {
+        return Err(invalid(format!("the entries \"{}\" and \"{}\" name one file (refused: Sweet Home 3D would read them as two)", home_xml::printable_short(a), home_xml::printable_short(b))));
+    }
+    match zip.stored_name("Home.xml") {
+        Some("Home.xml") | None => {}
+        Some(other) => return Err(invalid(format!("no entry named exactly Home.xml, only \"{}\", which Sweet Home 3D does not read as the home", home_xml::printable_short(other)))),
+    }
     match zip.declared_size("Home.xml") {
         None if zip.exists("Home") => return Err(invalid("no Home.xml (a home saved by Sweet Home 3D before 5.3): open it in Sweet Home 3D and save it again".into())),
         None => return Err(invalid("not a Sweet Home 3D home (no Home.xml in the archive)".into())),
@@ -105,7 +124,7 @@ impl Sh3dFile {
     /// The room `choice` names (a name, case-insensitive, or an index), or the only room.
     pub fn choose_room(&self, choice: Option<&str>) -> Result<usize, Sh3dError> {
         let rooms = &self.home.rooms;
-        let list = || rooms.iter().enumerate().map(|(i, r)| r.describe(i)).collect::<Vec<_>>().join(", ");
+        let list = || bounded_list(rooms.iter().enumerate().map(|(i, r)| r.describe(i)), rooms.len());
         let invalid = |m: String| Sh3dError::Invalid(format!("{}: {m}", self.path.display()));
         match choice {
             _ if rooms.is_empty() => Err(invalid("the home has no rooms (draw one in Sweet Home 3D with Plan > Create rooms)".into())),
@@ -118,8 +137,8 @@ impl Sh3dFile {
                 let found: Vec<usize> = (0..rooms.len()).filter(|&i| rooms[i].name.as_deref().is_some_and(|n| n.trim().eq_ignore_ascii_case(c.trim()))).collect();
                 match found[..] {
                     [i] => Ok(i),
-                    [] => Err(invalid(format!("no room named \"{}\": the rooms are {}", crate::scene::io::printable(c), list()))),
-                    _ => Err(invalid(format!("{} rooms are named \"{}\": choose one by index: {}", found.len(), crate::scene::io::printable(c), list()))),
+                    [] => Err(invalid(format!("no room named \"{}\": the rooms are {}", home_xml::printable_short(c), list()))),
+                    _ => Err(invalid(format!("{} rooms are named \"{}\": choose one by index: {}", found.len(), home_xml::printable_short(c), list()))),
                 }
             }
         }

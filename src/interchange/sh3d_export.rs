@@ -32,16 +32,36 @@ impl std::fmt::Display for ExportReport {
     }
 }
 
+/// How the export finds, in the home, the room a scene was imported from.
+#[derive(Debug, Clone, Copy, Default)]
+pub enum RoomChoice<'a> {
+    /// The one room with the scene's floor (refused when rooms on several levels share it).
+    #[default]
+    ByFloor,
+    /// A room's name or index (`--room`), which must have the scene's floor.
+    Named(&'a str),
+    /// The room that imports as this scene (the app keeps the room as it was opened).
+    ImportedAs(&'a Scene),
+}
+
 /// Writes `base` with `scene` in place of the room it was imported from, atomically to `out`.
-pub fn export(base: &Path, scene: &Scene, catalog: &Catalog, out: &Path, limits: &Limits) -> Result<ExportReport, Sh3dError> {
+/// The new home is read back before it replaces anything: it must hold the scene in that
+/// room and every other piece as it was.
+pub fn export(base: &Path, scene: &Scene, choice: RoomChoice, catalog: &Catalog, out: &Path, limits: &Limits) -> Result<ExportReport, Sh3dError> {
     let file = sh3d::open(base, limits)?;
-    let room_index = matching_room(&file, scene)?;
-    let imported = file.import(&ImportOptions { room: Some(room_index.to_string()), room_type: Some(scene.room.room_type) }, catalog)?;
+    let room_index = matching_room(&file, scene, choice, catalog)?;
+    let imported = file.import(&import_options(room_index, scene), catalog)?;
+    same_room(&file, room_index, &imported, scene)?;
     let plan = plan_edits(&file, &imported, scene, catalog);
-    let xml = apply(&file.home.text, plan.edits);
+    let xml = apply(&file.home.text, plan.edits).map_err(|m| Sh3dError::Invalid(format!("{}: {m}", base.display())))?;
     let bytes = write_archive(Some(&file), &xml, &plan.models)?;
+    super::sh3d_verify::exported_home(&bytes, Some((&file, &imported)), room_index, scene, catalog, limits)?;
     crate::atomic_file::write_atomic(out, &bytes).map_err(|e| Sh3dError::Invalid(format!("{}: {e}", out.display())))?;
     Ok(ExportReport { room: file.home.rooms[room_index].label(room_index), ..plan.report })
+}
+
+pub(super) fn import_options(room_index: usize, scene: &Scene) -> ImportOptions {
+    ImportOptions { room: Some(room_index.to_string()), room_type: Some(scene.room.room_type) }
 }
 
 /// Wall thickness of a new home (cm), drawn outside the floor as EditRoom draws it.
@@ -74,15 +94,14 @@ pub fn export_new(scene: &Scene, catalog: &Catalog, out: &Path) -> Result<Export
         xml += &format!("    <point x='{}' y='{}'/>\n", num(p[0]), num(p[1]));
     }
     xml += "  </room>\n";
-    let mut models = Vec::new();
+    let mut models = Models::new(HashSet::new());
     for o in &scene.objects {
-        let entry = format!("editroom-{}.obj", xml_id(&o.id));
-        let mesh = catalog.resolve_object(o).mesh;
-        xml += &new_piece(o, &entry, None, [0.0, 0.0], mesh.mean_color(), catalog);
-        models.push((entry, obj_text(&mesh).into_bytes()));
+        let (entry, color) = models.entry_for(o, catalog);
+        xml += &new_piece(o, &entry, None, [0.0, 0.0], color, catalog);
     }
     xml += "</home>\n";
-    let bytes = write_archive(None, &xml, &models)?;
+    let bytes = write_archive(None, &xml, &models.files)?;
+    super::sh3d_verify::exported_home(&bytes, None, 0, scene, catalog, &Limits::default())?;
     crate::atomic_file::write_atomic(out, &bytes).map_err(|e| Sh3dError::Invalid(format!("{}: {e}", out.display())))?;
     Ok(ExportReport { room: format!("0 \"{name}\" (new home)"), added: scene.objects.len(), ..Default::default() })
 }
@@ -108,18 +127,84 @@ fn outside_polygon(poly: &[[f32; 2]], d: f32) -> Vec<[f32; 2]> {
         .collect()
 }
 
-/// The room whose floor, imported, is the scene's floor.
-pub fn matching_room(file: &Sh3dFile, scene: &Scene) -> Result<usize, Sh3dError> {
+/// The room the scene came from: of the rooms whose floor, imported, is the scene's floor,
+/// the one `choice` names. Rooms on several levels may share a floor: then the choice must
+/// say which, or the export is refused (writing into the wrong level would delete its pieces).
+pub fn matching_room(file: &Sh3dFile, scene: &Scene, choice: RoomChoice, catalog: &Catalog) -> Result<usize, Sh3dError> {
     let want = scene.room.floor_polygon();
     let same = |a: &[[f32; 2]], b: &[[f32; 2]]| a.len() == b.len() && a.iter().zip(b).all(|(p, q)| (p[0] - q[0]).abs() < 1e-3 && (p[1] - q[1]).abs() < 1e-3);
-    (0..file.home.rooms.len())
-        .find(|&i| {
-            let r = &file.home.rooms[i];
-            r.points.len() >= 3 && same(&sh3d::scene_room(r, scene.room.room_type, 250.0).0.floor_polygon(), &want)
-        })
-        .ok_or_else(|| {
-            Sh3dError::Invalid(format!("{}: none of the home's rooms has this scene's floor; export a scene that was imported from this home", file.path.display()))
-        })
+    let rooms = &file.home.rooms;
+    let candidates: Vec<usize> = (0..rooms.len()).filter(|&i| rooms[i].points.len() >= 3 && same(&sh3d::scene_room(&rooms[i], scene.room.room_type, 250.0).0.floor_polygon(), &want)).collect();
+    let invalid = |m: String| Sh3dError::Invalid(format!("{}: {m}", file.path.display()));
+    let list = |c: &[usize]| c.iter().map(|&i| rooms[i].label(i)).collect::<Vec<_>>().join(", ");
+    let picked: Vec<usize> = match choice {
+        RoomChoice::ByFloor => candidates.clone(),
+        RoomChoice::Named(name) => {
+            let i = file.choose_room(Some(name))?;
+            if !candidates.contains(&i) {
+                return Err(invalid(format!("room {} does not have this scene's floor; export a scene that was imported from it", rooms[i].label(i))));
+            }
+            vec![i]
+        }
+        RoomChoice::ImportedAs(original) => candidates.iter().copied().filter(|&i| file.import(&import_options(i, scene), catalog).is_ok_and(|im| same_objects(&im.scene, original))).collect(),
+    };
+    match picked[..] {
+        [i] => Ok(i),
+        [] if candidates.is_empty() => Err(invalid("none of the home's rooms has this scene's floor; export a scene that was imported from this home".into())),
+        [] => Err(invalid(format!("the room this scene was imported from is no longer in the home (rooms with its floor: {})", list(&candidates)))),
+        _ => Err(invalid(format!("{} rooms have this scene's floor ({}); choose one with --room NAME|INDEX", picked.len(), list(&picked)))),
+    }
+}
+
+/// A scene from this room shares objects with it (same id and class): exporting a scene of
+/// another room, or of another level with the same floor, would remove every piece here.
+fn same_room(file: &Sh3dFile, room_index: usize, imported: &Imported, scene: &Scene) -> Result<(), Sh3dError> {
+    let shared = scene.objects.iter().any(|o| imported.scene.get(&o.id).is_some_and(|p| p.category == o.category));
+    if shared || imported.scene.objects.is_empty() || scene.objects.is_empty() {
+        return Ok(());
+    }
+    Err(Sh3dError::Invalid(format!(
+        "{}: the scene shares no object with room {} ({} pieces), so it was not imported from it; nothing was written",
+        file.path.display(),
+        file.home.rooms[room_index].label(room_index),
+        imported.scene.objects.len()
+    )))
+}
+
+/// The same objects by id, class and box (assets and descriptions aside: the app points
+/// imported objects at the home's own models).
+fn same_objects(a: &Scene, b: &Scene) -> bool {
+    a.objects.len() == b.objects.len() && a.objects.iter().all(|o| b.get(&o.id).is_some_and(|p| p.category == o.category && p.position == o.position && p.size == o.size && p.yaw == o.yaw))
+}
+
+/// The model entries written for new pieces: one per mesh, shared by every piece that draws
+/// with it (a thousand chairs are one model, not a thousand).
+struct Models<'n> {
+    taken: HashSet<&'n str>,
+    by_key: std::collections::HashMap<String, (String, [f32; 4])>,
+    files: Vec<(String, Vec<u8>)>,
+}
+
+impl<'n> Models<'n> {
+    fn new(taken: HashSet<&'n str>) -> Self {
+        Models { taken, by_key: Default::default(), files: Vec::new() }
+    }
+
+    /// The entry and colour for an object's mesh, written once.
+    fn entry_for(&mut self, o: &Object, catalog: &Catalog) -> (String, [f32; 4]) {
+        let resolved = catalog.resolve_object(o);
+        if let Some(e) = self.by_key.get(&resolved.key) {
+            return e.clone();
+        }
+        let mut entry = format!("editroom-{}.obj", xml_id(&resolved.key));
+        while self.taken.contains(entry.as_str()) || self.files.iter().any(|(n, _)| *n == entry) {
+            entry.insert(0, '_');
+        }
+        let found = (entry.clone(), resolved.mesh.mean_color());
+        self.files.push((entry, obj_text(&resolved.mesh).into_bytes()));
+        self.by_key.insert(resolved.key, found.clone());
+        found
+    }
 }
 
 struct Plan {
@@ -133,10 +218,10 @@ struct Plan {
 fn plan_edits(file: &Sh3dFile, imported: &Imported, scene: &Scene, catalog: &Catalog) -> Plan {
     let home = &file.home;
     let room = &home.rooms[imported.room_index];
-    let (mut edits, mut models, mut report) = (Vec::new(), Vec::new(), ExportReport::default());
+    let (mut edits, mut report) = (Vec::new(), ExportReport::default());
+    let mut models = Models::new(file.zip.names().collect());
     let mut kept = HashSet::new();
     let mut appended = String::new();
-    let names: HashSet<&str> = file.zip.names().collect();
     for o in &scene.objects {
         let before = imported.scene.get(&o.id);
         match (imported.pieces.get(&o.id), before) {
@@ -147,13 +232,8 @@ fn plan_edits(file: &Sh3dFile, imported: &Imported, scene: &Scene, catalog: &Cat
                 edits.extend(e);
             }
             _ => {
-                let mut entry = format!("editroom-{}.obj", xml_id(&o.id));
-                while names.contains(entry.as_str()) {
-                    entry.insert(0, '_');
-                }
-                let mesh = catalog.resolve_object(o).mesh;
-                appended += &new_piece(o, &entry, room.level.as_deref(), imported.origin_cm, mesh.mean_color(), catalog);
-                models.push((entry, obj_text(&mesh).into_bytes()));
+                let (entry, color) = models.entry_for(o, catalog);
+                appended += &new_piece(o, &entry, room.level.as_deref(), imported.origin_cm, color, catalog);
                 report.added += 1;
             }
         }
@@ -165,7 +245,7 @@ fn plan_edits(file: &Sh3dFile, imported: &Imported, scene: &Scene, catalog: &Cat
     if !appended.is_empty() {
         edits.push((home.home_end..home.home_end, appended));
     }
-    Plan { edits, models, report }
+    Plan { edits, models: models.files, report }
 }
 
 /// The attribute edits that make `piece` (imported as `before`) show `after`: only values
@@ -264,9 +344,10 @@ fn num(x: f32) -> String {
     format!("{x:?}")
 }
 
-/// Characters XML attributes may not hold as they are.
+/// Characters XML attributes may not hold as they are; tabs and line breaks as character
+/// references, which attribute-value normalisation would otherwise turn into spaces.
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('\'', "&apos;").replace('"', "&quot;")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('\'', "&apos;").replace('"', "&quot;").replace('\t', "&#9;").replace('\n', "&#10;").replace('\r', "&#13;")
 }
 
 /// An XML ID from an object id.
@@ -274,13 +355,25 @@ fn xml_id(id: &str) -> String {
     id.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' { c } else { '_' }).collect()
 }
 
-fn apply(text: &str, mut edits: Vec<(Range<usize>, String)>) -> String {
-    edits.sort_by_key(|(r, _)| std::cmp::Reverse((r.start, r.end)));
-    let mut out = text.to_string();
-    for (r, s) in edits {
-        out.replace_range(r, &s);
+/// The text with its byte ranges replaced, built front to back in one pass; overlapping
+/// ranges (which would cut one edit with another) are refused.
+fn apply(text: &str, mut edits: Vec<(Range<usize>, String)>) -> Result<String, String> {
+    edits.sort_by_key(|(r, _)| (r.start, r.end));
+    let mut out = String::with_capacity(text.len() + edits.iter().map(|(_, s)| s.len()).sum::<usize>());
+    let mut at = 0;
+    for (r, s) in &edits {
+        if r.start < at {
+            return Err(format!("two edits of Home.xml overlap (at byte {}); nothing was written", r.start));
+        }
+        let (Some(kept), true) = (text.get(at..r.start), text.is_char_boundary(r.end)) else {
+            return Err(format!("an edit of Home.xml falls inside a character (bytes {r:?}); nothing was written"));
+        };
+        out.push_str(kept);
+        out.push_str(s);
+        at = r.end;
     }
-    out
+    out.push_str(&text[at..]);
+    Ok(out)
 }
 
 /// The new archive: every entry of the base in its order, copied raw, except `Home` (dropped)
@@ -337,4 +430,22 @@ fn digests(mut text: String, models: &[(String, Vec<u8>)]) -> String {
         text += &format!("Name: {model}\nSHA-1-Digest: {sha}\n\n");
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edits_apply_in_one_pass_and_never_overlap() {
+        let text = "<a x='1'/><b/>€";
+        assert_eq!(apply(text, vec![(10..14, String::new()), (6..7, "2".into()), (8..8, " y='3'".into())]).unwrap(), "<a x='2' y='3'/>€");
+        assert!(apply(text, vec![(0..10, String::new()), (6..7, "2".into())]).unwrap_err().contains("overlap"));
+        assert!(apply(text, vec![(15..16, String::new())]).unwrap_err().contains("inside a character"));
+    }
+
+    #[test]
+    fn escaped_text_keeps_tabs_and_line_breaks() {
+        assert_eq!(escape("a\tb\n<'&'>"), "a&#9;b&#10;&lt;&apos;&amp;&apos;&gt;");
+    }
 }

@@ -19,6 +19,11 @@ pub const MAX_OBJECTS: usize = 1000;
 /// axis, every position within `MAX_COORD` of the origin.
 pub const MAX_SIZE: f32 = 100.0;
 pub const MAX_COORD: f32 = 1000.0;
+/// The smallest room, in metres along the floor and in height (a room narrower than this has
+/// no floor to draw or to stand furniture on).
+pub const MIN_ROOM: f32 = 0.1;
+/// The longest description (characters).
+pub const MAX_DESCRIPTION: usize = 1000;
 
 /// Scene files are a few kilobytes; anything far larger is not a scene.
 pub const MAX_SCENE_BYTES: u64 = 8 * 1024 * 1024;
@@ -203,6 +208,9 @@ fn room_from(v: &Value, path: &str) -> Result<Room, SceneError> {
         .parse()
         .map_err(|e: String| invalid(format!("{path}.type"), e))?;
     let size = positive_vec3(required(m, path, "size")?, &format!("{path}.size"))?;
+    if let Some(i) = (0..3).find(|&i| size[i] < MIN_ROOM) {
+        return Err(invalid(format!("{path}.size[{i}]"), format!("{} m is too small for a room (at least {MIN_ROOM} m)", short_number(size[i]))));
+    }
     let floor = match m.get("floor") {
         None | Some(Value::Null) => None,
         Some(f) => Some(floor_from(f, &format!("{path}.floor"))?),
@@ -228,14 +236,16 @@ fn floor_from(v: &Value, path: &str) -> Result<Vec<[f32; 2]>, SceneError> {
             Ok([a[0], a[1]])
         })
         .collect::<Result<Vec<_>, SceneError>>()?;
+    // A crossing first: a self-crossing outline has no meaningful orientation (a figure eight
+    // has area 0).
+    if let Some((i, j)) = super::collision::first_self_intersection(&pts) {
+        return Err(invalid(path, format!("the floor polygon crosses itself: edge {i} crosses edge {j}")));
+    }
     let area = super::collision::signed_area(&pts);
     if area <= 0.0 {
         return Err(invalid(path, format!(
             "the floor polygon must be counter-clockwise (positive shoelace area on x, z); its area is {area:.4}"
         )));
-    }
-    if let Some((i, j)) = super::collision::first_self_intersection(&pts) {
-        return Err(invalid(path, format!("the floor polygon is not simple: edge {i} crosses edge {j}")));
     }
     Ok(pts)
 }
@@ -263,7 +273,7 @@ fn object_from(v: &Value, path: &str, room_type: RoomType) -> Result<Object, Sce
     }
     let description = match m.get("description") {
         None | Some(Value::Null) => String::new(),
-        Some(d) => as_str(d, &format!("{path}.description"))?.to_string(),
+        Some(d) => description(as_str(d, &format!("{path}.description"))?, &format!("{path}.description"))?,
     };
     let asset = match m.get("asset") {
         None | Some(Value::Null) => None,
@@ -281,6 +291,19 @@ fn object_from(v: &Value, path: &str, room_type: RoomType) -> Result<Object, Sce
         Some(y) => finite(y, &format!("{path}.yaw"))?,
     };
     Ok(Object { id, category, description, asset, position, size, yaw })
+}
+
+/// A description holds printable text only: any character but the control characters
+/// (U+0000–U+001F, U+007F–U+009F) and the non-characters U+FFFE and U+FFFF, which XML files
+/// (Sweet Home 3D homes) cannot hold; at most [`MAX_DESCRIPTION`] characters.
+fn description(d: &str, path: &str) -> Result<String, SceneError> {
+    if let Some(c) = d.chars().find(|&c| c.is_control() || c == '\u{FFFE}' || c == '\u{FFFF}') {
+        return Err(invalid(path, format!("holds the character U+{:04X}; a description may hold any printable character but no control characters (U+0000–U+001F, U+007F–U+009F) or U+FFFE/U+FFFF", c as u32)));
+    }
+    if d.chars().count() > MAX_DESCRIPTION {
+        return Err(invalid(path, format!("longer than {MAX_DESCRIPTION} characters")));
+    }
+    Ok(d.to_string())
 }
 
 fn as_object<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, SceneError> {

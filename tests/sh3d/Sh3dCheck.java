@@ -9,6 +9,8 @@
 //   write OUT.sh3d [--group] build a two-room home from the default furniture catalog,
 //                            save it with HomeFileRecorder (serialized "Home" + "Home.xml"),
 //                            read it back and print the same JSON as `read`
+//   write OUT.sh3d --levels  a two-level home instead: the same room outline on the ground
+//                            floor (a bed and a wardrobe) and upstairs (a desk)
 //
 // Run it through tests/sh3d/run.sh, which compiles this file and sets the classpath.
 // All lengths are Sweet Home 3D centimetres, angles radians (HomePieceOfFurniture#getAngle).
@@ -66,6 +68,7 @@ import com.eteks.sweethome3d.model.HomeDoorOrWindow;
 import com.eteks.sweethome3d.model.HomeFurnitureGroup;
 import com.eteks.sweethome3d.model.HomeLight;
 import com.eteks.sweethome3d.model.HomePieceOfFurniture;
+import com.eteks.sweethome3d.model.Level;
 import com.eteks.sweethome3d.model.Light;
 import com.eteks.sweethome3d.model.Room;
 import com.eteks.sweethome3d.model.UserPreferences;
@@ -102,9 +105,10 @@ public class Sh3dCheck {
         System.out.println(toJson(home));
       } else {
         boolean group = args.length > 2 && args[2].equals("--group");
+        boolean levels = args.length > 2 && args[2].equals("--levels");
         step = "write";
         UserPreferences prefs = new DefaultUserPreferences();
-        Home home = buildHome(prefs, group);
+        Home home = levels ? buildTwoLevelHome(prefs) : buildHome(prefs, group);
         new HomeFileRecorder(9, false, prefs, false, true).writeHome(home, args[1]);
         step = "check";
         try (ZipFile zip = new ZipFile(args[1])) {
@@ -440,6 +444,38 @@ public class Sh3dCheck {
     return home;
   }
 
+  /**
+   * Two levels with the same 400 x 300 cm outline (walls on both): the ground floor's bedroom
+   * holds a bed and a wardrobe, the upstairs study a desk. A tool that matches a room by its
+   * floor alone confuses them.
+   */
+  static Home buildTwoLevelHome(UserPreferences prefs) {
+    Home home = new Home(250f);
+    Level ground = new Level("Ground floor", 0, 12, 250);
+    Level upstairs = new Level("Upstairs", 250, 12, 250);
+    home.addLevel(ground);
+    home.addLevel(upstairs);
+    for (Level level : new Level[] {ground, upstairs}) {
+      home.setSelectedLevel(level);
+      Wall[] w = {wall(home, -5, -5, 405, -5, 10, 250), wall(home, 405, -5, 405, 305, 10, 250),
+          wall(home, 405, 305, -5, 305, 10, 250), wall(home, -5, 305, -5, -5, 10, 250)};
+      for (int i = 0; i < 4; i++) {
+        join(w[i], w[(i + 1) % 4]);
+      }
+      Room room = new Room(new float[][] {{0, 0}, {400, 0}, {400, 300}, {0, 300}});
+      room.setName(level == ground ? "Bedroom" : "Study");
+      home.addRoom(room);
+      if (level == ground) {
+        home.addPieceOfFurniture(piece(prefs, "eTeks#bed140x190", 200, 150, 0));
+        home.addPieceOfFurniture(piece(prefs, "eTeks#wardrobe", 330, 40, PI));
+      } else {
+        home.addPieceOfFurniture(piece(prefs, "eTeks#desk", 100, 250, 0));
+      }
+    }
+    home.setSelectedLevel(ground);
+    return home;
+  }
+
   // ---------------------------------------------------------------- JSON
 
   static String toJson(Home home) {
@@ -455,7 +491,9 @@ public class Sh3dCheck {
     for (Room room : home.getRooms()) {
       sb.append(first ? "" : ", ");
       first = false;
-      sb.append("{\"name\": ").append(str(room.getName())).append(", \"points\": [");
+      sb.append("{\"name\": ").append(str(room.getName()))
+          .append(", \"level\": ").append(str(room.getLevel() == null ? null : room.getLevel().getName()))
+          .append(", \"points\": [");
       float[][] points = room.getPoints();
       for (int i = 0; i < points.length; i++) {
         sb.append(i == 0 ? "" : ", ")
@@ -472,6 +510,7 @@ public class Sh3dCheck {
       sb.append(i == 0 ? "" : ", ");
       sb.append("{\"name\": ").append(str(p.getName()))
           .append(", \"catalogId\": ").append(str(p.getCatalogId()))
+          .append(", \"level\": ").append(str(p.getLevel() == null ? null : p.getLevel().getName()))
           .append(", \"x\": ").append(num(p.getX()))
           .append(", \"y\": ").append(num(p.getY()))
           .append(", \"elevation\": ").append(num(p.getElevation()))
