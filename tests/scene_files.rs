@@ -75,7 +75,7 @@ fn every_validation_error_names_its_path() {
         (
             Box::new(|v| v["room"]["floor"] = json!([[0,0],[4,0],[4,4],[0,4],[2,-1]])),
             "$.room.floor",
-            "not simple",
+            "crosses itself",
         ),
         (Box::new(|v| v["room"]["floor"][1] = json!([1.0])), "$.room.floor[1]", "expected 2 numbers"),
         (Box::new(|v| v["objects"] = json!({})), "$.objects", "expected an array"),
