@@ -68,3 +68,81 @@ fn binary_prints_ops_and_exits_with_the_right_code() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("EDITROOM_LLM_URL"));
 }
+
+/// `editroom plan --scene bedroom --command COMMAND`: (exit code, stdout, stderr).
+fn plan_bedroom(command: &str) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_editroom"))
+        .args(["plan", "--scene"])
+        .arg(demo("bedroom"))
+        .args(["--command", command])
+        .env_remove("EDITROOM_LLM_URL")
+        .output()
+        .expect("run editroom");
+    (out.status.code(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// A 41-digit number does not fit the op JSON's f32 and used to read as no number at all (the
+/// default 0.5 m, 90°, ×1.2 with exit 0); now it is one error line quoting the words.
+#[test]
+fn a_41_digit_number_is_a_clear_error_not_a_default() {
+    let big = format!("1{}", "0".repeat(40));
+    assert_eq!(big.len(), 41);
+    for (command, quoted) in [
+        (format!("move the bed {big} cm left"), format!("{big} cm")),
+        (format!("rotate the bed {big} degrees"), format!("{big} degrees")),
+        (format!("make the bed {big} times bigger"), big.clone()),
+        (format!("scale the bed by {big}"), big.clone()),
+    ] {
+        let (code, stdout, stderr) = plan_bedroom(&command);
+        assert_eq!(code, Some(1), "{command}: {stderr}");
+        assert!(stdout.is_empty(), "{command}: {stdout}");
+        assert_eq!(stderr, format!("error: “{quoted}” is out of range for a room\n"), "{command}");
+    }
+}
+
+/// `plan` refuses a command making more ops than `edit` runs, in `edit`'s own words, for the
+/// command and for an op file of that length; the limit itself still plans.
+#[test]
+fn a_command_making_40_ops_is_refused_by_plan_as_by_edit() {
+    let exe = env!("CARGO_BIN_EXE_editroom");
+    let command = |n: usize| vec!["rotate the bed 10 degrees"; n].join(" and ");
+    let (code, stdout, stderr) = plan_bedroom(&command(editroom::ops::MAX_OPS));
+    assert_eq!(code, Some(0), "{stderr}");
+    assert_eq!(serde_json::from_str::<Vec<EditOp>>(&stdout).expect("op JSON").len(), editroom::ops::MAX_OPS);
+
+    let (code, stdout, stderr) = plan_bedroom(&command(40));
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stdout.is_empty(), "{stdout}");
+    assert_eq!(stderr, "error: 40 ops, more than the limit of 32 per command\n");
+
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.room.json");
+    let edit = Command::new(exe)
+        .args(["edit", "--scene"])
+        .arg(demo("bedroom"))
+        .args(["--command", &command(40), "--out"])
+        .arg(&out)
+        .env_remove("EDITROOM_LLM_URL")
+        .output()
+        .expect("run editroom edit");
+    assert_eq!(edit.status.code(), Some(1));
+    assert_eq!(String::from_utf8_lossy(&edit.stderr), stderr, "edit --command says what plan says");
+    assert!(!out.exists());
+
+    let ops_file = dir.path().join("ops.json");
+    let one = r#"{"op":"rotate","target":"double_bed-1","angle":10}"#;
+    std::fs::write(&ops_file, format!("[{}]", vec![one; 40].join(","))).unwrap();
+    let edit = Command::new(exe)
+        .args(["edit", "--scene"])
+        .arg(demo("bedroom"))
+        .arg("--ops")
+        .arg(&ops_file)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("run editroom edit");
+    assert_eq!(edit.status.code(), Some(1));
+    let edit_err = String::from_utf8_lossy(&edit.stderr);
+    assert_eq!(edit_err, format!("error: {}: 40 ops, more than the limit of 32 per command\n", ops_file.display()));
+    assert!(!out.exists());
+}

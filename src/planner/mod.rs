@@ -132,6 +132,15 @@ pub fn from_name(kind: &str, settings: Option<LlmSettings>) -> Result<Box<dyn Pl
     }
 }
 
+/// Refuses a plan of `n` ops when it is over [`ops::MAX_OPS`], in the words
+/// [`ops::parse_ops`] and the editor use for a list that long (docs/FORMATS.md, "The op JSON").
+pub fn check_op_count(n: usize) -> Result<(), PlanError> {
+    if n > ops::MAX_OPS {
+        return Err(PlanError::Invalid(format!("{n} ops, more than the limit of {} per command", ops::MAX_OPS)));
+    }
+    Ok(())
+}
+
 /// Checks `ops` in order against `scene`, each against the scene the previous ones produce (as
 /// the editor runs them). New and replacing objects get a rough stand-in box next to their
 /// reference, which is enough for later ops to refer to them by id.

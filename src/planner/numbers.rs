@@ -115,6 +115,9 @@ pub fn unreadable(command: &str) -> Option<String> {
             let plain = lower.parse::<f64>().map(|v| format!(" ({v})")).unwrap_or_default();
             return Some(format!("“{}”: write the number in plain digits{plain}", phrase(&words, i, &next)));
         }
+        if let Some(e) = bad_numeral(&words, i, bare, &next) {
+            return Some(e);
+        }
         if matches!(lower.as_str(), "thousand" | "thousands" | "million" | "millions" | "billion" | "billions") {
             let start = (0..i).rev().take_while(|&k| number_word(&words[k].to_lowercase())).last().unwrap_or(i);
             return Some(format!("“{}” is out of range for a room", words[start..=(i + usize::from(unit_word(&next))).min(words.len() - 1)].join(" ")));
@@ -127,6 +130,78 @@ pub fn unreadable(command: &str) -> Option<String> {
         if glued_km.is_some() {
             return Some(format!("“{w}”: give room distances in m, cm, mm, ft or inches"));
         }
+    }
+    None
+}
+
+/// Whole-number digits a numeral may have: 7, up to 9,999,999. Nothing in a room comes near
+/// (10,000,000 mm is 10 km, 10,000,000° is 27,778 turns), and past 2^24 the op JSON's f32
+/// numbers no longer hold whole numbers exactly; a 41-digit number does not fit one at all.
+pub const MAX_WHOLE_DIGITS: usize = 7;
+
+/// The longest numeral [`digits`] reads, in characters ("0.333…" with more digits is refused,
+/// not read as no number).
+pub const MAX_NUMERAL_CHARS: usize = 24;
+
+/// A numeral quoted in a message: as typed, or its start and end around "…" when it is long.
+fn quoted_numeral(q: &str) -> String {
+    const KEEP: usize = 48;
+    if q.chars().count() <= KEEP {
+        return q.to_string();
+    }
+    let head: String = q.chars().take(KEEP - 8).collect();
+    let tail: String = q.chars().rev().take(4).collect::<Vec<_>>().into_iter().rev().collect();
+    format!("{head}…{tail}")
+}
+
+/// Why a numeral in `words[i]` (`bare`: the word without the punctuation around it) cannot be
+/// read as the number it says: more whole digits than [`MAX_WHOLE_DIGITS`] ("out of range for a
+/// room"), longer than [`MAX_NUMERAL_CHARS`], or two separators in one number ("1,000,000",
+/// which the tokenizer would read as "1.000.000", no number at all). Numbers that end an id
+/// ("chair-2") are the id's, not the command's.
+fn bad_numeral(words: &[&str], i: usize, bare: &str, next: &str) -> Option<String> {
+    let chars: Vec<char> = bare.chars().collect();
+    let digit = |k: usize| chars.get(k).is_some_and(|c| c.is_ascii_digit());
+    let mut k = 0;
+    while k < chars.len() {
+        if !(digit(k) || (chars[k] == '.' && digit(k + 1))) {
+            k += 1;
+            continue;
+        }
+        let start = k;
+        while digit(k) || (matches!(chars.get(k), Some('.' | ',' | '/')) && digit(k + 1)) {
+            k += 1;
+        }
+        // What stands before the numeral: a sign, a multiplication sign ("x2"), or a word
+        // whose suffix it is ("chair-2", "op3").
+        let before = |n: usize| start.checked_sub(n).map(|p| chars[p]);
+        let sign = usize::from(matches!(before(1), Some('-' | '+')));
+        let times = matches!(before(1 + sign), Some('x' | 'X' | '×')) && !before(2 + sign).is_some_and(|c| c.is_alphanumeric());
+        let suffix = if sign == 1 {
+            before(2).is_some_and(|c| c.is_alphanumeric() || c == '_')
+        } else {
+            before(1).is_some_and(|c| c.is_alphanumeric() || c == '_')
+        };
+        if suffix && !times {
+            continue;
+        }
+        let run: String = chars[start - sign..k].iter().collect();
+        let parts: Vec<&str> = run.trim_start_matches(['-', '+']).split('/').collect();
+        let whole = |p: &str| p.split(['.', ',']).next().unwrap_or("").trim_start_matches('0').len();
+        let what = if parts.iter().any(|p| whole(p) > MAX_WHOLE_DIGITS) {
+            "is out of range for a room"
+        } else if parts.iter().any(|p| p.matches(['.', ',']).count() > 1) {
+            "is not a number; write it in plain digits, e.g. “1.5” or “1000”"
+        } else if run.len() > MAX_NUMERAL_CHARS {
+            "has more digits than a room needs; round it (at most 24 characters)"
+        } else {
+            continue;
+        };
+        let alone = chars.len() == run.chars().count();
+        let quote = if alone { phrase(words, i, next) } else { bare.to_string() };
+        let digits = run.chars().filter(char::is_ascii_digit).count();
+        let count = if run.chars().count() > 48 { format!(" (a number of {digits} digits)") } else { String::new() };
+        return Some(format!("“{}” {what}{count}", quote.replace(&run, &quoted_numeral(&run))));
     }
     None
 }
@@ -432,6 +507,42 @@ mod tests {
         assert!(e("move the bed \u{1b}[31m left").contains("control character U+001B"));
         for ok in ["move the bed 30 cm left", "rotate the desk 90 degrees", "move the bed one and a half metres left", "add a stool in front of the desk", "make the wardrobe 10% smaller", "move chair-1 0.5 m back", "move the bed two hundred millimetres left"] {
             assert_eq!(unreadable(ok), None, "{ok}");
+        }
+    }
+
+    #[test]
+    fn overlong_and_overflowing_numerals_are_errors_that_quote_the_words() {
+        let e = |s: &str| unreadable(s).unwrap_or_else(|| panic!("{s} was accepted"));
+        // 41 digits: past f32 (the op JSON's numbers), and past what `digits` reads.
+        let big = format!("1{}", "0".repeat(40));
+        assert_eq!(digits(&big), None, "the reason it used to read as no number at all");
+        assert_eq!(e(&format!("move the bed {big} cm left")), format!("“{big} cm” is out of range for a room"));
+        assert_eq!(e(&format!("rotate the bed {big} degrees")), format!("“{big} degrees” is out of range for a room"));
+        assert_eq!(e(&format!("scale the bed by {big}")), format!("“{big}” is out of range for a room"));
+        assert_eq!(e(&format!("make the bed {big} times bigger")), format!("“{big}” is out of range for a room"));
+        assert_eq!(e(&format!("make the bed {big}% bigger")), format!("“{big}%” is out of range for a room"));
+        assert_eq!(e(&format!("add {big} chairs")), format!("“{big}” is out of range for a room"));
+        // Glued to a unit, after "x", after a comma, negative: the same.
+        assert_eq!(e(&format!("move the bed {big}cm left")), format!("“{big}cm” is out of range for a room"));
+        assert_eq!(e(&format!("scale the bed x{big}")), format!("“x{big}” is out of range for a room"));
+        assert_eq!(e(&format!("move the bed left,{big} cm")), format!("“left,{big}” is out of range for a room"));
+        assert_eq!(e(&format!("move the bed -{big} cm left")), format!("“-{big} cm” is out of range for a room"));
+        assert_eq!(e(&format!("make it {big}/3 times bigger")), format!("“{big}/3” is out of range for a room"));
+        // Eight whole digits is out of range; seven is left to the op's own range check.
+        assert_eq!(e("move the bed 10000000 mm left"), "“10000000 mm” is out of range for a room");
+        assert_eq!(unreadable("move the bed 9999999 mm left"), None);
+        assert_eq!(unreadable("move the bed 0000000000000000000.5 m left"), None);
+        // A very long numeral is quoted by its ends and its length.
+        let huge = "9".repeat(2000);
+        let m = e(&format!("move the bed {huge} cm left"));
+        assert_eq!(m, format!("“{}…9999 cm” is out of range for a room (a number of 2000 digits)", "9".repeat(40)));
+        // Long decimals and numbers with thousands separators are not read as no number either.
+        let long = format!("0.{}", "3".repeat(30));
+        assert_eq!(e(&format!("move the bed {long} m left")), format!("“{long} m” has more digits than a room needs; round it (at most 24 characters)"));
+        assert_eq!(e("move the bed 1,000,000 mm left"), "“1,000,000 mm” is not a number; write it in plain digits, e.g. “1.5” or “1000”");
+        // The number of an id is the id's.
+        for ok in [format!("move chair-{big} left"), format!("move op{big} left"), "move the bed 1,5 m left".to_string(), "move the bed 1.25 m left".to_string()] {
+            assert_eq!(unreadable(&ok), None, "{ok}");
         }
     }
 

@@ -105,12 +105,14 @@ pub fn tokenize(text: &str, ids: &[String]) -> Tokens {
                     '¾' => 0.75,
                     _ => 1.0 / 3.0,
                 };
-                let base = if numeric { numbers::digits(&cur).unwrap_or(0.0) } else { 0.0 };
-                if !numeric {
+                // "1½" is 1.5; a numeral that is no number ("1.2.3½") stays a word of its own
+                // rather than reading as 0.
+                let base = if numeric { numbers::digits(&cur) } else { None };
+                if base.is_none() {
                     flush(&mut cur, &mut cur_glue, &mut out);
                 }
                 cur.clear();
-                out.push(format!("{}", base + f), false);
+                out.push(format!("{}", base.unwrap_or(0.0) + f), false);
             }
             c if c.is_alphanumeric() => {
                 let digit = c.is_ascii_digit();
@@ -787,14 +789,16 @@ impl<'a> Parser<'a> {
             j += n;
         }
         // "the the bed" and "all of the" are already handled; a number may follow ("the two
-        // nightstands") or replace the determiner ("two chairs").
+        // nightstands") or replace the determiner ("two chairs"). Any whole number counts
+        // ("nine chairs"): the rules planner says what is too many rather than reading the
+        // number as no count at all.
         if let Some((v, n)) = numbers::number_at(self.w, j)
-            && (1.0..=8.0).contains(&v)
+            && v >= 1.0
             && v.fract() == 0.0
         {
             let after = j + n;
             if self.noun_after_modifiers(after).is_some() {
-                count = Some(v as u32);
+                count = Some(v.min(f64::from(u32::MAX)) as u32);
                 j = after;
             }
         }
@@ -1096,6 +1100,9 @@ mod tests {
         assert_eq!(toks("rotate 90° and 1,5 m"), ["rotate", "90", "°", "and", "1.5", "m"]);
         assert_eq!(toks("a king-size bed"), ["a", "king", "size", "bed"]);
         assert_eq!(toks("½ a metre"), ["0.5", "a", "meter"]);
+        assert_eq!(toks("1½ m"), ["1.5", "m"]);
+        // A numeral that is no number keeps its word; it is not read as 0 + ½.
+        assert_eq!(toks("1.2.3½ m"), ["1.2.3", "0.5", "m"]);
         assert_eq!(toks("2'6\""), ["2", "'", "6", "\""]);
         assert_eq!(toks("by -45 degrees"), ["by", "-45", "degrees"]);
         assert_eq!(toks("the kid’s bed"), ["the", "kid", "s", "bed"]);

@@ -70,6 +70,9 @@ impl Default for Defaults {
     }
 }
 
+/// New objects one add phrase may ask for ("add eight chairs"); more is refused, not read as one.
+const MAX_ADD_COUNT: u32 = 8;
+
 /// The offline planner.
 #[derive(Debug, Clone, Default)]
 pub struct RulesPlanner {
@@ -141,8 +144,10 @@ fn checked_command(command: &str) -> Result<&str, PlanError> {
 }
 
 /// Puts the ops in the reference order, checks them against the scene in turn and drops
-/// repeated notes.
+/// repeated notes. A plan over [`ops::MAX_OPS`] ops is refused here, with the words `editroom
+/// edit` uses for an op file that long, so `plan`, `edit` and the app agree.
 fn finish(scene: &Scene, plan: Plan) -> Result<Plan, PlanError> {
+    super::check_op_count(plan.ops.len())?;
     let mut ops = plan.ops;
     order_ops(&mut ops);
     if let Err((i, e)) = check_ops(scene, &ops) {
@@ -1384,7 +1389,14 @@ impl State<'_> {
                 _ => "object".into(),
             };
             let category = head.new_category(room).ok_or_else(|| not_in_room(&noun, room))?;
-            let count = np.count.unwrap_or(1).clamp(1, 8) as usize;
+            let count = np.count.unwrap_or(1).max(1);
+            if count > MAX_ADD_COUNT {
+                return Err(PlanError::Invalid(format!(
+                    "“{}”: add at most {MAX_ADD_COUNT} objects in one command",
+                    np.text
+                )));
+            }
+            let count = count as usize;
             let description = new_description(np, category);
             // Where: a reference object and relation(s).
             let (reference, kind, closely) = match &spec.loc {
@@ -2051,4 +2063,59 @@ fn wrap_degrees(a: f32) -> f32 {
         r -= 360.0;
     }
     r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bedroom() -> Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bedroom.room.json");
+        crate::scene::load(&path).expect("the demo bedroom")
+    }
+
+    fn plan(command: &str) -> Result<Plan, PlanError> {
+        RulesPlanner::new().plan(&bedroom(), command)
+    }
+
+    #[test]
+    fn numerals_past_f32_are_refused_not_defaulted() {
+        let big = format!("1{}", "0".repeat(40));
+        for (command, quoted) in [
+            (format!("move the bed {big} cm left"), format!("“{big} cm”")),
+            (format!("rotate the bed {big} degrees"), format!("“{big} degrees”")),
+            (format!("scale the bed by {big}"), format!("“{big}”")),
+            (format!("make the bed {big} % bigger"), format!("“{big}”")),
+            (format!("add {big} nightstands next to the bed"), format!("“{big}”")),
+        ] {
+            match plan(&command) {
+                Err(PlanError::NotUnderstood(m)) => assert_eq!(m, format!("{quoted} is out of range for a room"), "{command}"),
+                other => panic!("{command}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn an_add_count_over_the_limit_is_refused_not_read_as_one() {
+        let e = plan("add 9 nightstands next to the bed").unwrap_err();
+        assert_eq!(e.to_string(), "“9 nightstands”: add at most 8 objects in one command");
+        let e = plan("add twelve nightstands next to the bed").unwrap_err();
+        assert_eq!(e.to_string(), "“twelve nightstands”: add at most 8 objects in one command");
+        let ops = plan("add 2 nightstands next to the bed").unwrap().ops;
+        assert_eq!(ops.len(), 2);
+        assert!(ops.iter().all(|o| matches!(o, EditOp::Add { category: Category::Nightstand, .. })), "{ops:?}");
+    }
+
+    #[test]
+    fn a_plan_over_the_op_limit_is_refused_with_the_editors_words() {
+        let command = |n: usize| vec!["rotate the bed 10 degrees"; n].join(" and ");
+        let ops = plan(&command(ops::MAX_OPS)).expect("the limit itself is fine").ops;
+        assert_eq!(ops.len(), ops::MAX_OPS);
+        let e = plan(&command(40)).unwrap_err();
+        assert_eq!(e.exit_code(), 1);
+        assert_eq!(e.to_string(), "40 ops, more than the limit of 32 per command");
+        // The same words as an op file of that length.
+        let file = serde_json::to_string(&vec![ops[0].clone(); 40]).unwrap();
+        assert_eq!(ops::parse_ops(&file).unwrap_err(), e.to_string());
+    }
 }

@@ -78,8 +78,8 @@ pub fn check_answer(scene: &Scene, text: &str) -> Result<Answer, String> {
     if items.is_empty() {
         return Err("the answer has no operations".into());
     }
-    if items.len() > 32 {
-        return Err(format!("{} operations is too many for one command", items.len()));
+    if items.len() > crate::ops::MAX_OPS {
+        return Err(format!("{} operations is too many for one command (at most {})", items.len(), crate::ops::MAX_OPS));
     }
     let mut ops = Vec::with_capacity(items.len());
     for (i, item) in items.into_iter().enumerate() {
