@@ -6,6 +6,7 @@
 pub mod atomic_file;
 pub mod read_file;
 pub mod scene;
+pub mod layout;
 pub mod ops;
 pub mod report;
 pub mod model;

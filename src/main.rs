@@ -48,10 +48,17 @@ enum Command {
     #[command(after_help = "Example:\n  editroom check assets/scenes/bedroom.room.json --strict")]
     Check {
         scene: PathBuf,
-        /// Also fail (exit 1) when objects collide or leave the room.
+        /// Also fail (exit 1) when objects collide or leave the room, a door is blocked or a
+        /// piece cannot be reached.
         #[arg(long)]
         strict: bool,
+        /// The findings as JSON (docs/FORMATS.md, "Usable rooms").
+        #[arg(long)]
+        json: bool,
     },
+        /// The findings as JSON (docs/FORMATS.md, "Usable rooms").
+        #[arg(long)]
+        json: bool,
     /// Print the scene graph (the spatial relations between objects).
     #[command(after_help = "Example:\n  editroom graph assets/scenes/bedroom.room.json --json")]
     Graph {
@@ -410,7 +417,7 @@ fn main() -> ExitCode {
             let _ = Cli::command().print_help();
             Ok(())
         }
-        Some(Command::Check { scene, strict }) => check(&scene, strict),
+        Some(Command::Check { scene, strict, json }) => check(&scene, strict, json),
         Some(Command::Graph { scene, json }) => graph(&scene, json),
         Some(Command::Plan { scene, command, planner }) => {
             let out = editroom::planner::cli::plan_file(&scene, &command, &planner, cli.yes);
@@ -519,12 +526,22 @@ fn main() -> ExitCode {
     }
 }
 
-fn check(path: &std::path::Path, strict: bool) -> anyhow::Result<()> {
+fn check(path: &std::path::Path, strict: bool, json: bool) -> anyhow::Result<()> {
     let s = scene::load(path)?;
     let summary = report::SceneSummary::of(&s);
-    print!("{}", summary.render(&path.display().to_string()));
-    if strict && !summary.is_clean() {
-        anyhow::bail!("{} collision(s), {} object(s) outside the room", summary.collisions.len(), summary.outside.len());
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary.json())?);
+    } else {
+        print!("{}", summary.render(&path.display().to_string()));
+    }
+    if strict && !summary.is_usable() {
+        anyhow::bail!(
+            "{} collision(s), {} object(s) outside the room, {} door(s) blocked, {} piece(s) unreachable",
+            summary.collisions.len(),
+            summary.outside.len(),
+            summary.blocked.len(),
+            summary.unreachable.len()
+        );
     }
     Ok(())
 }
@@ -645,7 +662,8 @@ fn history(path: &std::path::Path, json: bool, export: Option<(usize, PathBuf)>)
     if let Some((node, out)) = export {
         let n = p.tree.node(node).ok_or_else(|| anyhow::anyhow!("no node {node}: the project has nodes 0 to {}", p.tree.len() - 1))?;
         scene::save(&out, &n.scene)?;
-        eprintln!("wrote node {node} ({}) to {}", n.title(), out.display());
+        let printable = editroom::scene::io::printable;
+        eprintln!("wrote node {node} ({}) to {}", printable(n.title()), printable(&out.display().to_string()));
         return Ok(());
     }
     if json {

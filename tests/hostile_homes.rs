@@ -202,7 +202,7 @@ fn an_attribute_flood_is_refused_at_once() {
 }
 
 fn chairs(n: usize, id_len: usize) -> Scene {
-    let room = Room { room_type: RoomType::DiningRoom, size: [40.0, 3.0, 40.0], floor: None };
+    let room = Room::rectangle(RoomType::DiningRoom, 40.0, 3.0, 40.0);
     let mut s = Scene::new(room);
     for i in 0..n {
         let (x, z) = ((i % 32) as f32 * 1.2 - 18.6, (i / 32) as f32 * 1.2 - 18.6);

@@ -302,7 +302,7 @@ pub(super) fn scene_room(room: &HomeRoom, room_type: RoomType, wall_height_cm: f
         floor.reverse();
     }
     let size = [(hi[0] - lo[0]) / 100.0, wall_height_cm / 100.0, (hi[1] - lo[1]) / 100.0];
-    (Room { room_type, size, floor: Some(floor) }, c)
+    (Room { room_type, size, floor: Some(floor), openings: Vec::new() }, c)
 }
 
 /// A piece as an object: centre, extents and yaw converted (see the module doc).

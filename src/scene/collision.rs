@@ -270,7 +270,7 @@ mod tests {
 
     #[test]
     fn nudging_brings_a_poking_object_inside_by_the_smallest_shift() {
-        let room = Room { room_type: RoomType::Bedroom, size: [4.0, 2.8, 3.0], floor: None };
+        let room = Room { room_type: RoomType::Bedroom, size: [4.0, 2.8, 3.0], floor: None, openings: Vec::new() };
         // 1 m cube 5 cm through the +x wall, turned 10°.
         let o = boxy(1.55, 0.5, 0.0, UNIT, 10.0);
         assert!(!inside_room(&room, &o));
@@ -286,7 +286,7 @@ mod tests {
 
     #[test]
     fn settling_clears_a_small_overlap_with_the_smallest_shift() {
-        let room = Room { room_type: RoomType::Bedroom, size: [4.0, 2.8, 3.0], floor: None };
+        let room = Room { room_type: RoomType::Bedroom, size: [4.0, 2.8, 3.0], floor: None, openings: Vec::new() };
         let mut a = boxy(0.0, 0.5, 0.0, UNIT, 0.0);
         a.id = "a".into();
         let b = boxy(0.9, 0.5, 0.0, UNIT, 0.0); // 10 cm into `a` along x
@@ -361,7 +361,7 @@ mod tests {
         let floor = vec![[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [2.0, 2.0], [2.0, 4.0], [0.0, 4.0]];
         assert!(signed_area(&floor) > 0.0);
         assert_eq!(first_self_intersection(&floor), None);
-        let room = Room { room_type: RoomType::LivingRoom, size: [4.0, 2.8, 4.0], floor: Some(floor) };
+        let room = Room { room_type: RoomType::LivingRoom, size: [4.0, 2.8, 4.0], floor: Some(floor), openings: Vec::new() };
         assert!(inside_room(&room, &boxy(1.0, 0.5, 1.0, UNIT, 0.0)));
         assert!(!inside_room(&room, &boxy(3.0, 0.5, 3.0, UNIT, 0.0))); // in the cut-away square
         // A long thin diagonal plank with all four corners on the floor but spanning the reflex

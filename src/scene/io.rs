@@ -45,7 +45,7 @@ pub enum SceneError {
     Invalid { path: String, message: String },
 }
 
-fn invalid(path: impl Into<String>, message: impl Into<String>) -> SceneError {
+pub(super) fn invalid(path: impl Into<String>, message: impl Into<String>) -> SceneError {
     SceneError::Invalid { path: printable(&path.into()), message: printable(&message.into()) }
 }
 
@@ -150,6 +150,9 @@ pub fn from_value(v: &Value) -> Result<Scene, SceneError> {
         if let Some(j) = objects.iter().position(|p| p.id == o.id) {
             return Err(invalid(format!("{path}.id"), format!("duplicate id \"{}\" (also $.objects[{j}])", o.id)));
         }
+        if let Some(k) = room.openings.iter().position(|p| p.id == o.id) {
+            return Err(invalid(format!("{path}.id"), format!("\"{}\" is the id of an opening too ($.room.openings[{k}])", o.id)));
+        }
         objects.push(o);
     }
     Ok(Scene { room, objects })
@@ -202,7 +205,7 @@ pub fn save(path: &Path, scene: &Scene) -> Result<(), SceneError> {
 
 fn room_from(v: &Value, path: &str) -> Result<Room, SceneError> {
     let m = as_object(v, path)?;
-    allow_only(m, path, &["type", "size", "floor"])?;
+    allow_only(m, path, &["type", "size", "floor", "openings"])?;
     let type_v = required(m, path, "type")?;
     let room_type: RoomType = as_str(type_v, &format!("{path}.type"))?
         .parse()
@@ -215,7 +218,11 @@ fn room_from(v: &Value, path: &str) -> Result<Room, SceneError> {
         None | Some(Value::Null) => None,
         Some(f) => Some(floor_from(f, &format!("{path}.floor"))?),
     };
-    Ok(Room { room_type, size, floor })
+    let mut room = Room { room_type, size, floor, openings: Vec::new() };
+    if let Some(v) = m.get("openings").filter(|v| !v.is_null()) {
+        room.openings = super::openings_io::openings_from(v, &format!("{path}.openings"), &room)?;
+    }
+    Ok(room)
 }
 
 fn floor_from(v: &Value, path: &str) -> Result<Vec<[f32; 2]>, SceneError> {
@@ -306,26 +313,26 @@ fn description(d: &str, path: &str) -> Result<String, SceneError> {
     Ok(d.to_string())
 }
 
-fn as_object<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, SceneError> {
+pub(super) fn as_object<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, SceneError> {
     v.as_object().ok_or_else(|| invalid(path, format!("expected an object, got {}", kind(v))))
 }
 
-fn as_str<'a>(v: &'a Value, path: &str) -> Result<&'a str, SceneError> {
+pub(super) fn as_str<'a>(v: &'a Value, path: &str) -> Result<&'a str, SceneError> {
     v.as_str().ok_or_else(|| invalid(path, format!("expected a string, got {}", kind(v))))
 }
 
-fn required<'a>(m: &'a Map<String, Value>, path: &str, key: &str) -> Result<&'a Value, SceneError> {
+pub(super) fn required<'a>(m: &'a Map<String, Value>, path: &str, key: &str) -> Result<&'a Value, SceneError> {
     m.get(key).ok_or_else(|| invalid(format!("{path}.{key}"), "missing"))
 }
 
-fn allow_only(m: &Map<String, Value>, path: &str, keys: &[&str]) -> Result<(), SceneError> {
+pub(super) fn allow_only(m: &Map<String, Value>, path: &str, keys: &[&str]) -> Result<(), SceneError> {
     match m.keys().find(|k| !keys.contains(&k.as_str())) {
         Some(k) => Err(invalid(format!("{path}.{k}"), format!("unknown field (expected one of: {})", keys.join(", ")))),
         None => Ok(()),
     }
 }
 
-fn finite(v: &Value, path: &str) -> Result<f32, SceneError> {
+pub(super) fn finite(v: &Value, path: &str) -> Result<f32, SceneError> {
     let x = v.as_f64().ok_or_else(|| invalid(path, format!("expected a number, got {}", kind(v))))?;
     let f = x as f32;
     if !f.is_finite() {

@@ -5,10 +5,13 @@ mod category;
 pub mod collision;
 pub mod graph;
 pub mod io;
+pub mod openings;
+mod openings_io;
 pub mod shell;
 
 pub use category::{Category, BEDROOM, LIVING_DINING};
 pub use io::{SceneError, load, save, from_json_str, to_json_string};
+pub use openings::{Hinge, Opening, OpeningKind, Swing};
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -65,16 +68,28 @@ pub struct Room {
     /// A simple counter-clockwise polygon of `[x, z]` points; `None` means the rectangle of `size`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub floor: Option<Vec<[f32; 2]>>,
+    /// Doors and windows in its walls (none in files written before they existed).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub openings: Vec<Opening>,
 }
 
 impl Room {
     /// A rectangular room of `width × depth` centred at the origin.
     pub fn rectangle(room_type: RoomType, width: f32, height: f32, depth: f32) -> Room {
-        Room { room_type, size: [width, height, depth], floor: None }
+        Room { room_type, size: [width, height, depth], floor: None, openings: Vec::new() }
     }
 
     pub fn height(&self) -> f32 {
         self.size[1]
+    }
+
+    /// The opening with this id.
+    pub fn opening(&self, id: &str) -> Option<&Opening> {
+        self.openings.iter().find(|o| o.id == id)
+    }
+
+    pub fn doors(&self) -> impl Iterator<Item = &Opening> {
+        self.openings.iter().filter(|o| o.is_door())
     }
 
     /// The floor outline: the explicit polygon, or the rectangle of `size` centred at the origin.

@@ -1,0 +1,110 @@
+//! Doors and windows in scene files (docs/FORMATS.md, "Openings", "Usable rooms"): read,
+//! validated with the path of each problem, written back unchanged, and judged by `check`
+//! (blocked doors, covered windows, unreachable pieces, the walkable share; `--strict`, `--json`).
+
+use serde_json::{Value, json};
+
+const BIN: &str = env!("CARGO_BIN_EXE_editroom");
+
+/// A 4 × 3.6 m bedroom: a door in the left wall (wall 3), a window in the back wall (wall 0),
+/// a bed against the right wall and a wardrobe on the back wall beside the window.
+fn bedroom() -> Value {
+    json!({
+        "format": "editroom-scene", "version": 1,
+        "room": {"type": "bedroom", "size": [4.0, 2.6, 3.6], "openings": [
+            {"id": "door-1", "kind": "door", "wall": 3, "offset": 0.8, "width": 0.9, "height": 2.05},
+            {"id": "window-1", "kind": "window", "wall": 0, "offset": 2.0, "width": 1.2, "height": 1.2, "sill": 0.9}
+        ]},
+        "objects": [
+            {"id": "double_bed-1", "category": "double_bed", "position": [1.0, 0.3, 0.3], "size": [1.6, 0.6, 2.0], "yaw": -90.0},
+            {"id": "wardrobe-1", "category": "wardrobe", "position": [-1.3, 1.0, -1.5], "size": [1.0, 2.0, 0.6], "yaw": 0.0}
+        ]
+    })
+}
+
+fn check(scene: &Value, args: &[&str]) -> (i32, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("room.room.json");
+    std::fs::write(&path, serde_json::to_string(scene).unwrap()).unwrap();
+    let out = std::process::Command::new(BIN).arg("check").arg(&path).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn openings_read_back_exactly_and_old_files_open_unchanged() {
+    let s = editroom::scene::io::from_json_str(&bedroom().to_string()).unwrap();
+    assert_eq!(s.room.openings.len(), 2);
+    assert_eq!((s.room.openings[0].swing(), s.room.openings[0].sill), (editroom::scene::Swing::In, 0.0));
+    let text = editroom::scene::to_json_string(&s);
+    assert_eq!(editroom::scene::io::from_json_str(&text).unwrap(), s);
+    assert!(!text.contains("\"swing\""), "defaults are not written: {text}");
+    let demo = editroom::scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/living_room.room.json")).unwrap();
+    assert!(!editroom::scene::to_json_string(&demo).contains("openings"));
+}
+
+#[test]
+fn every_opening_error_names_its_path() {
+    let cases: Vec<(Box<dyn Fn(&mut Value)>, &str, &str)> = vec![
+        (Box::new(|v| v["room"]["openings"][0]["offset"] = json!(0.3)), "$.room.openings[0]", "the whole width must be on its wall"),
+        (Box::new(|v| v["room"]["openings"][0]["wall"] = json!(4)), "$.room.openings[0].wall", "the floor has walls 0 to 3, not 4"),
+        (Box::new(|v| v["room"]["openings"][0]["sill"] = json!(0.2)), "$.room.openings[0].sill", "a door stands on the floor"),
+        (Box::new(|v| v["room"]["openings"][1]["height"] = json!(2.0)), "$.room.openings[1]", "above the room's 2.60 m"),
+        (Box::new(|v| v["room"]["openings"][1]["swing"] = json!("in")), "$.room.openings[1].swing", "is for doors only"),
+        (Box::new(|v| v["room"]["openings"][0]["kind"] = json!("arch")), "$.room.openings[0].kind", "\"arch\" is not one of door, window"),
+        (Box::new(|v| v["room"]["openings"][1]["id"] = json!("door-1")), "$.room.openings[1].id", "duplicate id \"door-1\""),
+        (Box::new(|v| v["objects"][0]["id"] = json!("window-1")), "$.objects[0].id", "is the id of an opening too"),
+        (Box::new(|v| v["room"]["openings"][0]["width"] = json!(-1)), "$.room.openings[0].width", "must be > 0"),
+        (Box::new(|v| v["room"]["openings"][0]["hue"] = json!(1)), "$.room.openings[0].hue", "unknown field"),
+        (
+            Box::new(|v| v["room"]["openings"].as_array_mut().unwrap().push(json!({"id": "window-2", "kind": "window", "wall": 0, "offset": 2.5, "width": 1.0, "height": 1.0, "sill": 1.0}))),
+            "$.room.openings[2]",
+            "window-2 overlaps window-1 on wall 0 by 0.60 m",
+        ),
+    ];
+    for (mutate, path, message) in cases {
+        let mut v = bedroom();
+        mutate(&mut v);
+        let e = editroom::scene::io::from_json_str(&v.to_string()).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("{path}: ")) && e.contains(message) && !e.contains('\n'), "{path}: {e}");
+    }
+}
+
+#[test]
+fn check_names_a_blocked_door_a_covered_window_and_an_unreachable_piece() {
+    let (code, out, _) = check(&bedroom(), &["--strict"]);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("ok: every door free, every piece reachable") && out.contains("walkable floor:"), "{out}");
+
+    // The wardrobe moved in front of the door and turned against the window.
+    let mut v = bedroom();
+    v["objects"][1]["position"] = json!([-1.6, 1.0, 1.0]);
+    v["objects"][1]["yaw"] = json!(90.0);
+    v["objects"].as_array_mut().unwrap().push(json!({"id": "bookshelf-1", "category": "bookshelf", "position": [0.0, 1.0, -1.6], "size": [1.0, 2.0, 0.4], "yaw": 0.0}));
+    let (code, out, err) = check(&v, &[]);
+    assert_eq!(code, 0, "without --strict a problem is a warning: {err}");
+    assert!(out.contains("warning: door-1 blocked by wardrobe-1"), "{out}");
+    assert!(out.contains("warning: window-1 covered by bookshelf-1"), "{out}");
+    assert!(out.contains("warning: unreachable: double_bed-1: "), "the way in is closed: {out}");
+    let (code, _, err) = check(&v, &["--strict"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("1 door(s) blocked") && err.contains("piece(s) unreachable"), "{err}");
+
+    let (code, out, _) = check(&v, &["--json"]);
+    assert_eq!(code, 0);
+    let j: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["blocked"], json!([{"opening": "door-1", "by": ["wardrobe-1"]}]));
+    assert_eq!(j["covered"], json!([{"opening": "window-1", "by": ["bookshelf-1"]}]));
+    assert!(j["unreachable"].as_array().unwrap().iter().any(|u| u["id"] == "double_bed-1" && u["reason"].as_str().unwrap().starts_with("double_bed-1: ")), "{j}");
+    let walkable = j["walkable"].as_f64().unwrap();
+    assert!((0.0..0.2).contains(&walkable), "the blocked door leaves almost nothing reachable: {walkable}");
+    assert_eq!(j["collisions"], json!([]));
+}
+
+#[test]
+fn a_room_without_a_door_says_reachability_is_not_checked() {
+    let mut v = bedroom();
+    v["room"]["openings"].as_array_mut().unwrap().remove(0);
+    let (code, out, _) = check(&v, &["--strict"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("no door: reachability not checked"), "{out}");
+}
