@@ -88,6 +88,12 @@ impl Room {
         self.openings.iter().find(|o| o.id == id)
     }
 
+    /// What a relation's `reference` names: an object's box, or an opening's stand-in box
+    /// ([`Opening::reference_box`]).
+    pub fn reference_box(&self, id: &str) -> Option<Object> {
+        self.opening(id).and_then(|o| o.reference_box(&self.floor_polygon()))
+    }
+
     pub fn doors(&self) -> impl Iterator<Item = &Opening> {
         self.openings.iter().filter(|o| o.is_door())
     }
@@ -194,6 +200,11 @@ impl Scene {
 
     pub fn get(&self, id: &str) -> Option<&Object> {
         self.objects.iter().find(|o| o.id == id)
+    }
+
+    /// The box a relation's `reference` names: an object, else an opening's stand-in.
+    pub fn reference(&self, id: &str) -> Option<Object> {
+        self.get(id).cloned().or_else(|| self.room.reference_box(id))
     }
 
     pub fn get_mut(&mut self, id: &str) -> Option<&mut Object> {

@@ -149,6 +149,26 @@ impl Opening {
     pub fn top(&self) -> f32 {
         self.sill + self.height
     }
+
+    /// A thin box standing for the opening where the relation rules need an object ("under
+    /// the window", "next to the door"): on the wall's inner face across the opening, its
+    /// front facing into the room. Its id is the opening's; its class (a cabinet) is only a
+    /// placeholder the rules do not read.
+    pub fn reference_box(&self, floor: &[[f32; 2]]) -> Option<super::Object> {
+        const DEPTH: f32 = 0.02;
+        let s = self.span(floor)?;
+        let c = s.centre();
+        Some(super::Object {
+            id: self.id.clone(),
+            category: super::Category::Cabinet,
+            description: self.kind.name().to_string(),
+            asset: None,
+            position: [c[0] + s.inward[0] * DEPTH / 2.0, self.sill + self.height / 2.0, c[1] + s.inward[1] * DEPTH / 2.0],
+            size: [self.width, self.height, DEPTH],
+            // The front (+z) turned toward +x by the yaw: face along the inward normal.
+            yaw: s.inward[0].atan2(s.inward[1]).to_degrees(),
+        })
+    }
 }
 
 #[cfg(test)]
