@@ -108,3 +108,56 @@ fn a_room_without_a_door_says_reachability_is_not_checked() {
     assert_eq!(code, 0);
     assert!(out.contains("no door: reachability not checked"), "{out}");
 }
+
+/// Runs `edit --ops` on `scene`; returns the exit code, stderr, the scene written (if any) and
+/// the report.
+fn edit(scene: &Value, ops: &str, extra: &[&str]) -> (i32, String, Option<Value>, Value) {
+    let dir = tempfile::tempdir().unwrap();
+    let (s, o, out, report) = (dir.path().join("in.room.json"), dir.path().join("ops.json"), dir.path().join("out.room.json"), dir.path().join("report.json"));
+    std::fs::write(&s, scene.to_string()).unwrap();
+    std::fs::write(&o, ops).unwrap();
+    let p = |x: &std::path::Path| x.to_str().unwrap().to_string();
+    let mut args = vec!["edit".to_string(), "--scene".into(), p(&s), "--ops".into(), p(&o), "--out".into(), p(&out), "--report".into(), p(&report), "--seed".into(), "3".into()];
+    args.extend(extra.iter().map(|a| a.to_string()));
+    let r = std::process::Command::new(BIN).args(&args).output().unwrap();
+    let written = std::fs::read_to_string(&out).ok().map(|t| serde_json::from_str(&t).unwrap());
+    let report = std::fs::read_to_string(&report).ok().map(|t| serde_json::from_str(&t).unwrap()).unwrap_or(Value::Null);
+    (r.status.code().unwrap_or(-1), String::from_utf8_lossy(&r.stderr).into_owned(), written, report)
+}
+
+fn object<'a>(scene: &'a Value, id: &str) -> &'a Value {
+    scene["objects"].as_array().unwrap().iter().find(|o| o["id"] == id).unwrap()
+}
+
+#[test]
+fn a_move_into_a_doors_zone_stops_short_and_names_the_door() {
+    // The wardrobe (back wall, z from −1.8 to −1.2) moved 2.5 m forward would stand across the
+    // door's zone (x −2 to −1.1, z 0.55 to 1.45).
+    let (code, err, out, report) = edit(&bedroom(), r#"[{"op":"translate","target":"wardrobe-1","direction":"front","distance":2.5}]"#, &[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("door-1"), "the door is named: {err}");
+    let op = &report["ops"][0];
+    assert!(op["obstacles"].as_array().unwrap().contains(&json!("door-1")), "{op}");
+    let w = object(out.as_ref().unwrap(), "wardrobe-1");
+    let z = w["position"][2].as_f64().unwrap();
+    assert!(z > -1.5 && z + 0.3 <= 0.55 + 1e-3, "moved toward the door and stopped before its zone: z = {z}");
+    let s = editroom::scene::io::from_json_str(&out.unwrap().to_string()).unwrap();
+    assert!(editroom::layout::judge(&s).blocked.is_empty());
+}
+
+#[test]
+fn an_add_next_to_the_door_or_under_the_window_keeps_the_door_free() {
+    let ops = r#"[{"op":"add","category":"cabinet","description":"a small white cabinet","relation":"closely behind","reference":"door-1"},
+                  {"op":"add","category":"desk","description":"a wooden desk","relation":"closely in front of","reference":"window-1"}]"#;
+    let (code, err, out, _) = edit(&bedroom(), ops, &[]);
+    assert_eq!(code, 0, "{err}");
+    let out = out.unwrap();
+    let s = editroom::scene::io::from_json_str(&out.to_string()).unwrap();
+    let v = editroom::layout::judge(&s);
+    assert!(v.blocked.is_empty() && v.collisions.is_empty() && v.unreachable.is_empty(), "{v:?}");
+    let desk = s.objects.iter().find(|o| o.category == editroom::scene::Category::Desk).unwrap();
+    assert!(desk.position[0].abs() < 0.6 && desk.position[2] < -0.8, "under the window (x −0.6 to 0.6 on the back wall): {desk:?}");
+    let cabinet = s.objects.iter().find(|o| o.category == editroom::scene::Category::Cabinet).unwrap();
+    let door = s.reference("door-1").unwrap();
+    assert_eq!(editroom::scene::graph::relation(cabinet, &door), Some(editroom::scene::graph::Relation::CloselyBehind), "{cabinet:?}");
+}

@@ -14,7 +14,7 @@
 //! Every op ends in an [`OpReport`](crate::ops::conflict::OpReport).
 
 use crate::data::sizes::{best_piece, sizes_of};
-use crate::ops::conflict::{self, alternatives, cost, exact_numeric, is_free, obstacles, rejection, CandidateReport, OpReport};
+use crate::ops::conflict::{self, alternatives, cost, exact_numeric, is_free, obstacles, CandidateReport, OpReport};
 use crate::ops::place::{place_in_relation, relation_holds, replacement_spot, sensible_yaw, standing_y};
 use crate::ops::{EditOp, OpKind};
 use crate::scene::collision;
@@ -52,8 +52,10 @@ pub struct Plan {
     pub target: Option<usize>,
     /// A numeric op's exact result.
     pub exact: Option<Object>,
-    /// What is in the way of the exact result.
+    /// What is in the way of the exact result (objects, doors whose zone it enters, the wall).
     pub obstacles: Vec<String>,
+    /// The pieces the exact result would cut off from every door, with why.
+    pub cuts_off: Vec<String>,
 }
 
 impl Plan {
@@ -61,12 +63,20 @@ impl Plan {
         let target = op.target().and_then(|t| scene.index_of(t));
         let exact = exact_numeric(scene, op);
         let obstacles = exact.as_ref().map(|e| obstacles(scene, e, target)).unwrap_or_default();
-        Plan { op: op.clone(), target, exact, obstacles }
+        let cuts_off = match (&exact, target) {
+            (Some(e), Some(t)) if obstacles.is_empty() => {
+                let mut after = scene.clone();
+                after.objects[t] = e.clone();
+                conflict::cut_off(scene, &after)
+            }
+            _ => Vec::new(),
+        };
+        Plan { op: op.clone(), target, exact, obstacles, cuts_off }
     }
 
-    /// A numeric op whose exact result is taken by something.
+    /// A numeric op whose exact result is taken by something, or closes someone's way.
     pub fn in_conflict(&self) -> bool {
-        self.exact.is_some() && !self.obstacles.is_empty()
+        self.exact.is_some() && (!self.obstacles.is_empty() || !self.cuts_off.is_empty())
     }
 
     /// The new object an add or replace makes, sized as the real piece of its class that best
@@ -160,7 +170,7 @@ impl Plan {
                 (o, name, if self.exact.is_some() { 0.0 } else { moved * 100.0 })
             }
             (EditOp::Add { relation, reference, .. }, Pin::Size(n)) => {
-                let reference = source.get(reference).expect("validated").clone();
+                let Some(reference) = source.reference(reference) else { return (n.clone(), "model", 0.0) };
                 let mut o = n.clone();
                 o.id = proposal.id.clone();
                 o.position = [proposal.position[0], n.position[1], proposal.position[2]];
@@ -197,18 +207,22 @@ impl Plan {
             }
         }
         if let EditOp::Add { relation, reference, .. } = &self.op {
-            if let Some(r) = out.get(reference).filter(|r| !relation_holds(o, r, *relation)) {
-                let got = crate::scene::graph::relation(o, r).map_or("no relation".to_string(), |g| g.name().to_string());
+            if let Some(r) = out.reference(reference).filter(|r| !relation_holds(o, r, *relation)) {
+                let got = crate::scene::graph::relation(o, &r).map_or("no relation".to_string(), |g| g.name().to_string());
                 return Some(format!("relation not met ({got} instead of {})", relation.name()));
             }
         }
         let mut others = out.clone();
         others.objects.remove(i);
-        rejection(&others, o, None).or_else(|| {
-            // `o` itself is inside here (`rejection` said so), so these are the others.
-            let outside = newly_outside(source, out);
-            (outside > 0).then(|| format!("{outside} other object(s) outside the room"))
-        })
+        let skip = self.target.filter(|_| self.exact.is_some() || matches!(self.op, EditOp::Replace { .. }));
+        door_rejection(source, o, skip)
+            .or_else(|| conflict::collision_rejection(&others, o, None))
+            .or_else(|| {
+                // `o` itself is inside here (`rejection` said so), so these are the others.
+                let outside = newly_outside(source, out);
+                (outside > 0).then(|| format!("{outside} other object(s) outside the room"))
+            })
+            .or_else(|| conflict::cut_off(source, out).first().map(|why| format!("cuts off {why}")))
     }
 
     /// The geometric alternatives of a numeric op in conflict, as candidates.
@@ -223,7 +237,8 @@ impl Plan {
                 let mut scene = source.clone();
                 let c = cost(&self.op, &source.objects[i], exact, &a.object);
                 scene.objects[i] = a.object;
-                Candidate { scene, changed: Some(source.objects[i].id.clone()), source: a.source, cost: c, rejected: None, settled: None }
+                let rejected = conflict::cut_off(source, &scene).first().map(|why| format!("cuts off {why}"));
+                Candidate { scene, changed: Some(source.objects[i].id.clone()), source: a.source, cost: c, rejected, settled: None }
             })
             .collect()
     }
@@ -265,7 +280,11 @@ impl Plan {
     fn message(&self, source: &Scene, kept: &Candidate, achieved: Option<&Object>, feasible: bool) -> String {
         if !feasible {
             let why = kept.rejected.clone().unwrap_or_else(|| "objects outside the room".into());
-            let who = if self.obstacles.is_empty() { String::new() } else { format!(" ({} in the way)", self.obstacles.join(", ")) };
+            let who = match (self.obstacles.is_empty(), self.cuts_off.first()) {
+                (false, _) => format!(" ({} in the way)", self.obstacles.join(", ")),
+                (true, Some(why)) => format!(" (done as asked it cuts off {why})"),
+                (true, None) => String::new(),
+            };
             return format!("no free result found{who}: the best candidate {why}");
         }
         match (self.target.map(|t| &source.objects[t]), achieved, &self.exact) {
@@ -285,6 +304,15 @@ impl Plan {
             _ => "done".into(),
         }
     }
+}
+
+/// Why `o` (the edited object; `skip`: its index in `source` when it was there before) may not
+/// stand where it is: in a door's zone it did not already block.
+fn door_rejection(source: &Scene, o: &Object, skip: Option<usize>) -> Option<String> {
+    let floor = source.room.floor_polygon();
+    let already = |d: &crate::scene::Opening| skip.is_some_and(|j| crate::layout::in_door_zone(&floor, d, &source.objects[j]));
+    let doors: Vec<&str> = source.room.doors().filter(|d| crate::layout::in_door_zone(&floor, d, o) && !already(d)).map(|d| d.id.as_str()).collect();
+    (!doors.is_empty()).then(|| format!("blocks {}", doors.join(", ")))
 }
 
 /// Every object but `edited` that is outside the room or in the edited object's way, moved

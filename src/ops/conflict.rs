@@ -6,14 +6,17 @@
 use serde::{Deserialize, Serialize};
 
 use super::{wrap_degrees, EditOp};
+use crate::layout;
 use crate::scene::collision::{collides, inside_room};
 use crate::scene::{Object, Scene};
 
 /// The obstacle name used for the room's walls, floor or ceiling.
 pub const WALL: &str = "wall";
 
-/// Ids of the objects `o` collides with (every object but index `skip`), then [`WALL`] when it
-/// is not inside the room.
+/// Ids of the objects `o` collides with (every object but index `skip`), then the doors whose
+/// zone it would stand in, then [`WALL`] when it is not inside the room. A door the object
+/// `skip` already blocks is not counted against it (a room drawn elsewhere may come that way;
+/// the edit is not to blame, and moving the piece out is always allowed).
 pub fn obstacles(scene: &Scene, o: &Object, skip: Option<usize>) -> Vec<String> {
     let mut out: Vec<String> = scene
         .objects
@@ -22,15 +25,42 @@ pub fn obstacles(scene: &Scene, o: &Object, skip: Option<usize>) -> Vec<String> 
         .filter(|&(j, other)| Some(j) != skip && collides(o, other))
         .map(|(_, other)| other.id.clone())
         .collect();
+    out.extend(doors_in_the_way(scene, o, skip));
     if !inside_room(&scene.room, o) {
         out.push(WALL.to_string());
     }
     out
 }
 
-/// Whether `o` stands inside the room and clear of every object but index `skip`.
+/// The doors whose zone `o` would newly stand in (see [`obstacles`]).
+fn doors_in_the_way(scene: &Scene, o: &Object, skip: Option<usize>) -> Vec<String> {
+    if !scene.room.doors().any(|_| true) {
+        return Vec::new();
+    }
+    let floor = scene.room.floor_polygon();
+    let already = |d: &crate::scene::Opening| skip.and_then(|j| scene.objects.get(j)).is_some_and(|s| layout::in_door_zone(&floor, d, s));
+    scene.room.doors().filter(|d| layout::in_door_zone(&floor, d, o) && !already(d)).map(|d| d.id.clone()).collect()
+}
+
+/// Whether `o` stands inside the room, clear of every object but index `skip` and out of
+/// every door's zone.
 pub fn is_free(scene: &Scene, o: &Object, skip: Option<usize>) -> bool {
-    inside_room(&scene.room, o) && scene.objects.iter().enumerate().all(|(j, other)| Some(j) == skip || !collides(o, other))
+    inside_room(&scene.room, o) && scene.objects.iter().enumerate().all(|(j, other)| Some(j) == skip || !collides(o, other)) && doors_in_the_way(scene, o, skip).is_empty()
+}
+
+/// The pieces `after` cuts off that `before` let a person reach, with why ("bed-1: the way
+/// between desk-1 and wardrobe-1 is 0.42 m wide"). Empty for a room without a door.
+pub fn cut_off(before: &Scene, after: &Scene) -> Vec<String> {
+    if after.room.doors().next().is_none() {
+        return Vec::new();
+    }
+    let was = layout::reachable(before);
+    let reached_before = |id: &str| before.index_of(id).is_none_or(|i| was[i]);
+    let w = layout::Walkways::compute(after);
+    (0..after.objects.len())
+        .filter(|&i| layout::walkway::on_floor(&after.objects[i]) && reached_before(&after.objects[i].id))
+        .filter_map(|i| w.reach(after, i).err().map(|why| layout::unreachable_reason(after, &layout::Unreachable { object: i, why })))
+        .collect()
 }
 
 /// The edited object's box as written.
@@ -265,14 +295,26 @@ pub fn alternatives(scene: &Scene, i: usize, op: &EditOp, exact: &Object) -> Vec
 
 /// Why a candidate for object `i` (or a new object, `skip = None`) is not free, for the report.
 pub fn rejection(scene: &Scene, o: &Object, skip: Option<usize>) -> Option<String> {
-    let obs = obstacles(scene, o, skip);
+    describe(scene, obstacles(scene, o, skip))
+}
+
+/// [`rejection`] for collisions and the walls only (the caller judges the doors).
+pub fn collision_rejection(scene: &Scene, o: &Object, skip: Option<usize>) -> Option<String> {
+    describe(scene, obstacles(scene, o, skip).into_iter().filter(|id| scene.room.opening(id).is_none()).collect())
+}
+
+fn describe(scene: &Scene, obs: Vec<String>) -> Option<String> {
     if obs.is_empty() {
         return None;
     }
     let (walls, objects): (Vec<&String>, Vec<&String>) = obs.iter().partition(|s| s.as_str() == WALL);
+    let (doors, objects): (Vec<&String>, Vec<&String>) = objects.into_iter().partition(|s| scene.room.opening(s).is_some());
     let mut parts = Vec::new();
     if !objects.is_empty() {
         parts.push(format!("collides with {}", objects.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ")));
+    }
+    if !doors.is_empty() {
+        parts.push(format!("blocks {}", doors.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ")));
     }
     if !walls.is_empty() {
         parts.push("outside the room".to_string());

@@ -172,10 +172,12 @@ impl EditOp {
 
     /// Checks the op against a scene: ids exist, categories fit the room, numbers are sane.
     pub fn validate(&self, scene: &Scene) -> Result<(), OpError> {
-        for id in self.target().into_iter().chain(self.reference()) {
-            if scene.get(id).is_none() {
-                return Err(OpError::UnknownId(id.to_string()));
-            }
+        if let Some(id) = self.target().filter(|id| scene.get(id).is_none()) {
+            return Err(OpError::UnknownId(id.to_string()));
+        }
+        // A relation's reference may be a door or window as well as an object.
+        if let Some(id) = self.reference().filter(|id| scene.reference(id).is_none()) {
+            return Err(OpError::UnknownId(id.to_string()));
         }
         let room = scene.room.room_type;
         match self {
