@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde_json::{Map, Value, json};
 
-use super::tree::{HistoryTree, NodeInfo};
+use super::tree::{HistoryTree, Node, NodeInfo};
 use crate::read_file::ReadError;
 use crate::render::OrbitCamera;
 use crate::scene::io::{self as scene_io, SceneError, kind};
@@ -40,13 +40,15 @@ pub enum ProjectError {
     NotAFile { path: String },
     #[error("{path}: file is {size} bytes, larger than the {limit}-byte limit for a project file")]
     TooLarge { path: String, size: u64, limit: u64 },
+    #[error("{path}: not saved: the project would be {size} bytes, more than the {limit}-byte limit for a project file (nothing was written)")]
+    TooLargeToSave { path: String, size: u64, limit: u64 },
     #[error("not valid JSON: {0}")]
     Syntax(String),
     #[error("{path}: {message}")]
     Invalid { path: String, message: String },
 }
 
-fn invalid(path: impl Into<String>, message: impl Into<String>) -> ProjectError {
+pub(super) fn invalid(path: impl Into<String>, message: impl Into<String>) -> ProjectError {
     ProjectError::Invalid { path: scene_io::printable(&path.into()), message: scene_io::printable(&message.into()) }
 }
 
@@ -67,191 +69,242 @@ impl Project {
 
     pub fn from_json_str(text: &str) -> Result<Project, ProjectError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        scene_io::unique_keys(text).map_err(ProjectError::Syntax)?;
-        let v: Value = serde_json::from_str(text).map_err(|e| ProjectError::Syntax(e.to_string()))?;
-        from_value(&v)
+        super::load::parse(text)
     }
 
     /// The project as its file text (pretty JSON, keys in a fixed order).
     pub fn to_json_string(&self) -> String {
-        serde_json::to_string_pretty(&to_value(self)).expect("a project serialises") + "\n"
+        serde_json::to_string_pretty(&root_out(self)).expect("a project serialises") + "\n"
     }
 
-    /// Writes the project atomically: a refused or interrupted save leaves the old file.
+    /// Writes the project atomically: a refused or interrupted save leaves the old file. A
+    /// project larger than a project file may be is refused (it could not be opened again).
     pub fn save(&self, path: &Path) -> Result<(), ProjectError> {
-        crate::atomic_file::write_atomic(path, self.to_json_string().as_bytes()).map_err(|e| ProjectError::Io { path: path.display().to_string(), message: e.to_string() })
+        write_within(path, &self.to_json_string(), MAX_PROJECT_BYTES)
     }
 }
 
-fn to_value(p: &Project) -> Value {
-    let nodes: Vec<Value> = p
-        .tree
-        .nodes()
-        .iter()
-        .map(|n| {
-            let mut m = match serde_json::to_value(&n.info) {
-                Ok(Value::Object(m)) => m,
-                _ => Map::new(),
-            };
-            m.insert("parent".into(), json!(n.parent));
-            m.insert("name".into(), json!(n.name));
-            m.insert("starred".into(), json!(n.starred));
-            m.insert("redo_child".into(), json!(n.redo_child));
-            m.insert("chat".into(), json!(n.chat));
-            m.insert("scene".into(), scene_io::to_value(&n.scene));
-            Value::Object(m)
-        })
-        .collect();
+fn write_within(path: &Path, text: &str, limit: u64) -> Result<(), ProjectError> {
+    let shown = || scene_io::printable(&path.display().to_string());
+    if text.len() as u64 > limit {
+        return Err(ProjectError::TooLargeToSave { path: shown(), size: text.len() as u64, limit });
+    }
+    crate::atomic_file::write_atomic(path, text.as_bytes()).map_err(|e| ProjectError::Io { path: shown(), message: e.to_string() })
+}
+
+/// The file's root, serialised in the order of its keys (a JSON object's keys are sorted) with
+/// the nodes written one at a time, so saving needs the text and one node's JSON value, not a
+/// JSON value of the whole project.
+#[derive(serde::Serialize)]
+struct RootOut<'a> {
+    current: usize,
+    format: &'static str,
+    nodes: NodesOut<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sh3d_home: Option<String>,
+    version: u64,
+    view: Value,
+}
+
+struct NodesOut<'a>(&'a [Node]);
+
+impl serde::Serialize for NodesOut<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for n in self.0 {
+            seq.serialize_element(&node_value(n))?;
+        }
+        seq.end()
+    }
+}
+
+fn root_out(p: &Project) -> RootOut<'_> {
+    RootOut {
+        current: p.tree.current_id(),
+        format: FORMAT,
+        nodes: NodesOut(p.tree.nodes()),
+        sh3d_home: p.sh3d_home.as_ref().map(|h| h.to_string_lossy().into_owned()),
+        version: VERSION,
+        view: view_value(p),
+    }
+}
+
+fn node_value(n: &Node) -> Value {
+    let mut m = match serde_json::to_value(&n.info) {
+        Ok(Value::Object(m)) => m,
+        _ => Map::new(),
+    };
+    m.insert("parent".into(), json!(n.parent));
+    m.insert("name".into(), json!(n.name));
+    m.insert("starred".into(), json!(n.starred));
+    m.insert("redo_child".into(), json!(n.redo_child));
+    m.insert("chat".into(), json!(n.chat));
+    m.insert("scene".into(), scene_io::to_value(&n.scene));
+    Value::Object(m)
+}
+
+fn view_value(p: &Project) -> Value {
     let camera = p.camera.map(|c| {
         let mut v = serde_json::to_value(c).unwrap_or(Value::Null);
         scene_io::shortest_f32(&mut v);
         v
     });
-    let mut root = json!({
-        "format": FORMAT,
-        "version": VERSION,
-        "current": p.tree.current_id(),
-        "view": { "selection": p.selection, "camera": camera },
-        "nodes": nodes,
-    });
-    if let Some(home) = &p.sh3d_home {
-        root["sh3d_home"] = json!(home.to_string_lossy());
-    }
-    root
+    json!({ "selection": p.selection, "camera": camera })
 }
 
-fn object<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, ProjectError> {
-    v.as_object().ok_or_else(|| invalid(path, format!("expected an object, got {}", kind(v))))
+/// The keys each object of the file may have.
+pub(super) const ROOT_KEYS: &[&str] = &["format", "version", "current", "view", "nodes", "sh3d_home"];
+pub(super) const NODE_KEYS: &[&str] = &["origin", "label", "command", "plan", "seed", "settings", "time", "parent", "name", "starred", "redo_child", "chat", "scene"];
+pub(super) const VIEW_KEYS: &[&str] = &["selection", "camera"];
+
+pub(super) fn unknown_field(path: &str, key: &str, allowed: &[&str]) -> ProjectError {
+    invalid(format!("{path}.{key}"), format!("unknown field (expected one of {})", allowed.join(", ")))
 }
 
-fn only(m: &Map<String, Value>, path: &str, allowed: &[&str]) -> Result<(), ProjectError> {
-    match m.keys().find(|k| !allowed.contains(&k.as_str())) {
-        Some(k) => Err(invalid(format!("{path}.{k}"), format!("unknown field (expected one of {})", allowed.join(", ")))),
-        None => Ok(()),
-    }
+/// A value for a message, cut to 40 characters (a format key may hold anything).
+fn short(v: &Value) -> String {
+    let s = v.to_string();
+    if s.chars().count() > 40 { format!("{}…", s.chars().take(40).collect::<String>()) } else { s }
 }
 
-/// An optional index field: null, or a whole number below `below`.
-fn index(m: &Map<String, Value>, path: &str, key: &str, below: usize) -> Result<Option<usize>, ProjectError> {
-    match m.get(key) {
+/// An optional index field at `path`: null, or a whole number below `below`.
+pub(super) fn node_index(v: Option<&Value>, path: &str, below: usize) -> Result<Option<usize>, ProjectError> {
+    match v {
         None | Some(Value::Null) => Ok(None),
-        Some(Value::Number(n)) => match n.as_u64() {
-            Some(i) if (i as usize) < below => Ok(Some(i as usize)),
-            _ => Err(invalid(format!("{path}.{key}"), format!("expected a node index below {below}, got {n}"))),
+        Some(Value::Number(n)) => match n.as_u64().and_then(|i| usize::try_from(i).ok()) {
+            Some(i) if i < below => Ok(Some(i)),
+            _ => Err(invalid(path, format!("expected a node index below {below}, got {n}"))),
         },
-        Some(other) => Err(invalid(format!("{path}.{key}"), format!("expected a node index or null, got {}", kind(other)))),
+        Some(other) => Err(invalid(path, format!("expected a node index or null, got {}", kind(other)))),
     }
 }
 
-fn header(root: &Map<String, Value>) -> Result<(), ProjectError> {
-    only(root, "$", &["format", "version", "current", "view", "nodes", "sh3d_home"])?;
-    match root.get("format") {
-        Some(Value::String(s)) if s == FORMAT => {}
-        Some(Value::String(s)) if s == "editroom-scene" => return Err(invalid("$.format", "this is a scene file (*.room.json): open it as a scene")),
-        Some(other) => return Err(invalid("$.format", format!("expected \"{FORMAT}\", got {other}"))),
-        None => return Err(invalid("$.format", format!("missing (expected \"{FORMAT}\")"))),
+/// `format`: checked before anything else, so a scene file is told it is one.
+pub(super) fn check_format(v: Option<&Value>) -> Result<(), ProjectError> {
+    match v {
+        Some(Value::String(s)) if s == FORMAT => Ok(()),
+        Some(Value::String(s)) if s == "editroom-scene" => Err(invalid("$.format", "this is a scene file (*.room.json): open it as a scene")),
+        Some(other) => Err(invalid("$.format", format!("expected \"{FORMAT}\", got {}", short(other)))),
+        None => Err(invalid("$.format", format!("missing (expected \"{FORMAT}\")"))),
     }
-    match root.get("version").and_then(Value::as_u64) {
+}
+
+pub(super) fn check_version(v: Option<&Value>) -> Result<(), ProjectError> {
+    match v.and_then(Value::as_u64) {
         Some(VERSION) => Ok(()),
         Some(v) => Err(invalid("$.version", format!("unsupported version {v} (this build reads version {VERSION})"))),
         None => Err(invalid("$.version", "missing or not a whole number")),
     }
 }
 
-fn from_value(v: &Value) -> Result<Project, ProjectError> {
-    let root = object(v, "$")?;
-    header(root)?;
-    let items = match root.get("nodes") {
-        Some(Value::Array(a)) if a.is_empty() => return Err(invalid("$.nodes", "a project has at least one node (the room as opened)")),
-        Some(Value::Array(a)) if a.len() > MAX_NODES => return Err(invalid("$.nodes", format!("{} nodes, more than the limit of {MAX_NODES}", a.len()))),
-        Some(Value::Array(a)) => a,
-        Some(other) => return Err(invalid("$.nodes", format!("expected an array, got {}", kind(other)))),
-        None => return Err(invalid("$.nodes", "missing")),
-    };
-    let mut nodes = Vec::with_capacity(items.len());
-    for (i, item) in items.iter().enumerate() {
-        nodes.push(node_from(item, i, items.len())?);
+/// Every redo child is an index below `count` (checked once the nodes are counted).
+pub(super) fn redo_children_in_range(nodes: &[Node], count: usize) -> Result<(), ProjectError> {
+    match nodes.iter().position(|n| n.redo_child.is_some_and(|c| c >= count)) {
+        Some(i) => Err(invalid(format!("$.nodes[{i}].redo_child"), format!("expected a node index below {count}, got {}", nodes[i].redo_child.unwrap_or_default()))),
+        None => Ok(()),
     }
-    // Every redo child must be a child of its node.
+}
+
+/// Every redo child is a child of its node (the indices are in range).
+pub(super) fn redo_children_are_children(nodes: &[Node]) -> Result<(), ProjectError> {
     for (i, n) in nodes.iter().enumerate() {
         if let Some(c) = n.redo_child
-            && nodes[c].parent != Some(i)
+            && nodes.get(c).is_none_or(|child| child.parent != Some(i))
         {
             return Err(invalid(format!("$.nodes[{i}].redo_child"), format!("node {c} is not a child of node {i}")));
         }
     }
-    let current = index(root, "$", "current", nodes.len())?.ok_or_else(|| invalid("$.current", "missing (the index of the checked-out node)"))?;
-    let (selection, camera) = view_from(root.get("view"))?;
-    let sh3d_home = match root.get("sh3d_home") {
-        None | Some(Value::Null) => None,
-        Some(Value::String(s)) if !s.is_empty() => Some(std::path::PathBuf::from(s)),
-        Some(other) => return Err(invalid("$.sh3d_home", format!("expected the path of a Sweet Home 3D home, got {}", kind(other)))),
-    };
-    Ok(Project { tree: HistoryTree::from_parts(nodes, current), selection, camera, sh3d_home })
+    Ok(())
 }
 
-fn node_from(item: &Value, i: usize, count: usize) -> Result<super::tree::Node, ProjectError> {
+/// Node `i` from its fields (keys already checked against `NODE_KEYS`); its redo child is
+/// checked against the node count later.
+pub(super) fn node_from(mut m: Map<String, Value>, i: usize) -> Result<Node, ProjectError> {
     let path = format!("$.nodes[{i}]");
-    let m = object(item, &path)?;
-    only(m, &path, &["origin", "label", "command", "plan", "seed", "settings", "time", "parent", "name", "starred", "redo_child", "chat", "scene"])?;
     // Parents come before their children, so the nodes form one tree rooted at node 0.
-    let parent = index(m, &path, "parent", i.max(1))?;
+    let parent = node_index(m.get("parent"), &format!("{path}.parent"), i.max(1))?;
     match (i, parent) {
         (0, Some(_)) => return Err(invalid(format!("{path}.parent"), "the first node is the root and has no parent")),
         (i, None) if i > 0 => return Err(invalid(format!("{path}.parent"), "missing (every node but the first has a parent before it)")),
         _ => {}
     }
-    let mut info_fields = m.clone();
-    for k in ["parent", "name", "starred", "redo_child", "chat", "scene"] {
-        info_fields.remove(k);
-    }
-    let info: NodeInfo = serde_json::from_value(Value::Object(info_fields)).map_err(|e| invalid(path.clone(), e.to_string()))?;
-    let name = match m.get("name") {
-        None | Some(Value::Null) => None,
-        Some(Value::String(s)) => Some(s.clone()),
-        Some(other) => return Err(invalid(format!("{path}.name"), format!("expected a string or null, got {}", kind(other)))),
-    };
-    let starred = match m.get("starred") {
+    let [name, starred, redo_child, chat, scene, _] = ["name", "starred", "redo_child", "chat", "scene", "parent"].map(|k| m.remove(k));
+    let info: NodeInfo = serde_json::from_value(Value::Object(m)).map_err(|e| invalid(path.clone(), e.to_string()))?;
+    let name = name_from(name, &path)?;
+    let starred = match starred {
         None => false,
-        Some(Value::Bool(b)) => *b,
-        Some(other) => return Err(invalid(format!("{path}.starred"), format!("expected true or false, got {}", kind(other)))),
+        Some(Value::Bool(b)) => b,
+        Some(other) => return Err(invalid(format!("{path}.starred"), format!("expected true or false, got {}", kind(&other)))),
     };
-    let chat = match m.get("chat") {
-        None => Vec::new(),
-        Some(Value::Array(a)) if a.len() <= MAX_CHAT_LINES => a.iter().enumerate().map(|(k, l)| l.as_str().map(str::to_string).ok_or_else(|| invalid(format!("{path}.chat[{k}]"), "expected a string"))).collect::<Result<_, _>>()?,
-        Some(Value::Array(a)) => return Err(invalid(format!("{path}.chat"), format!("{} lines, more than the limit of {MAX_CHAT_LINES}", a.len()))),
-        Some(other) => return Err(invalid(format!("{path}.chat"), format!("expected an array of strings, got {}", kind(other)))),
-    };
-    let scene_v = m.get("scene").ok_or_else(|| invalid(format!("{path}.scene"), "missing"))?;
-    let scene = scene_io::from_value(scene_v).map_err(|e| match e {
-        SceneError::Invalid { path: p, message } => invalid(format!("{path}.scene{}", p.trim_start_matches('$')), message),
-        other => invalid(format!("{path}.scene"), other.to_string()),
-    })?;
-    let redo_child = index(m, &path, "redo_child", count)?;
+    let chat = chat_from(chat, &path)?;
+    let scene = scene_from(scene, &path)?;
+    let redo_child = node_index(redo_child.as_ref(), &format!("{path}.redo_child"), usize::MAX)?;
     Ok(HistoryTree::node_from_parts(parent, scene, info, name, starred, redo_child, chat))
 }
 
-fn view_from(v: Option<&Value>) -> Result<(Option<String>, Option<OrbitCamera>), ProjectError> {
-    let Some(v) = v.filter(|v| !v.is_null()) else { return Ok((None, None)) };
-    let m = object(v, "$.view")?;
-    only(m, "$.view", &["selection", "camera"])?;
-    let selection = match m.get("selection") {
+fn name_from(v: Option<Value>, path: &str) -> Result<Option<String>, ProjectError> {
+    match v {
+        None | Some(Value::Null) => Ok(None),
+        Some(Value::String(s)) => Ok(Some(s)),
+        Some(other) => Err(invalid(format!("{path}.name"), format!("expected a string or null, got {}", kind(&other)))),
+    }
+}
+
+fn chat_from(v: Option<Value>, path: &str) -> Result<Vec<String>, ProjectError> {
+    match v {
+        None => Ok(Vec::new()),
+        Some(Value::Array(a)) if a.len() <= MAX_CHAT_LINES => a
+            .into_iter()
+            .enumerate()
+            .map(|(k, l)| match l {
+                Value::String(s) => Ok(s),
+                _ => Err(invalid(format!("{path}.chat[{k}]"), "expected a string")),
+            })
+            .collect(),
+        Some(Value::Array(a)) => Err(invalid(format!("{path}.chat"), format!("{} lines, more than the limit of {MAX_CHAT_LINES}", a.len()))),
+        Some(other) => Err(invalid(format!("{path}.chat"), format!("expected an array of strings, got {}", kind(&other)))),
+    }
+}
+
+fn scene_from(v: Option<Value>, path: &str) -> Result<crate::scene::Scene, ProjectError> {
+    let v = v.ok_or_else(|| invalid(format!("{path}.scene"), "missing"))?;
+    scene_io::from_value(&v).map_err(|e| match e {
+        SceneError::Invalid { path: p, message } => invalid(format!("{path}.scene{}", p.trim_start_matches('$')), message),
+        other => invalid(format!("{path}.scene"), other.to_string()),
+    })
+}
+
+pub(super) fn sh3d_home_from(v: Option<&Value>) -> Result<Option<std::path::PathBuf>, ProjectError> {
+    match v {
+        None | Some(Value::Null) => Ok(None),
+        Some(Value::String(s)) if !s.is_empty() => Ok(Some(std::path::PathBuf::from(s))),
+        Some(other) => Err(invalid("$.sh3d_home", format!("expected the path of a Sweet Home 3D home, got {}", kind(other)))),
+    }
+}
+
+/// The view's fields (keys already checked against `VIEW_KEYS`), or none.
+pub(super) fn view_from(m: Option<Map<String, Value>>) -> Result<(Option<String>, Option<OrbitCamera>), ProjectError> {
+    let Some(mut m) = m else { return Ok((None, None)) };
+    let selection = match m.remove("selection") {
         None | Some(Value::Null) => None,
-        Some(Value::String(s)) => Some(s.clone()),
-        Some(other) => return Err(invalid("$.view.selection", format!("expected an object id or null, got {}", kind(other)))),
+        Some(Value::String(s)) => Some(s),
+        Some(other) => return Err(invalid("$.view.selection", format!("expected an object id or null, got {}", kind(&other)))),
     };
-    let camera = match m.get("camera") {
+    let camera = match m.remove("camera") {
         None | Some(Value::Null) => None,
-        Some(c) => {
-            let cam: OrbitCamera = serde_json::from_value(c.clone()).map_err(|e| invalid("$.view.camera", e.to_string()))?;
-            let finite = cam.target.iter().chain([&cam.yaw, &cam.pitch, &cam.distance, &cam.fov_y]).all(|x| x.is_finite());
-            if !finite || cam.distance <= 0.0 || cam.fov_y <= 0.0 || cam.fov_y >= std::f32::consts::PI {
-                return Err(invalid("$.view.camera", "numbers must be finite, the distance positive and the field of view between 0 and π"));
-            }
-            Some(cam)
-        }
+        Some(c) => Some(camera_from(c)?),
     };
     Ok((selection, camera))
+}
+
+fn camera_from(c: Value) -> Result<OrbitCamera, ProjectError> {
+    let cam: OrbitCamera = serde_json::from_value(c).map_err(|e| invalid("$.view.camera", e.to_string()))?;
+    let finite = cam.target.iter().chain([&cam.yaw, &cam.pitch, &cam.distance, &cam.fov_y]).all(|x| x.is_finite());
+    if !finite || cam.distance <= 0.0 || cam.fov_y <= 0.0 || cam.fov_y >= std::f32::consts::PI {
+        return Err(invalid("$.view.camera", "numbers must be finite, the distance positive and the field of view between 0 and π"));
+    }
+    Ok(cam)
 }
 
 #[cfg(test)]
@@ -340,5 +393,95 @@ mod tests {
         let before = std::fs::read(&path).unwrap();
         assert!(project().save(&dir.path().join("missing-dir/p.editroom")).is_err());
         assert_eq!(std::fs::read(&path).unwrap(), before);
+    }
+
+    /// What the file held before saving streamed: one JSON value of the whole project, printed.
+    fn whole_value_text(p: &Project) -> String {
+        let nodes: Vec<Value> = p.tree.nodes().iter().map(node_value).collect();
+        let mut root = json!({ "format": FORMAT, "version": VERSION, "current": p.tree.current_id(), "view": view_value(p), "nodes": nodes });
+        if let Some(home) = &p.sh3d_home {
+            root["sh3d_home"] = json!(home.to_string_lossy());
+        }
+        serde_json::to_string_pretty(&root).unwrap() + "\n"
+    }
+
+    #[test]
+    fn the_streamed_text_is_the_whole_projects_json_value_printed() {
+        let mut p = project();
+        assert_eq!(p.to_json_string(), whole_value_text(&p));
+        p.sh3d_home = None;
+        p.camera = None;
+        assert_eq!(p.to_json_string(), whole_value_text(&p));
+    }
+
+    #[test]
+    fn the_format_comes_first_then_unknown_and_repeated_keys_are_refused_where_they_are() {
+        let scene = include_str!("../../assets/scenes/bedroom.room.json");
+        let v: Value = serde_json::from_str(scene).unwrap();
+        let format_last = format!(r#"{{"room": {}, "objects": {}, "version": 1, "format": "editroom-scene"}}"#, v["room"], v["objects"]);
+        for text in [scene, format_last.as_str()] {
+            let e = Project::from_json_str(text).unwrap_err().to_string();
+            assert_eq!(e, "$.format: this is a scene file (*.room.json): open it as a scene");
+        }
+        let e = Project::from_json_str(r#"{"objects": [], "version": 1}"#).unwrap_err().to_string();
+        assert!(e.starts_with("$.format: missing"), "{e}");
+        let e = Project::from_json_str(r#"{"objects": [], "version": 1, "format": "editroom-project"}"#).unwrap_err().to_string();
+        assert!(e.starts_with("$.objects: unknown field (expected one of format,"), "{e}");
+        let text = project().to_json_string();
+        let cases = [
+            (text.replacen('{', r#"{"junk": [0, 0, 0],"#, 1), "$.junk: unknown field (expected one of format,"),
+            (text.replacen("\"selection\"", r#""junk": {}, "selection""#, 1), "$.view.junk: unknown field (expected one of selection, camera)"),
+            (text.replacen("\"format\"", r#""version": 1, "format""#, 1), "not valid JSON: the key \"version\" appears twice in one object at line"),
+            (text.replacen("\"label\"", r#""label": "x", "label""#, 1), "not valid JSON: the key \"label\" appears twice in one object at line"),
+            (text.replacen("\"yaw\"", r#""yaw": 0, "yaw""#, 1), "not valid JSON: the key \"yaw\" appears twice in one object at line"),
+            (text.replacen("\"format\": \"editroom-project\"", r#""format": ["x", "y"]"#, 1), "$.format: expected \"editroom-project\", got [\"x\",\"y\"]"),
+            (text.clone() + "x", "not valid JSON: trailing characters at line"),
+        ];
+        for (text, want) in &cases {
+            let e = Project::from_json_str(text).unwrap_err().to_string();
+            assert!(e.starts_with(want), "got {e:?}, want {want:?}");
+        }
+    }
+
+    /// Unknown data deep in a node's scene is read no further than a node may hold, and a
+    /// root value no further than its own budget.
+    #[test]
+    fn values_are_read_under_a_budget() {
+        let good: Value = serde_json::from_str(&project().to_json_string()).unwrap();
+        let junk = json!(vec![0; super::super::load::MAX_NODE_BYTES / 32]);
+        let mut v = good.clone();
+        v["nodes"][1]["scene"]["objects"][0]["junk"] = junk.clone();
+        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
+        assert_eq!(e, "$.nodes[1].scene: too large: more than 16 MiB of data");
+        let mut v = good.clone();
+        v["nodes"][1]["chat"] = json!(vec!["a line"; super::super::load::MAX_NODE_BYTES / 32]);
+        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
+        assert_eq!(e, "$.nodes[1].chat: too large: more than 16 MiB of data");
+        let mut v = good;
+        v["sh3d_home"] = json!("x".repeat(2 << 20));
+        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
+        assert_eq!(e, "$.sh3d_home: too large: more than 1 MiB of data");
+        // Just under the node budget is read (and refused for what it is).
+        let mut v: Value = serde_json::from_str(&project().to_json_string()).unwrap();
+        v["nodes"][1]["chat"] = json!(vec!["a line"; 201]);
+        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
+        assert_eq!(e, "$.nodes[1].chat: 201 lines, more than the limit of 200");
+    }
+
+    #[test]
+    fn a_project_larger_than_a_project_file_may_be_is_not_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("p.editroom");
+        project().save(&path).unwrap();
+        let before = std::fs::read(&path).unwrap();
+        let mut p = project();
+        p.selection = Some("stool-1".into());
+        let text = p.to_json_string();
+        let e = write_within(&path, &text, text.len() as u64 - 1).unwrap_err().to_string();
+        let want = format!("{}: not saved: the project would be {} bytes, more than the {}-byte limit for a project file (nothing was written)", path.display(), text.len(), text.len() - 1);
+        assert_eq!(e, want);
+        assert_eq!(std::fs::read(&path).unwrap(), before, "the old file stays");
+        write_within(&path, &text, text.len() as u64).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), text.as_bytes(), "a project at the limit is written");
     }
 }
