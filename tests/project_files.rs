@@ -115,3 +115,29 @@ fn a_killed_save_leaves_the_old_or_the_new_file() {
     // The kills fell at different points of the alternating saves, not always after the same one.
     assert!(seen[0] > 0 && seen[1] > 0, "both versions were left by some kill: {seen:?}");
 }
+
+/// A scene file is named as one (its `format` is read before its other keys are refused), and
+/// what a project says is printed on its own line, escaped: a label cannot fake a node or
+/// clear the terminal.
+#[test]
+fn history_names_a_scene_file_and_prints_what_the_file_says_escaped() {
+    let bin = env!("CARGO_BIN_EXE_editroom");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bedroom.room.json");
+    let out = Command::new(bin).args(["history", scene.to_str().unwrap()]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "error: $.format: this is a scene file (*.room.json): open it as a scene\n");
+
+    let mut t = HistoryTree::new(bedroom());
+    let mut s = t.current().clone();
+    s.get_mut("desk-1").unwrap().position[2] -= 0.1;
+    let mut info = NodeInfo::new(Origin::Chat, "open\n> 7 FAKE NODE *");
+    info.command = Some("\u{1b}[2J move the desk".into());
+    t.commit(s, info);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("room.editroom");
+    Project::new(t).save(&path).unwrap();
+    let out = Command::new(bin).args(["history", path.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text, "2 nodes, 1 branch(es); current node 1\n  0 open\n>   1 open\\n> 7 FAKE NODE *  \"\\u{1b}[2J move the desk\"\n");
+}

@@ -305,15 +305,38 @@ pub fn summary_json(t: &HistoryTree) -> serde_json::Value {
     serde_json::json!({ "current": t.current_id(), "branches": t.branches(), "nodes": nodes })
 }
 
-/// The tree as indented text, one node per line, the current one marked with `>`.
+/// Characters of a label, name or command printed by [`summary_text`] (the rest is `…`).
+pub const MAX_PRINTED_CHARS: usize = 200;
+/// Levels of indentation [`summary_text`] prints; a deeper node prints its depth as a number.
+pub const MAX_PRINTED_DEPTH: usize = 32;
+
+/// Text from the file for one line of a listing: control characters escaped, at most
+/// `MAX_PRINTED_CHARS` characters.
+fn printed(s: &str) -> String {
+    let s = crate::scene::io::printable(s);
+    match s.char_indices().nth(MAX_PRINTED_CHARS) {
+        Some((cut, _)) => format!("{}…", &s[..cut]),
+        None => s,
+    }
+}
+
+/// The indentation of a node `depth` levels down: two spaces a level, at most
+/// `MAX_PRINTED_DEPTH` levels, then `[depth N] `.
+fn indent(depth: usize) -> String {
+    if depth <= MAX_PRINTED_DEPTH { "  ".repeat(depth) } else { format!("{}[depth {depth}] ", "  ".repeat(MAX_PRINTED_DEPTH)) }
+}
+
+/// The tree as indented text, one node per line, the current one marked with `>`. What the
+/// file says is printed escaped and cut (as `--json` escapes it), so a label cannot add lines
+/// or drive the terminal, and a deep chain cannot print megabytes of indentation.
 pub fn summary_text(t: &HistoryTree) -> String {
     let mut out = format!("{} nodes, {} branch(es); current node {}\n", t.len(), t.branches(), t.current_id());
     for (id, depth) in t.depth_first() {
         let n = &t.nodes()[id];
         let mark = if id == t.current_id() { ">" } else { " " };
         let star = if n.starred { " *" } else { "" };
-        let command = n.info.command.as_deref().map(|c| format!("  \"{c}\"")).unwrap_or_default();
-        out.push_str(&format!("{mark} {}{id} {}{star}{command}\n", "  ".repeat(depth), n.title()));
+        let command = n.info.command.as_deref().map(|c| format!("  \"{}\"", printed(c))).unwrap_or_default();
+        out.push_str(&format!("{mark} {}{id} {}{star}{command}\n", indent(depth), printed(n.title())));
     }
     out
 }
@@ -490,5 +513,31 @@ mod tests {
         assert!(text.iter().any(|t| t.starts_with("chair-1 rotated 90°")), "{text:?}");
         assert!(text.contains(&"stool-1 removed".to_string()) && text.contains(&"nightstand-3 added".to_string()), "{text:?}");
         assert!(compare(&s0, &s0).is_empty());
+    }
+
+    /// A label, a name or a command from the file cannot add lines, drive the terminal or print
+    /// megabytes; a deep chain prints at most `MAX_PRINTED_DEPTH` levels of indentation.
+    #[test]
+    fn the_text_listing_escapes_cuts_and_bounds_what_the_file_says() {
+        let room = Scene::new(crate::scene::Room::rectangle(crate::scene::RoomType::Bedroom, 3.0, 2.5, 3.0));
+        let node = |parent: Option<usize>, label: &str| HistoryTree::node_from_parts(parent, room.clone(), info(label), None, false, None, Vec::new());
+        let mut nodes = vec![node(None, "open\n> 7 FAKE NODE *")];
+        nodes.extend((1..5000).map(|i| node(Some(i - 1), "step")));
+        let mut t = HistoryTree::from_parts(nodes, 4999);
+        t.nodes[1].info.label = "\u{1b}[2J".into();
+        t.nodes[2].info.command = Some("x".repeat(10_000));
+        t.rename(3, Some("a\rb".into()));
+        let text = summary_text(&t);
+        assert_eq!(text.lines().count(), 5001, "one line a node");
+        assert!(!text.contains('\u{1b}') && !text.contains('\r'), "no control character");
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[1], "  0 open\\n> 7 FAKE NODE *");
+        assert_eq!(lines[2], "    1 \\u{1b}[2J");
+        assert_eq!(lines[3], format!("      2 step  \"{}…\"", "x".repeat(MAX_PRINTED_CHARS)));
+        assert_eq!(lines[4], "        3 a\\rb");
+        assert_eq!(lines[33], format!("  {}32 step", "  ".repeat(32)));
+        assert_eq!(lines[34], format!("  {}[depth 33] 33 step", "  ".repeat(32)));
+        assert_eq!(lines[5000], format!("> {}[depth 4999] 4999 step", "  ".repeat(32)));
+        assert!(text.len() < 500_000, "{} bytes for 5,000 nodes", text.len());
     }
 }
