@@ -96,6 +96,29 @@ pub fn check_writable(path: &Path) -> io::Result<()> {
     }
 }
 
+/// Refuses an output that is one of the command's `inputs`: the same path, a symbolic link to
+/// it, or a hard link of it (the same device and inode when both exist, else the same absolute
+/// path), so a command never replaces the file it reads. Checked before anything is written.
+pub fn refuse_input_as_output(out: &Path, inputs: &[&Path]) -> io::Result<()> {
+    let Some(input) = inputs.iter().find(|input| same_file(out, input)) else { return Ok(()) };
+    let shown = |p: &Path| crate::scene::io::printable(&p.display().to_string());
+    let which = if out == *input { String::new() } else { format!(" {} (the same file by another name)", shown(input)) };
+    Err(io::Error::new(io::ErrorKind::InvalidInput, format!("{} is the input file{which}; choose another output file", shown(out))))
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (fs::metadata(a), fs::metadata(b)) {
+        #[cfg(unix)]
+        (Ok(x), Ok(y)) => {
+            use std::os::unix::fs::MetadataExt;
+            (x.dev(), x.ino()) == (y.dev(), y.ino())
+        }
+        #[cfg(not(unix))]
+        (Ok(_), Ok(_)) => fs::canonicalize(a).ok() == fs::canonicalize(b).ok(),
+        _ => std::path::absolute(a).ok() == std::path::absolute(b).ok(),
+    }
+}
+
 fn write_replacing(path: &Path, bytes: &[u8], durable: bool, private: bool) -> io::Result<()> {
     let path = &resolve(path)?;
     check_writable(path)?;
@@ -149,6 +172,30 @@ mod tests {
         write_atomic(&p, b"two").unwrap();
         assert_eq!(fs::read(&p).unwrap(), b"two");
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_input_is_never_an_output_by_any_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("in.json");
+        fs::write(&input, b"{}").unwrap();
+        let link = dir.path().join("link.json");
+        std::os::unix::fs::symlink("in.json", &link).unwrap();
+        let hard = dir.path().join("hard.json");
+        fs::hard_link(&input, &hard).unwrap();
+        let other = dir.path().join("other.json");
+        fs::write(&other, b"{}").unwrap();
+        let e = refuse_input_as_output(&input, &[&other, &input]).unwrap_err().to_string();
+        assert_eq!(e, format!("{} is the input file; choose another output file", input.display()));
+        for out in [&link, &hard] {
+            let e = refuse_input_as_output(out, &[&input]).unwrap_err().to_string();
+            assert!(e.contains("is the input file") && e.contains("the same file by another name"), "{e}");
+        }
+        let dotted = dir.path().join(".").join("in.json");
+        assert!(refuse_input_as_output(&dotted, &[&input]).is_err(), "the same file by another path");
+        assert!(refuse_input_as_output(&other, &[&input]).is_ok());
+        assert!(refuse_input_as_output(&dir.path().join("new.json"), &[&input]).is_ok(), "a new file is no input");
     }
 
     #[test]

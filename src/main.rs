@@ -497,7 +497,7 @@ fn main() -> ExitCode {
         #[cfg(feature = "gui")]
         Some(Command::Render { scene, out, width, height, view, style, msaa, bundled_only }) => {
             let catalog = if bundled_only { editroom::catalog::Catalog::bundled() } else { editroom::catalog::Catalog::standard() };
-            editroom::render::offscreen::render_scene_file(&scene, &out, width, height, view, style, msaa, &catalog).map(|s| println!("{s}"))
+            editroom::atomic_file::refuse_input_as_output(&out, &[&scene]).map_err(anyhow::Error::from).and_then(|()| editroom::render::offscreen::render_scene_file(&scene, &out, width, height, view, style, msaa, &catalog).map(|s| println!("{s}")))
         }
         #[cfg(feature = "gui")]
         Some(Command::Open { file }) => editroom::app::run_file(&file),
@@ -618,6 +618,7 @@ struct EditFiles<'a> {
     yes: bool,
 }
 
+    editroom::atomic_file::refuse_input_as_output(out, &[home])?;
 /// `editroom import`: one room of a home as a scene file.
 fn import_home(home: &std::path::Path, out: &std::path::Path, room: Option<String>, room_type: Option<scene::RoomType>) -> anyhow::Result<()> {
     use editroom::interchange::sh3d;
@@ -629,6 +630,7 @@ fn import_home(home: &std::path::Path, out: &std::path::Path, room: Option<Strin
     println!("{}\nwrote {}", imported.summary(&file.home), out.display());
     Ok(())
 }
+    editroom::atomic_file::refuse_input_as_output(out, &std::iter::once(path).chain(base).collect::<Vec<_>>())?;
 
 /// `editroom export`: a scene into its home (`sh3d`) or as a glTF scene (`glb`).
 fn export_scene(path: &std::path::Path, format: ExportFormat, base: Option<&std::path::Path>, room: Option<&str>, out: &std::path::Path) -> anyhow::Result<()> {
@@ -655,6 +657,9 @@ fn export_scene(path: &std::path::Path, format: ExportFormat, base: Option<&std:
     }
     Ok(())
 }
+    if let Some((_, out)) = &export {
+        editroom::atomic_file::refuse_input_as_output(out, &[path])?;
+    }
 
 /// `editroom history`: the tree as text or JSON, or one node's scene written to a file.
 fn history(path: &std::path::Path, json: bool, export: Option<(usize, PathBuf)>) -> anyhow::Result<()> {
@@ -706,6 +711,7 @@ fn edit(
     planner: &str,
     models: &std::path::Path,
 ) -> anyhow::Result<bool> {
+        editroom::atomic_file::refuse_input_as_output(p, &std::iter::once(scene_path).chain(ops_file).collect::<Vec<_>>())?;
     let s = scene::load(scene_path)?;
     // Every output is checked before anything is computed or written.
     for p in std::iter::once(files.out).chain(files.report) {
