@@ -99,8 +99,19 @@ fn history_of_projects_near_the_size_limit_streams() {
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.starts_with("20000 nodes, 1 branch(es); current node 19999\n"), "{}", &text[..100]);
+    drop(text);
     println!("history, valid {size_mb:.0} MB project: peak {:.0} MB, {:.1} s", run.peak_mb, run.secs);
     assert!(run.peak_mb < 300.0, "history peaked at {:.0} MB on a valid {size_mb:.0} MB project", run.peak_mb);
+    let run = editroom_measured(&["history", file, "--json"], &out);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    {
+        // Dropped before the next child starts (its peak would count this process's).
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let nodes = v["nodes"].as_array().unwrap();
+        assert_eq!((nodes.len(), &nodes[0]["children"], &nodes[19_999]["children"]), (20_000, &serde_json::json!([1]), &serde_json::json!([])));
+    }
+    println!("history --json, valid {size_mb:.0} MB project: peak {:.0} MB, {:.1} s", run.peak_mb, run.secs);
+    assert!(run.peak_mb < 300.0, "history --json peaked at {:.0} MB on a valid {size_mb:.0} MB project", run.peak_mb);
     let cases = [
         ("root", "$.junk: unknown field (expected one of format,"),
         ("node", "$.nodes[0].junk: unknown field (expected one of origin,"),

@@ -179,16 +179,22 @@ impl HistoryTree {
         path
     }
 
-    /// Every node in depth-first order (children oldest first) with its depth: a branch is
-    /// listed under the node it branched from.
-    pub fn depth_first(&self) -> Vec<(usize, usize)> {
-        // The child lists in one pass (the history panel asks every frame).
+    /// Every node's children, oldest first, in one pass over the nodes.
+    pub fn child_lists(&self) -> Vec<Vec<usize>> {
         let mut children = vec![Vec::new(); self.nodes.len()];
         for (i, n) in self.nodes.iter().enumerate() {
             if let Some(p) = n.parent {
                 children[p].push(i);
             }
         }
+        children
+    }
+
+    /// Every node in depth-first order (children oldest first) with its depth: a branch is
+    /// listed under the node it branched from.
+    pub fn depth_first(&self) -> Vec<(usize, usize)> {
+        // The child lists in one pass (the history panel asks every frame).
+        let children = self.child_lists();
         let mut out = Vec::with_capacity(self.nodes.len());
         let mut stack = vec![(0usize, 0usize)];
         while let Some((id, depth)) = stack.pop() {
@@ -291,6 +297,8 @@ impl HistoryTree {
 /// The tree for scripts: every node's id, parent, label, name, star, command, seed, object
 /// count and children, and the current node.
 pub fn summary_json(t: &HistoryTree) -> serde_json::Value {
+    // The child lists in one pass: asking each node's children is quadratic (20 s for 20,000).
+    let children = t.child_lists();
     let nodes: Vec<serde_json::Value> = t
         .nodes()
         .iter()
@@ -298,7 +306,7 @@ pub fn summary_json(t: &HistoryTree) -> serde_json::Value {
         .map(|(i, n)| {
             serde_json::json!({
                 "id": i, "parent": n.parent, "origin": n.info.origin, "label": n.info.label, "name": n.name, "starred": n.starred,
-                "command": n.info.command, "seed": n.info.seed, "time": n.info.time, "objects": n.scene.objects.len(), "children": t.children(i),
+                "command": n.info.command, "seed": n.info.seed, "time": n.info.time, "objects": n.scene.objects.len(), "children": children[i],
             })
         })
         .collect();
