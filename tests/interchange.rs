@@ -245,3 +245,25 @@ fn a_homes_own_models_draw_its_furniture() {
     cat.add_home_models(again);
     assert_eq!(cat.len(), n);
 }
+
+/// The door in the partition (x = 600 cm, between the rooms' edges at 595 and 605 cm) is an
+/// opening of both rooms, at the same place; it stays a piece of the home on export.
+#[test]
+fn a_door_in_a_wall_becomes_an_opening_of_each_room_it_joins() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = sh3d::open(&home(dir.path()), &Limits::default()).unwrap();
+    for (room, x_edge) in [("Living room", 2.95), ("Bedroom", -1.95)] {
+        let im = file.import(&sh3d::ImportOptions { room: Some(room.into()), ..Default::default() }, &catalog()).unwrap();
+        let s = &im.scene;
+        assert_eq!(s.room.openings.len(), 1, "{room}: {:?}", s.room.openings);
+        let door = &s.room.openings[0];
+        assert_eq!((door.id.as_str(), door.kind, door.sill), ("door-1", editroom::scene::OpeningKind::Door, 0.0));
+        assert!((door.width - 0.915).abs() < 1e-4 && (door.height - 2.085).abs() < 1e-4, "{door:?}");
+        assert_eq!(door.swing(), editroom::scene::Swing::Sliding, "no sash: no leaf sweeps the floor");
+        let span = door.span(&s.room.floor_polygon()).unwrap();
+        let c = span.centre();
+        assert!((c[0] - x_edge).abs() < 1e-3 && (c[1] - (1.75 - im.origin_cm[1] / 100.0)).abs() < 1e-3, "{room}: centre {c:?}");
+        assert!(im.summary(&file.home).contains("1 doors and windows (door-1)"), "{}", im.summary(&file.home));
+        assert!(!im.not_imported.iter().any(|(n, _)| n == "Door"));
+    }
+}

@@ -38,8 +38,18 @@ fn openings_read_back_exactly_and_old_files_open_unchanged() {
     let text = editroom::scene::to_json_string(&s);
     assert_eq!(editroom::scene::io::from_json_str(&text).unwrap(), s);
     assert!(!text.contains("\"swing\""), "defaults are not written: {text}");
-    let demo = editroom::scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/living_room.room.json")).unwrap();
-    assert!(!editroom::scene::to_json_string(&demo).contains("openings"));
+    let mut old = bedroom();
+    old["room"].as_object_mut().unwrap().remove("openings");
+    let s = editroom::scene::io::from_json_str(&old.to_string()).unwrap();
+    assert!(s.room.openings.is_empty() && !editroom::scene::to_json_string(&s).contains("openings"), "a file without openings is written without them");
+    // Every bundled room has a door and a window now, and is usable.
+    for room in ["bedroom", "living_room", "dining_room"] {
+        let demo = editroom::scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("assets/scenes/{room}.room.json"))).unwrap();
+        let kinds: Vec<_> = demo.room.openings.iter().map(|o| o.kind).collect();
+        assert_eq!(kinds, [editroom::scene::OpeningKind::Door, editroom::scene::OpeningKind::Window], "{room}");
+        let v = editroom::layout::judge(&demo);
+        assert!(v.is_usable() && v.covered.is_empty(), "{room}: {v:?}");
+    }
 }
 
 #[test]

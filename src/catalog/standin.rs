@@ -346,10 +346,49 @@ fn table(k: &mut Kit, c: Category) {
     }
 }
 
+/// A door or window in the unit box (x along the wall, y floor→top, z through the wall): a
+/// door is a frame with a leaf and a handle, a window a frame with a glazing bar and a pane of
+/// glass (translucent). Ours, drawn here: free to ship and to write into homes.
+pub fn opening_mesh(kind: crate::scene::OpeningKind) -> Mesh {
+    let mut k = Kit { b: MeshBuilder::new() };
+    let frame = k.mat("frame", WHITE);
+    let (t, z0, z1) = (0.06, 0.3, 0.7);
+    // Jambs and head over the whole depth of the wall.
+    k.bx(frame, [0.0, 0.0, 0.0], [t, 1.0, 1.0]);
+    k.bx(frame, [1.0 - t, 0.0, 0.0], [1.0, 1.0, 1.0]);
+    k.bx(frame, [t, 1.0 - t, 0.0], [1.0 - t, 1.0, 1.0]);
+    match kind {
+        crate::scene::OpeningKind::Door => {
+            let (leaf, handle) = (k.mat("leaf", LIGHT_WOOD), k.shiny("handle", METAL));
+            k.bx(leaf, [t, 0.0, 0.45], [1.0 - t, 1.0 - t, 0.55]);
+            k.bx(handle, [0.8, 0.47, 0.38], [0.88, 0.5, 0.62]);
+        }
+        crate::scene::OpeningKind::Window => {
+            let glass = k.b.material(Material { diffuse: [0.62, 0.78, 0.86, 0.35], ..Material::color("glass", [0.62, 0.78, 0.86]).glossy(0.6, 96.0) });
+            k.bx(frame, [t, 0.0, 0.0], [1.0 - t, t, 1.0]);
+            k.bx(frame, [0.48, t, z0], [0.52, 1.0 - t, z1]);
+            k.bx(glass, [t, t, 0.49], [1.0 - t, 1.0 - t, 0.51]);
+        }
+    }
+    k.b.build()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::catalog::limits::Limits;
+
+    #[test]
+    fn doors_and_windows_fill_their_unit_box() {
+        for kind in [crate::scene::OpeningKind::Door, crate::scene::OpeningKind::Window] {
+            let m = opening_mesh(kind);
+            m.check(&Limits::default(), kind.name()).unwrap();
+            let (lo, hi) = m.bounds().unwrap();
+            assert!((0..3).all(|k| (lo[k] + 0.5).abs() < 1e-4 && (hi[k] - 0.5).abs() < 1e-4), "{kind:?}: {lo:?} {hi:?}");
+        }
+        let glass = opening_mesh(crate::scene::OpeningKind::Window).parts.iter().any(|p| p.material.diffuse[3] < 0.5);
+        assert!(glass, "a window has a translucent pane");
+    }
 
     #[test]
     fn every_category_has_a_valid_distinct_standin() {

@@ -52,6 +52,10 @@ pub struct Piece {
     pub height: f32,
     /// Radians, clockwise in the plan (Sweet Home 3D's y axis points down the page).
     pub angle: f32,
+    /// A door's or window's sashes: each one's hinge axis (cm from the piece's left side) and
+    /// width, as `<sash xAxis width>` gives them; whether the model is mirrored (hinges swap).
+    pub sashes: Vec<[f32; 2]>,
+    pub mirrored: bool,
     /// The element's bytes in the file (for removal).
     pub element: Range<usize>,
     /// Each attribute's value bytes (for rewriting one number and nothing else).
@@ -95,6 +99,15 @@ impl HomeRoom {
     }
 }
 
+/// A wall as the plan draws it: its centre line, thickness and level.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WallLine {
+    pub start: [f32; 2],
+    pub end: [f32; 2],
+    pub thickness: f32,
+    pub level: Option<String>,
+}
+
 /// What EditRoom reads from a `Home.xml`, with the text it came from.
 #[derive(Debug, Clone)]
 pub struct HomeXml {
@@ -106,6 +119,8 @@ pub struct HomeXml {
     /// The highest wall, for homes that set heights per wall (cm).
     pub tallest_wall: Option<f32>,
     pub walls: usize,
+    /// Each wall's centre line and thickness (cm), and its level.
+    pub wall_lines: Vec<WallLine>,
     pub rooms: Vec<HomeRoom>,
     pub pieces: Vec<Piece>,
     /// Byte offset of `</home>` (new pieces go just before it).
@@ -199,6 +214,7 @@ fn read(text: &str) -> Result<HomeXml, String> {
     let wall_height = optional_cm(&root, "wallHeight").map_err(|e| format!("{}: <home> {e}", at(&root)))?;
     let (mut level_heights, mut tallest_wall, mut walls, mut rooms, mut pieces) = (HashMap::new(), None::<f32>, 0, Vec::new(), Vec::new());
     let mut level_names: HashMap<String, String> = HashMap::new();
+    let mut wall_lines = Vec::new();
     for n in root.descendants().filter(|n| n.is_element()) {
         let fail = |e: String| format!("{}: <{}> {e}", at(&n), n.tag_name().name());
         match n.tag_name().name() {
@@ -216,6 +232,7 @@ fn read(text: &str) -> Result<HomeXml, String> {
                 if let Some(h) = optional_cm(&n, "height").map_err(fail)? {
                     tallest_wall = Some(tallest_wall.map_or(h, |t| t.max(h)));
                 }
+                wall_lines.push(wall_line(&n).map_err(fail)?);
             }
             "room" => rooms.push(room(&n).map_err(fail)?),
             "pieceOfFurniture" | "doorOrWindow" | "light" => pieces.push(piece(&n).map_err(fail)?),
@@ -228,7 +245,7 @@ fn read(text: &str) -> Result<HomeXml, String> {
         r.level_name = r.level.as_ref().map(|l| level_names.get(l).cloned().unwrap_or_else(|| l.clone()));
     }
     check_pieces_apart(text, &pieces)?;
-    Ok(HomeXml { wall_height, level_heights, tallest_wall, walls, rooms, pieces, home_end, text: String::new() })
+    Ok(HomeXml { wall_height, level_heights, tallest_wall, walls, wall_lines, rooms, pieces, home_end, text: String::new() })
 }
 
 /// Each piece is its own run of bytes: one piece nested in another (Sweet Home 3D nests pieces
@@ -263,6 +280,15 @@ fn optional_cm(n: &roxmltree::Node, name: &str) -> Result<Option<f32>, String> {
 
 fn required_cm(n: &roxmltree::Node, name: &str) -> Result<f32, String> {
     optional_cm(n, name)?.ok_or_else(|| format!("has no {name}"))
+}
+
+fn wall_line(n: &roxmltree::Node) -> Result<WallLine, String> {
+    Ok(WallLine {
+        start: [required_cm(n, "xStart")?, required_cm(n, "yStart")?],
+        end: [required_cm(n, "xEnd")?, required_cm(n, "yEnd")?],
+        thickness: optional_cm(n, "thickness")?.unwrap_or(0.0).abs(),
+        level: n.attribute("level").map(str::to_string),
+    })
 }
 
 fn room(n: &roxmltree::Node) -> Result<HomeRoom, String> {
@@ -311,6 +337,8 @@ fn piece(n: &roxmltree::Node) -> Result<Piece, String> {
         depth,
         height,
         angle,
+        sashes: n.children().filter(|c| c.has_tag_name("sash")).map(|c| Ok([required_cm(&c, "xAxis")?, required_cm(&c, "width")?])).collect::<Result<_, String>>()?,
+        mirrored: n.attribute("modelMirrored") == Some("true"),
         element: n.range(),
         values,
         insert_at,

@@ -4,5 +4,6 @@
 pub mod home_xml;
 pub mod sh3d;
 pub mod sh3d_export;
+mod sh3d_openings;
 mod sh3d_verify;
 pub mod glb;

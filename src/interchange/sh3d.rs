@@ -73,6 +73,10 @@ impl Imported {
             room.area_m2(),
             self.scene.objects.len()
         );
+        let openings = &self.scene.room.openings;
+        if !openings.is_empty() {
+            s += &format!(", {} doors and windows ({})", openings.len(), bounded_list(openings.iter().map(|o| o.id.clone()), openings.len()));
+        }
         if !self.not_imported.is_empty() {
             let list = self.not_imported.iter().map(|(n, why)| format!("{} ({why})", home_xml::printable_short(n)));
             s += &format!("\nnot imported, kept in the home: {}", bounded_list(list, self.not_imported.len()));
@@ -155,14 +159,16 @@ impl Sh3dFile {
         let on_floor: Vec<usize> = (0..self.home.pieces.len())
             .filter(|&i| {
                 let p = &self.home.pieces[i];
-                p.level == room.level && crate::scene::collision::point_in_polygon([p.x, p.y], &room.points)
+                p.kind != PieceKind::DoorOrWindow && p.level == room.level && crate::scene::collision::point_in_polygon([p.x, p.y], &room.points)
             })
             .collect();
         let mapped: Vec<(usize, Result<Category, String>)> = on_floor.iter().map(|&i| (i, category_of(&self.home.pieces[i]))).collect();
         let room_type = opts.room_type.unwrap_or_else(|| room_type_of(room, mapped.iter().filter_map(|(_, c)| c.as_ref().ok().copied())));
-        let (scene_room, origin_cm) = scene_room(room, room_type, self.home.wall_height_for(room));
+        let (mut scene_room, origin_cm) = scene_room(room, room_type, self.home.wall_height_for(room));
+        let (openings, mut not_imported) = super::sh3d_openings::openings_of(&self.home, room, &scene_room.floor_polygon(), origin_cm, scene_room.height());
+        scene_room.openings = openings;
         let mut scene = Scene::new(scene_room);
-        let (mut pieces, mut not_imported, mut without_model) = (HashMap::new(), Vec::new(), Vec::new());
+        let (mut pieces, mut without_model) = (HashMap::new(), Vec::new());
         let mut counts: HashMap<Category, usize> = HashMap::new();
         for (i, category) in mapped {
             let p = &self.home.pieces[i];

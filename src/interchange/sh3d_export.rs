@@ -99,6 +99,12 @@ pub fn export_new(scene: &Scene, catalog: &Catalog, out: &Path) -> Result<Export
         let (entry, color) = models.entry_for(o, catalog);
         xml += &new_piece(o, &entry, None, [0.0, 0.0], color, catalog);
     }
+    let floor_m = scene.room.floor_polygon();
+    for o in &scene.room.openings {
+        let kind = o.kind;
+        let entry = models.entry_for_mesh(&format!("opening-{}", kind.name()), || crate::catalog::standin::opening_mesh(kind));
+        xml += &super::sh3d_openings::door_or_window(o, &floor_m, &entry, NEW_WALL_CM).unwrap_or_default();
+    }
     xml += "</home>\n";
     let bytes = write_archive(None, &xml, &models.files)?;
     super::sh3d_verify::exported_home(&bytes, None, 0, scene, catalog, &Limits::default())?;
@@ -188,6 +194,21 @@ struct Models<'n> {
 impl<'n> Models<'n> {
     fn new(taken: HashSet<&'n str>) -> Self {
         Models { taken, by_key: Default::default(), files: Vec::new() }
+    }
+
+    /// The entry for a mesh made by `mesh` (a door's, a window's), written once under `key`.
+    fn entry_for_mesh(&mut self, key: &str, mesh: impl FnOnce() -> crate::catalog::Mesh) -> String {
+        if let Some(e) = self.by_key.get(key) {
+            return e.0.clone();
+        }
+        let mut entry = format!("editroom-{key}.obj");
+        while self.taken.contains(entry.as_str()) || self.files.iter().any(|(n, _)| *n == entry) {
+            entry.insert(0, '_');
+        }
+        let mesh = mesh();
+        self.by_key.insert(key.to_string(), (entry.clone(), mesh.mean_color()));
+        self.files.push((entry.clone(), obj_text(&mesh).into_bytes()));
+        entry
     }
 
     /// The entry and colour for an object's mesh, written once.
@@ -339,19 +360,19 @@ fn obj_text(mesh: &crate::catalog::Mesh) -> String {
 }
 
 /// A number as Sweet Home 3D writes them: the shortest text that reads back to the same f32.
-fn num(x: f32) -> String {
+pub(super) fn num(x: f32) -> String {
     let x = if x == 0.0 { 0.0 } else { x };
     format!("{x:?}")
 }
 
 /// Characters XML attributes may not hold as they are; tabs and line breaks as character
 /// references, which attribute-value normalisation would otherwise turn into spaces.
-fn escape(s: &str) -> String {
+pub(super) fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('\'', "&apos;").replace('"', "&quot;").replace('\t', "&#9;").replace('\n', "&#10;").replace('\r', "&#13;")
 }
 
 /// An XML ID from an object id.
-fn xml_id(id: &str) -> String {
+pub(super) fn xml_id(id: &str) -> String {
     id.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' { c } else { '_' }).collect()
 }
 

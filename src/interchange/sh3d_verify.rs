@@ -37,6 +37,18 @@ fn same_scene(want: &Scene, got: &Scene) -> Result<(), String> {
     if want.room.floor_polygon().len() != got.room.floor_polygon().len() || !close(&want.room.size, &got.room.size) {
         return Err(format!("the room reads back {:?} m instead of {:?} m", got.room.size, want.room.size));
     }
+    let (a, b) = (&want.room.openings, &got.room.openings);
+    if a.len() != b.len() {
+        return Err(format!("the room reads back with {} doors and windows instead of {}", b.len(), a.len()));
+    }
+    let (fa, fb) = (want.room.floor_polygon(), got.room.floor_polygon());
+    for (o, g) in a.iter().zip(b) {
+        let (ca, cb) = (o.span(&fa).map(|s| s.centre()), g.span(&fb).map(|s| s.centre()));
+        let near = matches!((ca, cb), (Some(p), Some(q)) if (p[0] - q[0]).hypot(p[1] - q[1]) <= 0.01);
+        if o.kind != g.kind || !near || (o.width - g.width).abs() > 0.01 {
+            return Err(format!("{} reads back as {} ({:?} m instead of {:?} m)", o.describe(), g.describe(), cb, ca));
+        }
+    }
     let mut unused: Vec<&Object> = got.objects.iter().collect();
     for o in &want.objects {
         let found = unused.iter().position(|g| g.category == o.category && close(&g.position, &o.position) && close(&g.size, &o.size) && turn(g.yaw, o.yaw));

@@ -6,6 +6,7 @@
 //! zone, and a walkway at least 0.6 m wide leads from a door to the side every floor piece is
 //! used from. Covered windows are a warning.
 
+pub mod fit;
 pub mod walkway;
 
 use crate::scene::collision::{collisions, out_of_room, polygon_overlap_depth, EPS};
@@ -87,6 +88,12 @@ pub fn door_blockers(scene: &Scene, d: &Opening) -> Vec<usize> {
 pub fn window_coverers(scene: &Scene, w: &Opening) -> Vec<usize> {
     let floor = scene.room.floor_polygon();
     (0..scene.objects.len()).filter(|&i| covers_window(&floor, w, &scene.objects[i])).collect()
+}
+
+/// Whether any piece of `scene` covers window `w` (which need not be in the scene yet).
+pub fn window_coverers_in(scene: &Scene, w: &Opening) -> bool {
+    let floor = scene.room.floor_polygon();
+    scene.objects.iter().any(|o| covers_window(&floor, w, o))
 }
 
 /// The doors piece `o` would block, by id.

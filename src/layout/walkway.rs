@@ -33,9 +33,35 @@ pub enum Obstacle {
     Wall(usize),
 }
 
-/// A piece stands on the floor (walkways go around it) unless it hangs high enough to walk under.
+/// A piece stands on the floor (it must be reachable) unless it hangs high enough to walk under.
 pub fn on_floor(o: &Object) -> bool {
     !o.category.is_lamp() && o.bottom() < WALKED_UNDER
+}
+
+/// Chairs and stools are pulled out and pushed aside in use: walkways pass them, and a
+/// person reaches them from any side.
+pub fn is_light_seat(c: Category) -> bool {
+    use Category::*;
+    matches!(c, Chair | DiningChair | DressingChair | Stool | ChineseChair)
+}
+
+/// A floor piece walkways must go around (every floor piece but a light seat).
+pub fn blocks_walkways(o: &Object) -> bool {
+    on_floor(o) && !is_light_seat(o.category)
+}
+
+/// A piece this close to another (m) may serve it: who reaches a desk's chair reaches the
+/// desk, who reaches the bed reaches its nightstand.
+const SERVES: f32 = 0.35;
+
+/// Whether a piece of class `server` next to one of class `served` gives access to it.
+fn serves(server: Category, served: Category) -> bool {
+    use Category::*;
+    match served {
+        Nightstand => matches!(server, DoubleBed | SingleBed | KidsBed),
+        Desk | DressingTable | Table | DiningTable | CoffeeTable | ConsoleTable => is_light_seat(server),
+        _ => false,
+    }
 }
 
 /// The sides a piece is used from, in its own frame: unit directions `[x, z]` (front is +z).
@@ -47,6 +73,7 @@ pub fn access_sides(c: Category) -> &'static [[f32; 2]] {
     match c {
         DoubleBed | SingleBed | KidsBed => LONG_SIDES,
         Table | CoffeeTable | DiningTable | ConsoleTable | CornerSideTable | RoundEndTable => ANY,
+        c if is_light_seat(c) => ANY,
         _ => FRONT,
     }
 }
@@ -106,7 +133,7 @@ impl Walkways {
         for s in segments(scene, &floor) {
             w.rasterise(&s);
         }
-        for (i, o) in scene.objects.iter().enumerate().filter(|(_, o)| on_floor(o)) {
+        for (i, o) in scene.objects.iter().enumerate().filter(|(_, o)| blocks_walkways(o)) {
             w.rasterise_piece(i, o);
         }
         w.search(scene, &floor);
@@ -244,8 +271,22 @@ impl Walkways {
             .collect()
     }
 
-    /// How object `i` is reached: `Ok(width)` of the widest walkway to it (≥ 0.6 m), or why not.
+    /// How object `i` is reached: `Ok(width)` of the widest walkway to it (≥ 0.6 m), or why
+    /// not. A desk or table is also reached through a seat that serves it.
     pub fn reach(&self, scene: &Scene, i: usize) -> Result<f32, Blocked> {
+        let direct = self.reach_sides(scene, i);
+        let c = scene.objects[i].category;
+        if direct.is_ok() {
+            return direct;
+        }
+        let served = (0..scene.objects.len())
+            .filter(|&j| j != i && serves(scene.objects[j].category, c))
+            .filter(|&j| gap(scene, Obstacle::Piece(i), Obstacle::Piece(j)).is_some_and(|g| g <= SERVES))
+            .find_map(|j| self.reach_sides(scene, j).ok());
+        served.map_or(direct, Ok)
+    }
+
+    fn reach_sides(&self, scene: &Scene, i: usize) -> Result<f32, Blocked> {
         let o = &scene.objects[i];
         let cells = self.access_cells(o);
         let Some(&best) = cells.iter().max_by(|&&a, &&b| self.best[a].total_cmp(&self.best[b])) else {
@@ -257,6 +298,17 @@ impl Walkways {
         if self.best[best] < 0.0 {
             return Err(Blocked::NotConnected);
         }
+        let blocked = self.narrowest(scene, best);
+        // Cell centres see a gap up to half a cell narrower than it is: within that, the exact
+        // gap between the two obstacles decides.
+        match blocked {
+            Blocked::Narrow { width, .. } if self.best[best] >= HALF - self.step && width >= WALKWAY - 1e-3 => Ok(width),
+            b => Err(b),
+        }
+    }
+
+    /// The narrowest place on the widest way to cell `best`, and what stands on either side.
+    fn narrowest(&self, scene: &Scene, best: usize) -> Blocked {
         // The narrowest cell on the widest path, and what stands on either side of it.
         let mut k = best;
         let mut narrow = best;
@@ -274,7 +326,7 @@ impl Walkways {
             (Some(a), Some(b)) => gap(scene, a, b).unwrap_or(2.0 * self.clearance[narrow]),
             _ => 2.0 * self.clearance[narrow],
         };
-        Err(Blocked::Narrow { width, between: [a, b] })
+        Blocked::Narrow { width, between: [a, b] }
     }
 }
 
