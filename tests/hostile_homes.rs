@@ -253,3 +253,14 @@ fn an_archive_error_is_printed_once() {
     let half = message.len() / 2;
     assert!(!message[half..].contains(&message[..message.len().min(30)]), "printed twice: {err}");
 }
+
+/// Found by the XML-aware fuzzer: `xmlns:n=''` binds `n` to no namespace, so `n:x` and `x`
+/// both had no namespace and the reader took `n:x` (−1) while the export patched `x`.
+#[test]
+fn a_prefix_bound_to_no_namespace_is_still_not_the_attribute() {
+    let xml = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/home_xml-empty-namespace-prefix-duplicates-x.xml")).unwrap();
+    let home = home_xml::parse(xml.clone()).unwrap();
+    let p = &home.pieces[0];
+    assert_eq!(p.x, 1.0, "Sweet Home 3D's x is the unprefixed one");
+    assert_eq!(&xml[p.values["x"].clone()], "1");
+}

@@ -219,8 +219,8 @@ fn read(text: &str) -> Result<HomeXml, String> {
         let fail = |e: String| format!("{}: <{}> {e}", at(&n), n.tag_name().name());
         match n.tag_name().name() {
             "level" => {
-                let Some(id) = n.attribute("id") else { continue };
-                if level_names.insert(id.to_string(), n.attribute("name").unwrap_or(id).to_string()).is_some() {
+                let Some(id) = attr(&n, "id") else { continue };
+                if level_names.insert(id.to_string(), attr(&n, "name").unwrap_or(id).to_string()).is_some() {
                     return Err(fail(format!("id=\"{}\" is the id of another level too", printable_short(id))));
                 }
                 if let Some(h) = optional_cm(&n, "height").map_err(fail)? {
@@ -262,8 +262,19 @@ fn check_pieces_apart(text: &str, pieces: &[Piece]) -> Result<(), String> {
     Ok(())
 }
 
+/// An attribute as Sweet Home 3D's parser reads it: by its written name, without a prefix
+/// (`n:x` is not `x`, whatever namespace `n` is bound to).
+fn attr<'a>(n: &roxmltree::Node<'a, '_>, name: &str) -> Option<&'a str> {
+    n.attributes().find(|a| a.name() == name && a.namespace().is_none() && !text_of(n, a.range_qname()).contains(':')).map(|a| a.value())
+}
+
+/// The document text in `r` (empty if it is not there).
+fn text_of<'a>(n: &roxmltree::Node<'a, '_>, r: Range<usize>) -> &'a str {
+    n.document().input_text().get(r).unwrap_or("")
+}
+
 fn number(n: &roxmltree::Node, name: &str) -> Result<Option<f32>, String> {
-    let Some(v) = n.attribute(name) else { return Ok(None) };
+    let Some(v) = attr(&n, name) else { return Ok(None) };
     match v.trim().parse::<f32>() {
         Ok(x) if x.is_finite() => Ok(Some(x)),
         _ => Err(format!("{name}=\"{}\" is not a number", printable_short(v))),
@@ -287,7 +298,7 @@ fn wall_line(n: &roxmltree::Node) -> Result<WallLine, String> {
         start: [required_cm(n, "xStart")?, required_cm(n, "yStart")?],
         end: [required_cm(n, "xEnd")?, required_cm(n, "yEnd")?],
         thickness: optional_cm(n, "thickness")?.unwrap_or(0.0).abs(),
-        level: n.attribute("level").map(str::to_string),
+        level: attr(&n, "level").map(str::to_string),
     })
 }
 
@@ -296,7 +307,7 @@ fn room(n: &roxmltree::Node) -> Result<HomeRoom, String> {
     for p in n.children().filter(|c| c.has_tag_name("point")) {
         points.push([required_cm(&p, "x")?, required_cm(&p, "y")?]);
     }
-    Ok(HomeRoom { name: n.attribute("name").map(str::to_string), level: n.attribute("level").map(str::to_string), level_name: None, points })
+    Ok(HomeRoom { name: attr(&n, "name").map(str::to_string), level: attr(&n, "level").map(str::to_string), level_name: None, points })
 }
 
 fn piece(n: &roxmltree::Node) -> Result<Piece, String> {
@@ -315,20 +326,21 @@ fn piece(n: &roxmltree::Node) -> Result<Piece, String> {
     }
     // Only attributes without a namespace: `n:x='999'` is not Sweet Home 3D's `x`, and must not
     // be the one the export rewrites.
-    let values: HashMap<String, Range<usize>> = n.attributes().filter(|a| a.namespace().is_none()).map(|a| (a.name().to_string(), a.range_value())).collect();
+    // (`xmlns:n=''` gives a prefix no namespace: the written name decides.)
+    let values: HashMap<String, Range<usize>> = n.attributes().filter(|a| a.namespace().is_none() && !text_of(n, a.range_qname()).contains(':')).map(|a| (a.name().to_string(), a.range_value())).collect();
     // After the last attribute's closing quote, or after the tag name when there is none.
     let insert_at = n.attributes().map(|a| a.range_value().end + 1).max().unwrap_or(n.range().start + 1 + n.tag_name().name().len());
     Ok(Piece {
         kind,
-        name: n.attribute("name").unwrap_or("").to_string(),
-        description: n.attribute("description").map(str::to_string),
-        catalog_id: n.attribute("catalogId").map(str::to_string),
-        model: n.attribute("model").map(str::to_string),
-        model_rotation: n.attribute("modelRotation").and_then(crate::catalog::sh3f::model_rotation),
-        creator: n.attribute("creator").map(str::to_string),
-        level: n.attribute("level").map(str::to_string),
+        name: attr(&n, "name").unwrap_or("").to_string(),
+        description: attr(&n, "description").map(str::to_string),
+        catalog_id: attr(&n, "catalogId").map(str::to_string),
+        model: attr(&n, "model").map(str::to_string),
+        model_rotation: attr(&n, "modelRotation").and_then(crate::catalog::sh3f::model_rotation),
+        creator: attr(&n, "creator").map(str::to_string),
+        level: attr(&n, "level").map(str::to_string),
         in_group: n.ancestors().skip(1).any(|a| a.has_tag_name("furnitureGroup")),
-        visible: n.attribute("visible") != Some("false"),
+        visible: attr(&n, "visible") != Some("false"),
         // Sweet Home 3D's own defaults: the piece's corner at the origin.
         x: optional_cm(n, "x")?.unwrap_or(width / 2.0),
         y: optional_cm(n, "y")?.unwrap_or(depth / 2.0),
@@ -338,7 +350,7 @@ fn piece(n: &roxmltree::Node) -> Result<Piece, String> {
         height,
         angle,
         sashes: n.children().filter(|c| c.has_tag_name("sash")).map(|c| Ok([required_cm(&c, "xAxis")?, required_cm(&c, "width")?])).collect::<Result<_, String>>()?,
-        mirrored: n.attribute("modelMirrored") == Some("true"),
+        mirrored: attr(&n, "modelMirrored") == Some("true"),
         element: n.range(),
         values,
         insert_at,

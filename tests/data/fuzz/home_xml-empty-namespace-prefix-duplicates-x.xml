@@ -1,0 +1,1 @@
+<home n='' t=''><furnitureGroup l='' h='' t=''><pieceOfFurniture xmlns:n='' n:x='-1' x='1' y='1' width='5' depth='5' height='0'/></furnitureGroup><room l='' a=''></room></home>
