@@ -312,3 +312,47 @@ fn never_panics_on_odd_input() {
         }
     }
 }
+
+/// Doors and windows change nothing for commands that do not name them: every corpus command
+/// without "door" or "window" in it plans the same ops (or the same kind of error) in each demo
+/// room with and without openings (docs/FORMATS.md, "Openings"; a room that has none gets a door
+/// in its left wall and a window in its right wall for the comparison).
+#[test]
+fn openings_change_nothing_for_commands_that_do_not_name_them() {
+    use editroom::scene::{Opening, OpeningKind};
+    let planner = RulesPlanner::new();
+    let mut compared = 0;
+    for (name, mut with) in scenes() {
+        if with.room.openings.is_empty() {
+            let side = with.room.size[2];
+            let op = |id: &str, kind, wall, sill| Opening {
+                id: id.into(),
+                kind,
+                wall,
+                offset: side / 2.0,
+                width: 0.8,
+                height: 1.2,
+                sill,
+                swing: None,
+                hinge: None,
+            };
+            with.room.openings = vec![op("door-1", OpeningKind::Door, 3, 0.0), op("window-1", OpeningKind::Window, 1, 0.9)];
+        }
+        let mut without = with.clone();
+        without.room.openings.clear();
+        for c in cases().iter().filter(|c| c.scene == name) {
+            let lower = c.command.to_lowercase();
+            if lower.contains("door") || lower.contains("window") {
+                continue;
+            }
+            let (a, b) = (planner.plan(&with, &c.command), planner.plan(&without, &c.command));
+            match (&a, &b) {
+                (Ok(x), Ok(y)) => assert_eq!(x.ops, y.ops, "line {}: {:?}", c.line, c.command),
+                (Err(x), Err(y)) => assert_eq!(x.kind(), y.kind(), "line {}: {:?}", c.line, c.command),
+                _ => panic!("line {}: {:?}: {a:?} with openings, {b:?} without", c.line, c.command),
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared >= 500, "only {compared} commands compared");
+}

@@ -315,3 +315,69 @@ fn a_plan_that_removes_what_the_command_does_not_name_waits_for_a_yes() {
     let plan = planner(&server.url(), Duration::from_secs(5)).plan(&s, "remove the stool").unwrap();
     assert_eq!(plan.ops.len(), 1);
 }
+
+/// A 4 × 3.6 m bedroom with a door in the left wall (wall 3) and windows in the back (wall 0)
+/// and right (wall 1) walls (docs/FORMATS.md, "Openings").
+fn bedroom_with_openings() -> Scene {
+    scene::io::from_json_str(
+        r#"{"format": "editroom-scene", "version": 1,
+        "room": {"type": "bedroom", "size": [4.0, 2.6, 3.6], "openings": [
+          {"id": "door-1", "kind": "door", "wall": 3, "offset": 0.8, "width": 0.9, "height": 2.05},
+          {"id": "window-1", "kind": "window", "wall": 0, "offset": 2.0, "width": 1.2, "height": 1.2, "sill": 0.9},
+          {"id": "window-2", "kind": "window", "wall": 1, "offset": 1.8, "width": 1.0, "height": 1.2, "sill": 0.9}]},
+        "objects": [
+          {"id": "double_bed-1", "category": "double_bed", "position": [0.8, 0.3, 0.3], "size": [1.6, 0.6, 2.0], "yaw": 0.0}]}"#,
+    )
+    .expect("bedroom with openings")
+}
+
+/// The prompt lists the doors and windows with the relation into the room from each; an add
+/// may name one as its reference; an op on one is rejected with a reason the model can act
+/// on, and "which window?" may name them as candidates.
+#[test]
+fn doors_and_windows_are_listed_and_may_be_add_references_only() {
+    let moved = r#"{"ops":[{"op":"translate","target":"door-1","direction":"left","distance":0.3}]}"#;
+    let under = r#"{"ops":[{"op":"add","category":"desk","description":"a desk","relation":"closely in front of","reference":"window-1"}]}"#;
+    let server = Server::start(vec![Reply::content(moved), Reply::content(under)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let s = bedroom_with_openings();
+    let plan = p.plan(&s, "add a desk under the back window").expect("plan");
+    assert_eq!(
+        plan.ops,
+        [EditOp::Add {
+            category: editroom::scene::Category::Desk,
+            description: "a desk".into(),
+            relation: editroom::scene::graph::Relation::CloselyInFrontOf,
+            reference: "window-1".into()
+        }]
+    );
+    let reqs = server.requests();
+    assert_eq!(reqs.len(), 2);
+    let system = reqs[0].json()["messages"][0]["content"].as_str().unwrap().to_string();
+    for needle in [
+        "- id=door-1 kind=door wall=3 (left wall) centre=[-2, 1] width=0.9 into the room: closely right of; along its wall: closely behind or closely in front of",
+        "- id=window-1 kind=window wall=0 (back wall) centre=[0, -1.8] width=1.2 into the room: closely in front of",
+        "- id=window-2 kind=window wall=1 (right wall) centre=[2, 0] width=1 into the room: closely left of",
+        "never the target of an operation",
+    ] {
+        assert!(system.contains(needle), "system prompt lacks {needle:?}:\n{system}");
+    }
+    let follow = reqs[1].followups();
+    assert!(follow.contains("door-1 is a door, part of the room"), "{follow}");
+
+    let amb = r#"{"ambiguous":{"mention":"the window","candidates":["window-1","window-2"]}}"#;
+    let server = Server::start(vec![Reply::content(amb)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    match p.plan(&s, "add a desk under the window") {
+        Err(PlanError::Ambiguous { candidates, .. }) => assert_eq!(candidates, ["window-1", "window-2"]),
+        other => panic!("{other:?}"),
+    }
+    // A room without openings says so.
+    let server = Server::start(vec![Reply::content(GOOD)]);
+    let p = planner(&server.url(), Duration::from_secs(10));
+    let mut bare = bedroom();
+    bare.room.openings.clear();
+    p.plan(&bare, "move the bed 30 cm left").unwrap();
+    let system = server.requests()[0].json()["messages"][0]["content"].as_str().unwrap().to_string();
+    assert!(system.contains("Doors and windows (") && system.contains(":\n(none)\n"), "{system}");
+}

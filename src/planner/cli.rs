@@ -43,10 +43,24 @@ pub fn plan_file(scene_path: &Path, command: &str, planner: &str, yes: bool) -> 
                     if let Some(o) = scene.get(id) {
                         let p = o.position;
                         lines.push(format!(
-                            "  candidate {id} at x={:.2} z={:.2}: {}",
-                            p[0],
-                            p[2],
+                            "  candidate {id} at x={} z={}: {}",
+                            coord(p[0]),
+                            coord(p[2]),
                             if o.description.is_empty() { o.label() } else { o.description.clone() }
+                        ));
+                    } else if let (Some(o), Some(s)) = (
+                        scene.room.opening(id),
+                        scene.room.opening(id).and_then(|o| o.span(&scene.room.floor_polygon())),
+                    ) {
+                        // A door or window: its centre on the wall.
+                        let c = s.centre();
+                        lines.push(format!(
+                            "  candidate {id} at x={} z={}: {}, {:.2} m wide, wall {}",
+                            coord(c[0]),
+                            coord(c[1]),
+                            o.kind.name(),
+                            o.width,
+                            o.wall
                         ));
                     }
                 }
@@ -54,6 +68,12 @@ pub fn plan_file(scene_path: &Path, command: &str, planner: &str, yes: bool) -> 
             CliOutput { stdout: None, stderr: lines, code: e.exit_code() }
         }
     }
+}
+
+/// A coordinate with two decimals, never "-0.00".
+fn coord(x: f32) -> String {
+    let s = format!("{x:.2}");
+    if s == "-0.00" { "0.00".into() } else { s }
 }
 
 fn failure(line: String, code: i32) -> CliOutput {

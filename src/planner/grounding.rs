@@ -3,12 +3,17 @@
 //! noun's categories, then description words, relations to other (already resolved) objects,
 //! position words and size words. When more than one object is left for a singular mention,
 //! or none at all, the answer is an error that lists the candidates: grounding never guesses.
+//!
+//! Doors and windows (docs/FORMATS.md, "Openings") are grounded the same way, on their
+//! stand-in boxes ([`Scene::reference`]), by [`ground_opening`]: "the left window", "the window
+//! on the left", "the second door", "door 2". They are places and references only: as the
+//! object of an edit ([`ground`]) they are an error that says where they are edited.
 
 use super::lexicon::{self, Det, Head, RelKind, SizeAxis};
 use super::parser::{Np, NpHead};
 use super::{PlanError, aabb_half};
 use crate::scene::graph::{Relation, relation};
-use crate::scene::{Object, Scene};
+use crate::scene::{Object, OpeningKind, Scene};
 
 /// A relation a candidate must have to an already resolved reference object.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,6 +59,8 @@ pub fn ground(
 ) -> Result<Grounded, PlanError> {
     let mut out = Grounded::default();
     let head = match &np.head {
+        NpHead::Id(id) if opening_by_id(scene, id).is_some() => return Err(opening_target(scene, np)),
+        NpHead::Opening(_) => return Err(opening_target(scene, np)),
         NpHead::Id(id) => {
             return match scene.objects.iter().find(|o| o.id.eq_ignore_ascii_case(id)) {
                 Some(o) => Ok(Grounded { ids: vec![o.id.clone()], head: None, notes: Vec::new() }),
@@ -111,22 +118,8 @@ pub fn ground(
     if cands.is_empty() {
         return Err(PlanError::NotFound { mention, candidates: all_ids(scene) });
     }
-    // 2. "chair 2" → chair-2.
-    if let Some(n) = np.suffix {
-        let suffix = format!("-{n}");
-        let hit: Vec<&Object> = cands.iter().copied().filter(|o| o.id.ends_with(&suffix)).collect();
-        if hit.is_empty() {
-            return Err(PlanError::NotFound { mention, candidates: ids_of(&cands) });
-        }
-        cands = hit;
-    }
-    // 3. "the other one": not an object named earlier in the command.
-    if np.modifiers.iter().any(|m| m == "other") && !ctx.referenced.is_empty() {
-        let rest: Vec<&Object> = cands.iter().copied().filter(|o| !ctx.referenced.contains(&o.id)).collect();
-        if !rest.is_empty() {
-            cands = rest;
-        }
-    }
+    // 2. "chair 2" → chair-2. 3. "the other one".
+    cands = by_suffix_and_other(np, cands, ctx, &mention)?;
     // 4. Description words.
     let words = description_words(np);
     if !words.is_empty() {
@@ -147,13 +140,79 @@ pub fn ground(
             cands = cands.iter().zip(&scores).filter(|(_, s)| **s == best).map(|(o, _)| *o).collect();
         }
     }
-    // 5. Relations to other objects.
+    // 5.–7. Relations, position words, size words.
+    cands = by_relations_position_size(scene, np, rels, positions, cands, &mention)?;
+    let plural = np.plural || matches!(np.det, Some(Det::All | Det::Both));
+    let ids = ids_of(&cands);
+    if plural {
+        let want = match np.det {
+            Some(Det::Both) => Some(2),
+            _ => np.count.map(|c| c as usize),
+        };
+        if let Some(n) = want
+            && n != ids.len()
+        {
+            return Err(PlanError::Ambiguous {
+                hint: format!("{} match; name them one by one.", ids.len()),
+                mention,
+                candidates: ids,
+            });
+        }
+        out.ids = ids;
+        return Ok(out);
+    }
+    if ids.len() > 1 {
+        let label = cands.first().map(|o| o.label()).unwrap_or_default();
+        let hint = disambiguation_hint(&cands, &label);
+        return Err(PlanError::Ambiguous { mention, candidates: ids, hint });
+    }
+    out.ids = ids;
+    Ok(out)
+}
+
+/// Steps 2 and 3 of [`ground`]: "chair 2" keeps the id ending in `-2`; "the other one" drops
+/// the objects an earlier part of the command named.
+fn by_suffix_and_other<'a>(
+    np: &Np,
+    mut cands: Vec<&'a Object>,
+    ctx: &Context,
+    mention: &str,
+) -> Result<Vec<&'a Object>, PlanError> {
+    if let Some(n) = np.suffix {
+        let suffix = format!("-{n}");
+        let hit: Vec<&Object> = cands.iter().copied().filter(|o| o.id.ends_with(&suffix)).collect();
+        if hit.is_empty() {
+            return Err(PlanError::NotFound { mention: mention.to_string(), candidates: ids_of(&cands) });
+        }
+        cands = hit;
+    }
+    if np.modifiers.iter().any(|m| m == "other") && !ctx.referenced.is_empty() {
+        let rest: Vec<&Object> = cands.iter().copied().filter(|o| !ctx.referenced.contains(&o.id)).collect();
+        if !rest.is_empty() {
+            cands = rest;
+        }
+    }
+    Ok(cands)
+}
+
+/// Steps 5 to 7 of [`ground`]: relations to other objects (or to doors and windows), then
+/// position words ("the left nightstand", "the back left chair", "the chair at the back"),
+/// each keeping the candidates furthest that way, then size words ("the big wardrobe").
+fn by_relations_position_size<'a>(
+    scene: &Scene,
+    np: &Np,
+    rels: &[RelFilter],
+    positions: &[[f32; 2]],
+    mut cands: Vec<&'a Object>,
+    mention: &str,
+) -> Result<Vec<&'a Object>, PlanError> {
     for f in rels {
-        let Some(r) = scene.get(&f.reference) else { continue };
+        let Some(r) = scene.reference(&f.reference) else { continue };
+        let r = &r;
         let before = cands.clone();
         cands = match f.kind {
             RelKind::Side | RelKind::Nearest => nearest(&cands, r),
-            RelKind::BothSides => cands,
+            RelKind::BothSides | RelKind::Between => cands,
             RelKind::Facing => cands
                 .iter()
                 .copied()
@@ -183,44 +242,117 @@ pub fn ground(
             return Err(PlanError::NotFound { mention: format!("{mention} {}", f.text), candidates: ids_of(&before) });
         }
     }
-    // 6. Position words ("the left nightstand", "the back left chair", "the chair at the
-    // back"), applied in turn: each keeps the objects furthest that way.
     for v in np.modifiers.iter().filter_map(|m| lexicon::position_word(m)).chain(positions.iter().copied()) {
         if cands.len() > 1 {
             cands = by_position(&cands, v, v == [0.0, 0.0]);
         }
     }
-    // 7. Size words ("the big wardrobe").
     if cands.len() > 1
         && let Some((axis, sign)) = np.modifiers.iter().find_map(|m| lexicon::size_word(m))
     {
         cands = by_size(&cands, axis, sign);
     }
-    let plural = np.plural || matches!(np.det, Some(Det::All | Det::Both));
-    let ids = ids_of(&cands);
-    if plural {
-        let want = match np.det {
-            Some(Det::Both) => Some(2),
-            _ => np.count.map(|c| c as usize),
-        };
-        if let Some(n) = want
-            && n != ids.len()
-        {
-            return Err(PlanError::Ambiguous {
-                hint: format!("{} match; name them one by one.", ids.len()),
-                mention,
-                candidates: ids,
-            });
-        }
-        out.ids = ids;
-        return Ok(out);
+    Ok(cands)
+}
+
+/// The opening whose id is `id` (case-insensitive).
+pub fn opening_by_id<'a>(scene: &'a Scene, id: &str) -> Option<&'a crate::scene::Opening> {
+    scene.room.openings.iter().find(|o| o.id.eq_ignore_ascii_case(id))
+}
+
+/// Whether `np` names a door or window: a door/window noun, or an opening's id.
+pub fn names_opening(scene: &Scene, np: &Np) -> bool {
+    match &np.head {
+        NpHead::Opening(_) => true,
+        NpHead::Id(id) => opening_by_id(scene, id).is_some(),
+        _ => false,
     }
-    if ids.len() > 1 {
-        let hint = disambiguation_hint(&cands);
+}
+
+/// "door-1 (door, 0.90 m wide, wall 3), window-1 (…)": the room's openings as messages name
+/// them, or `None` when it has none.
+fn openings_listed(scene: &Scene) -> Option<String> {
+    let all: Vec<String> = scene.room.openings.iter().map(|o| o.describe()).collect();
+    (!all.is_empty()).then(|| all.join(", "))
+}
+
+/// The error for a door or window the room does not have, naming what it has.
+pub fn no_opening(scene: &Scene, kind: OpeningKind) -> PlanError {
+    let what = kind.name();
+    PlanError::NotUnderstood(match openings_listed(scene) {
+        Some(list) => format!("this scene has no {what}; its room has {list}"),
+        None => format!(
+            "this scene has no {what} (its room has no doors or windows); refer to furniture or to \
+             left/right/front/back instead"
+        ),
+    })
+}
+
+/// The error for a door or window named as the object of an edit ("move the door"): they are
+/// part of the room (docs/FORMATS.md, "Openings"), and no op changes them.
+pub fn opening_target(scene: &Scene, np: &Np) -> PlanError {
+    let kind = match &np.head {
+        NpHead::Opening(k) => Some(*k),
+        NpHead::Id(id) => opening_by_id(scene, id).map(|o| o.kind),
+        _ => None,
+    };
+    if let Some(k) = kind
+        && !scene.room.openings.iter().any(|o| o.kind == k)
+    {
+        return no_opening(scene, k);
+    }
+    PlanError::NotUnderstood(format!(
+        "“{}” is part of the room, not furniture: doors and windows are not moved, turned, resized or \
+         removed by commands; edit them in the Inspector",
+        np.text
+    ))
+}
+
+/// Resolves a door or window mention ("the window", "the left window", "the window on the
+/// left", "the second door", "door 2", "window-1") to one of the room's openings, as [`ground`]
+/// resolves objects: on their stand-in boxes, by id suffix, relations, position words (room
+/// frame, by the opening's centre), size words and ordinals (the order the room lists them).
+/// Several left for a singular mention is the same "which one?" error as for objects.
+pub fn ground_opening(
+    scene: &Scene,
+    np: &Np,
+    rels: &[RelFilter],
+    positions: &[[f32; 2]],
+    ctx: &Context,
+) -> Result<Grounded, PlanError> {
+    let mention = np.text.clone();
+    let kind = match &np.head {
+        NpHead::Id(id) => {
+            return match opening_by_id(scene, id) {
+                Some(o) => Ok(Grounded { ids: vec![o.id.clone()], head: None, notes: Vec::new() }),
+                None => Err(PlanError::NotFound { mention, candidates: all_ids(scene) }),
+            };
+        }
+        NpHead::Opening(k) => *k,
+        _ => return ground(scene, np, rels, positions, ctx),
+    };
+    let boxes: Vec<Object> =
+        scene.room.openings.iter().filter(|o| o.kind == kind).filter_map(|o| scene.room.reference_box(&o.id)).collect();
+    if boxes.is_empty() {
+        return Err(no_opening(scene, kind));
+    }
+    let mut cands: Vec<&Object> = boxes.iter().collect();
+    cands = by_suffix_and_other(np, cands, ctx, &mention)?;
+    cands = by_relations_position_size(scene, np, rels, positions, cands, &mention)?;
+    if let Some(k) = np.modifiers.iter().find_map(|m| lexicon::ordinal_word(m)) {
+        let k = if k == usize::MAX { cands.len().saturating_sub(1) } else { k };
+        match cands.get(k) {
+            Some(o) => cands = vec![*o],
+            None => return Err(PlanError::NotFound { mention, candidates: ids_of(&cands) }),
+        }
+    }
+    let ids = ids_of(&cands);
+    let plural = np.plural || matches!(np.det, Some(Det::All | Det::Both));
+    if ids.len() > 1 && !plural {
+        let hint = disambiguation_hint(&cands, kind.name());
         return Err(PlanError::Ambiguous { mention, candidates: ids, hint });
     }
-    out.ids = ids;
-    Ok(out)
+    Ok(Grounded { ids, head: None, notes: Vec::new() })
 }
 
 fn all_ids(scene: &Scene) -> Vec<String> {
@@ -349,14 +481,13 @@ fn by_size<'a>(cands: &[&'a Object], axis: SizeAxis, sign: i8) -> Vec<&'a Object
     }
 }
 
-/// A suggestion that would tell the candidates apart.
-fn disambiguation_hint(cands: &[&Object]) -> String {
+/// A suggestion that would tell the candidates (each a `label`) apart.
+fn disambiguation_hint(cands: &[&Object], label: &str) -> String {
     let xs: Vec<f32> = cands.iter().map(|o| o.position[0]).collect();
     let zs: Vec<f32> = cands.iter().map(|o| o.position[2]).collect();
     let spread = |v: &[f32]| {
         v.iter().copied().fold(f32::NEG_INFINITY, f32::max) - v.iter().copied().fold(f32::INFINITY, f32::min)
     };
-    let label = cands.first().map(|o| o.label()).unwrap_or_default();
     let ids = cands.iter().map(|o| o.id.as_str()).collect::<Vec<_>>().join(", ");
     let how = if spread(&xs) >= spread(&zs) && spread(&xs) > 2.0 * POSITION_MARGIN {
         format!("“the left {label}” or “the right {label}”")
@@ -432,6 +563,95 @@ mod tests {
         assert!(matches!(g("the green nightstand"), Err(PlanError::NotFound { .. })));
         assert!(matches!(g("the window"), Err(PlanError::NotUnderstood(_))));
         assert!(matches!(g("it"), Err(PlanError::NotUnderstood(_))));
+    }
+
+    /// A 4 × 3.6 m bedroom with a door in the left wall and windows in the back wall (centre x
+    /// = 0) and the right wall (centre z = 0).
+    fn with_openings() -> Scene {
+        let mut s = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.6, 3.6));
+        let op = |id: &str, kind, wall, offset| crate::scene::Opening {
+            id: String::from(id),
+            kind,
+            wall,
+            offset,
+            width: 1.0,
+            height: 1.2,
+            sill: if kind == OpeningKind::Door { 0.0 } else { 0.9 },
+            swing: None,
+            hinge: None,
+        };
+        s.room.openings = vec![
+            op("door-1", OpeningKind::Door, 3, 0.8),
+            op("window-1", OpeningKind::Window, 0, 2.0),
+            op("window-2", OpeningKind::Window, 1, 1.8),
+        ];
+        s.objects = vec![obj("double_bed-1", Category::DoubleBed, 0.5, 0.3, [1.6, 0.6, 2.0], "")];
+        s
+    }
+
+    fn opening(s: &Scene, text: &str, positions: &[[f32; 2]]) -> Result<Vec<String>, PlanError> {
+        let ids: Vec<String> = s.room.openings.iter().map(|o| o.id.clone()).collect();
+        let c = parser::parse_with_ids(&parser::tokenize(&format!("remove {text}"), &ids), &ids);
+        let np = c[0].items.iter().find_map(|i| if let Item::Np(n) = i { Some(n.clone()) } else { None }).unwrap();
+        ground_opening(s, &np, &[], positions, &Context::default()).map(|g| g.ids)
+    }
+
+    #[test]
+    fn doors_and_windows_are_grounded_like_objects() {
+        let s = with_openings();
+        assert_eq!(opening(&s, "the door", &[]).unwrap(), ["door-1"]);
+        assert_eq!(opening(&s, "the left window", &[]).unwrap(), ["window-1"]);
+        assert_eq!(opening(&s, "the window", &[[1.0, 0.0]]).unwrap(), ["window-2"], "the window on the right");
+        assert_eq!(opening(&s, "the front window", &[]).unwrap(), ["window-2"]);
+        assert_eq!(opening(&s, "the second window", &[]).unwrap(), ["window-2"]);
+        assert_eq!(opening(&s, "the last window", &[]).unwrap(), ["window-2"]);
+        assert_eq!(opening(&s, "window 1", &[]).unwrap(), ["window-1"]);
+        assert_eq!(opening(&s, "window-2", &[]).unwrap(), ["window-2"]);
+        match opening(&s, "the window", &[]) {
+            Err(PlanError::Ambiguous { candidates, hint, .. }) => {
+                assert_eq!(candidates, ["window-1", "window-2"]);
+                assert!(hint.contains("“the left window”"), "{hint}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(matches!(opening(&s, "the third window", &[]), Err(PlanError::NotFound { .. })));
+        // A relation to furniture: the window behind the bed.
+        let ids: Vec<String> = vec!["window-1".into()];
+        let c = parser::parse_with_ids(&parser::tokenize("remove the window", &ids), &ids);
+        let Item::Np(np) = &c[0].items[0] else { panic!() };
+        let f = RelFilter { kind: RelKind::Behind, reference: "double_bed-1".into(), text: "behind the bed".into() };
+        assert_eq!(ground_opening(&s, np, &[f], &[], &Context::default()).unwrap().ids, ["window-1"]);
+        // As the object of an edit, a door or window is an error that says where they are edited.
+        match ground(&s, np, &[], &[], &Context::default()) {
+            Err(PlanError::NotUnderstood(m)) => {
+                assert!(m.contains("part of the room") && m.contains("Inspector"), "{m}")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_missing_door_names_what_the_room_has() {
+        let mut s = with_openings();
+        s.room.openings.remove(0);
+        let e = opening(&s, "the door", &[]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "this scene has no door; its room has window-1 (window, 1.00 m wide, wall 0), window-2 (window, 1.00 m wide, wall 1)"
+        );
+        s.room.openings.clear();
+        let e = opening(&s, "the door", &[]).unwrap_err();
+        assert!(e.to_string().starts_with("this scene has no door (its room has no doors or windows)"), "{e}");
+        // A chair near the door: the relation filter reads the door's stand-in box.
+        let s = with_openings();
+        let mut s2 = s.clone();
+        s2.objects.push(obj("chair-1", Category::Chair, -1.5, 0.0, [0.5, 0.9, 0.5], ""));
+        s2.objects.push(obj("chair-2", Category::Chair, 1.5, -1.2, [0.5, 0.9, 0.5], ""));
+        let ids: Vec<String> = s2.objects.iter().map(|o| o.id.clone()).collect();
+        let c = parser::parse_with_ids(&parser::tokenize("remove the chair", &ids), &ids);
+        let Item::Np(np) = &c[0].items[0] else { panic!() };
+        let f = RelFilter { kind: RelKind::Nearest, reference: "door-1".into(), text: "nearest the door".into() };
+        assert_eq!(ground(&s2, np, &[f], &[], &Context::default()).unwrap().ids, ["chair-1"]);
     }
 
     #[test]

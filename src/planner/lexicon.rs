@@ -5,7 +5,7 @@
 //! (`parser.rs`) decides what a word means in context.
 
 use crate::ops::Direction;
-use crate::scene::{Category, RoomType};
+use crate::scene::{Category, OpeningKind, RoomType};
 
 use Category::*;
 
@@ -466,11 +466,31 @@ pub const NOUNS: &[(&str, Head)] = &[
     ("hanging light", exact(PendantLamp)),
 ];
 
+/// Nouns for the room's doors and windows (docs/FORMATS.md, "Openings"): places and
+/// references ("under the window", "next to the door"), never targets of an op.
+pub const OPENING_NOUNS: &[(&str, OpeningKind)] =
+    &[("window", OpeningKind::Window), ("door", OpeningKind::Door), ("doorway", OpeningKind::Door)];
+
+/// The door or window noun at `words[i]`: its kind, length and whether it was plural.
+pub fn opening_at(words: &[&str], i: usize) -> Option<(OpeningKind, usize, bool)> {
+    OPENING_NOUNS.iter().find_map(|(phrase, kind)| match_noun(words, i, phrase).map(|(n, plural)| (*kind, n, plural)))
+}
+
+/// An ordinal adjective ("the second door") as a 0-based index; `usize::MAX` for "last".
+pub fn ordinal_word(w: &str) -> Option<usize> {
+    Some(match w {
+        "first" | "1st" => 0,
+        "second" | "2nd" => 1,
+        "third" | "3rd" => 2,
+        "fourth" | "4th" => 3,
+        "fifth" | "5th" => 4,
+        "last" => usize::MAX,
+        _ => return None,
+    })
+}
+
 /// Nouns that name things the scene never holds; the planner says so instead of guessing.
 pub const NOT_FURNITURE: &[&str] = &[
-    "window",
-    "door",
-    "doorway",
     "floor lamp",
     "table lamp",
     "desk lamp",
@@ -616,6 +636,8 @@ pub enum RelKind {
     BothSides,
     /// nearest to, closest to: the candidate nearest the reference.
     Nearest,
+    /// between A and B: a place on the way from one to the other (two references).
+    Between,
 }
 
 /// Words that make a relation "closely …".
@@ -725,6 +747,9 @@ const SIMPLE_RELATIONS: &[(&str, RelKind)] = &[
     ("at either side of", RelKind::BothSides),
     ("at both sides of", RelKind::BothSides),
     ("flanking", RelKind::BothSides),
+    ("between", RelKind::Between),
+    ("in between", RelKind::Between),
+    ("inbetween", RelKind::Between),
 ];
 
 fn relation_core(words: &[&str], i: usize) -> Option<RelMatch> {
@@ -984,6 +1009,7 @@ pub fn is_phrase_break(w: &str) -> bool {
             | "onto"
             | "next"
             | "beside"
+            | "between"
             | "behind"
             | "above"
             | "below"
@@ -1176,5 +1202,18 @@ mod tests {
         assert!(relation_at(&w("by 30 cm"), 0).is_none());
         let r = relation_at(&w("on each side of the bed"), 0).unwrap();
         assert_eq!(r.kind, RelKind::BothSides);
+        let r = relation_at(&w("in between the door and the bed"), 0).unwrap();
+        assert_eq!((r.kind, r.len), (RelKind::Between, 2));
+    }
+
+    #[test]
+    fn door_and_window_nouns_and_ordinals() {
+        assert_eq!(opening_at(&w("windows"), 0), Some((OpeningKind::Window, 1, true)));
+        assert_eq!(opening_at(&w("the doorway"), 1), Some((OpeningKind::Door, 1, false)));
+        assert_eq!(opening_at(&w("wardrobe"), 0), None);
+        assert!(non_furniture_at(&w("door"), 0).is_none(), "a door is a place now, not an unknown thing");
+        assert_eq!(ordinal_word("second"), Some(1));
+        assert_eq!(ordinal_word("last"), Some(usize::MAX));
+        assert_eq!(ordinal_word("left"), None);
     }
 }

@@ -14,6 +14,7 @@ pub mod guard;
 pub mod lexicon;
 pub mod llm;
 pub mod numbers;
+pub mod openings;
 pub mod parser;
 pub mod rules;
 pub mod templates;
@@ -166,7 +167,9 @@ pub fn approx_placement(scene: &Scene, op: &EditOp) -> Placement {
         EditOp::Add { category, relation, reference, .. } => {
             let size = lexicon::typical_size(*category);
             let mut position = [0.0, size[1] / 2.0, 0.0];
-            if let Some(r) = scene.get(reference) {
+            // The reference may be a door or window: its stand-in box on the wall.
+            if let Some(r) = scene.reference(reference) {
+                let r = &r;
                 let (hx, hz) = aabb_half(r);
                 let v = relation_vector(*relation);
                 position[0] = r.position[0] + v[0] * (hx + size[0] / 2.0 + 0.05);

@@ -194,7 +194,10 @@ pub enum NpHead {
     Wall(Option<Direction>),
     /// "the room".
     Room,
-    /// Something the scene never holds ("the window").
+    /// "the window", "the door": one of the room's openings (docs/FORMATS.md, "Openings"), a
+    /// place or a reference, never a target.
+    Opening(crate::scene::OpeningKind),
+    /// Something the scene never holds ("the rug").
     NonFurniture(String),
 }
 
@@ -836,12 +839,16 @@ impl<'a> Parser<'a> {
                 k += 1;
             }
             let next = self.at(k + 1);
+            // "chair 2" for chair-2; "window 2" for window-2 (door and window ids are words too).
             let id_exists = |n: f64| {
-                let HeadWord::Noun(h) = &head else { return false };
                 self.ids.iter().any(|id| {
                     id.rsplit_once('-').is_some_and(|(cat, num)| {
                         num.parse::<f64>().ok() == Some(n)
-                            && cat.parse::<crate::scene::Category>().is_ok_and(|c| h.matches(c))
+                            && match &head {
+                                HeadWord::Noun(h) => cat.parse::<crate::scene::Category>().is_ok_and(|c| h.matches(c)),
+                                HeadWord::Opening(k) => cat == k.name(),
+                                _ => false,
+                            }
                     })
                 })
             };
@@ -878,6 +885,8 @@ impl<'a> Parser<'a> {
             }
         }
         let continues = match self.at(k) {
+            // "the wall with the window": what follows names another thing, not the wall.
+            _ if matches!(head, HeadWord::Wall) => false,
             "with" | "has" | "have" => indefinite || !replace_clause,
             "made" => self.at(k + 1) == "of" || self.at(k + 1) == "from",
             "in" => matches!(
@@ -946,6 +955,7 @@ impl<'a> Parser<'a> {
                 NpHead::Wall(side)
             }
             HeadWord::Room => NpHead::Room,
+            HeadWord::Opening(kind) => NpHead::Opening(kind),
             HeadWord::Other(name) => NpHead::NonFurniture(name.to_string()),
         };
         Some((Np { det, count, modifiers, head, plural, extra, suffix, text, body }, end - i))
@@ -1046,7 +1056,30 @@ impl<'a> Parser<'a> {
         if w == "room" || w == "bedroom" {
             return Some((k, HeadWord::Room, 1, false));
         }
+        if let Some((kind, n, plural)) = lexicon::opening_at(self.w, k) {
+            // "a two door wardrobe", "the window seat": a door or window word before a furniture
+            // noun is a modifier of it, as English compounds end in their head.
+            if self.furniture_after_modifiers(k + n) {
+                return None;
+            }
+            return Some((k, HeadWord::Opening(kind), n, plural));
+        }
         lexicon::non_furniture_at(self.w, k).map(|(name, n)| (k, HeadWord::Other(name), n, false))
+    }
+
+    /// Whether a furniture noun follows from `k` after at most a few modifier words.
+    fn furniture_after_modifiers(&self, k: usize) -> bool {
+        let mut m = k;
+        while m < self.w.len() && m < k + 4 {
+            if self.furniture_noun_at(m).is_some() {
+                return true;
+            }
+            if !self.is_modifier(m) || lexicon::opening_at(self.w, m).is_some() {
+                return false;
+            }
+            m += 1;
+        }
+        false
     }
 
     /// Whether the word at `k` can stand between a determiner and its noun.
@@ -1067,6 +1100,7 @@ enum HeadWord {
     One,
     Wall,
     Room,
+    Opening(crate::scene::OpeningKind),
     Other(&'static str),
 }
 
@@ -1169,6 +1203,32 @@ mod tests {
         // A longer non-furniture phrase wins over the furniture noun it starts with.
         let (head, _) = head_of("remove the desk lamp");
         assert_eq!(head, NpHead::NonFurniture("desk lamp".into()));
+    }
+
+    #[test]
+    fn doors_and_windows_are_heads_unless_a_furniture_noun_follows() {
+        let head_of = |s: &str| {
+            let c = clauses(s);
+            c[0].items.iter().find_map(|i| if let Item::Np(n) = i { Some(n.head.clone()) } else { None }).unwrap()
+        };
+        assert_eq!(head_of("remove the window"), NpHead::Opening(crate::scene::OpeningKind::Window));
+        assert_eq!(head_of("remove the doorway"), NpHead::Opening(crate::scene::OpeningKind::Door));
+        assert!(matches!(head_of("add a two door wardrobe"), NpHead::Noun(_, n) if n == "wardrobe"));
+        // "the wall with the window": the wall, then what is on it.
+        let c = clauses("push the desk against the wall with the window");
+        assert_eq!(c[0].items[1], Item::Wall { side: None, mode: WallMode::Against });
+        assert_eq!(c[0].items[2], Item::Prep(Prep::With));
+        assert!(matches!(&c[0].items[3], Item::Np(n) if matches!(n.head, NpHead::Opening(_))), "{:?}", c[0].items);
+        let c = clauses("turn the desk to face the wall with the door");
+        assert!(matches!(&c[0].items[2], Item::Wall { side: None, .. }), "{:?}", c[0].items);
+        assert!(matches!(&c[0].items[4], Item::Np(n) if n.text == "the door"), "{:?}", c[0].items);
+        // "window 2" is window-2 when the scene has it.
+        let ids = ["window-2".to_string()];
+        let c = parse_with_ids(&tokenize("add a desk under window 2", &ids), &ids);
+        assert!(matches!(&c[0].items[2], Item::Np(n) if n.suffix == Some(2)), "{:?}", c[0].items);
+        let c = clauses("add a chair between the door and the bed");
+        assert!(matches!(c[0].items[1], Item::Rel { kind: RelKind::Between, .. }), "{:?}", c[0].items);
+        assert_eq!(c[0].items[3], Item::And);
     }
 
     #[test]

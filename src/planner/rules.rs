@@ -26,6 +26,14 @@
 //! * "on top of"/"on"/"above"/"over" → "above"; "under"/"below" → "below".
 //! * "opposite"/"facing"/"across from" X → the relation on X's own front side (room frame).
 //! * An add with no place goes next to the largest object (lamps: above it), with a note.
+//! * Doors and windows (docs/FORMATS.md, "Openings") are places and references, never targets
+//!   ("move the door" is an error): "under"/"in front of" a window is the relation pointing into
+//!   the room from its wall, "closely"; "next to"/"beside" a door or window is along its wall,
+//!   "closely", on the side with more free wall; "toward"/"away from" and "to face" them work
+//!   as for objects; "against the wall with the window" is that opening's wall (`openings`).
+//! * "between A and B": a move goes halfway between their centres; an add goes next to the one
+//!   that is furniture (the first if both are), on the side toward the other, "closely" when
+//!   the two are under 2 m apart.
 
 use super::grounding::{self, Context, Grounded, RelFilter};
 use super::lexicon::{self, Degree, Det, Head, RelKind, ScaleSense, VerbKind};
@@ -100,7 +108,13 @@ impl Planner for RulesPlanner {
         if let Some(plan) = templates::plan(scene, trimmed) {
             return finish(scene, plan?);
         }
-        let ids: Vec<String> = scene.objects.iter().map(|o| o.id.to_lowercase()).collect();
+        // Object ids and door and window ids are words of their own ("under window-2").
+        let ids: Vec<String> = scene
+            .objects
+            .iter()
+            .map(|o| o.id.to_lowercase())
+            .chain(scene.room.openings.iter().map(|o| o.id.to_lowercase()))
+            .collect();
         let tokens = parser::tokenize(trimmed, &ids);
         let clauses = parser::parse_with_ids(&tokens, &ids);
         if clauses.is_empty() {
@@ -189,6 +203,8 @@ enum RefTo {
 enum AimTo {
     Phrase(Box<Phrase>),
     Wall(Option<Direction>),
+    /// "the wall with the window": the wall that mention is on.
+    WallOf(Box<Phrase>),
     Dir(Direction),
     Center,
     Missing,
@@ -211,6 +227,18 @@ enum Elem {
         to: AimTo,
     },
     PrepNp(Prep, Phrase),
+    /// "between A and B" (`b` is `None` when the second mention is missing).
+    Between {
+        text: String,
+        closely: bool,
+        a: Box<Phrase>,
+        b: Option<Box<Phrase>>,
+    },
+    /// "against the wall with the window".
+    WallOf {
+        mode: WallMode,
+        of: Box<Phrase>,
+    },
     Item(Item),
 }
 
@@ -237,7 +265,7 @@ fn ref_phrase_at(items: &[Item], j: usize, depth: usize) -> Option<(Phrase, usiz
                 k += 1;
             }
             Some(Item::Rel { kind, text, .. })
-                if !parser::rel_is_possessive(text) && !matches!(kind, RelKind::BothSides) =>
+                if !parser::rel_is_possessive(text) && !matches!(kind, RelKind::BothSides | RelKind::Between) =>
             {
                 match ref_phrase_at(items, k + 1, depth + 1) {
                     Some((sub, used)) => {
@@ -265,6 +293,38 @@ fn build_elems(items: &[Item]) -> Vec<Elem> {
             Item::Np(np) => {
                 out.push(Elem::Np(Phrase { np: np.clone(), posts: Vec::new() }));
                 i += 1;
+            }
+            Item::Rel { kind: RelKind::Between, closely, text } if !parser::rel_is_possessive(text) => {
+                match ref_phrase(items, i + 1) {
+                    Some((a, used)) => {
+                        let mut k = i + 1 + used;
+                        let b = match (items.get(k), ref_phrase(items, k + 1)) {
+                            (Some(Item::And), Some((b, used_b))) => {
+                                k += 1 + used_b;
+                                Some(Box::new(b))
+                            }
+                            _ => None,
+                        };
+                        out.push(Elem::Between { text: text.clone(), closely: *closely, a: Box::new(a), b });
+                        i = k;
+                    }
+                    None => {
+                        out.push(Elem::Rel {
+                            kind: RelKind::Between,
+                            closely: false,
+                            text: text.clone(),
+                            reference: RefTo::Missing,
+                        });
+                        i += 1;
+                    }
+                }
+            }
+            Item::Wall { side: None, mode }
+                if matches!(items.get(i + 1), Some(Item::Prep(Prep::With))) && ref_phrase(items, i + 2).is_some() =>
+            {
+                let (of, used) = ref_phrase(items, i + 2).expect("checked above");
+                out.push(Elem::WallOf { mode: *mode, of: Box::new(of) });
+                i += 2 + used;
             }
             Item::Rel { kind, closely, text } => {
                 if parser::rel_is_possessive(text) {
@@ -305,6 +365,13 @@ fn build_elems(items: &[Item]) -> Vec<Elem> {
                         Some((p, used)) => (AimTo::Phrase(Box::new(p)), used),
                         None => (AimTo::Missing, 0),
                     },
+                    Some(Item::Wall { side: None, .. })
+                        if matches!(items.get(i + 2), Some(Item::Prep(Prep::With)))
+                            && ref_phrase(items, i + 3).is_some() =>
+                    {
+                        let (of, used) = ref_phrase(items, i + 3).expect("checked above");
+                        (AimTo::WallOf(Box::new(of)), 2 + used)
+                    }
                     Some(Item::Wall { side, .. }) => (AimTo::Wall(*side), 1),
                     Some(Item::Dir(d)) => (AimTo::Dir(*d), 1),
                     Some(Item::Pos(v, _)) if *v == [0.0, 0.0] => (AimTo::Center, 1),
@@ -576,7 +643,22 @@ impl State<'_> {
         Ok(())
     }
 
+    /// The objects a mention names as the object of an edit (a door or window is an error).
     fn ground_phrase(&mut self, p: &Phrase) -> Result<Grounded, PlanError> {
+        self.ground_mention(p, false)
+    }
+
+    /// A mention's ids. As a `reference` (a relation's, a move's goal, what to face) it may also
+    /// name a door or window.
+    fn ground_mention(&mut self, p: &Phrase, reference: bool) -> Result<Grounded, PlanError> {
+        let opening = reference && grounding::names_opening(&self.scene, &p.np);
+        let ground = |scene: &Scene, rels: &[RelFilter], positions: &[[f32; 2]], ctx: &Context| {
+            if opening {
+                grounding::ground_opening(scene, &p.np, rels, positions, ctx)
+            } else {
+                grounding::ground(scene, &p.np, rels, positions, ctx)
+            }
+        };
         let mut rels = Vec::new();
         let mut positions = Vec::new();
         for post in &p.posts {
@@ -600,7 +682,7 @@ impl State<'_> {
                                             text: text.clone(),
                                         });
                                         !matches!(
-                                            grounding::ground(&self.scene, &p.np, &trial, &positions, &self.ctx),
+                                            ground(&self.scene, &trial, &positions, &self.ctx),
                                             Err(PlanError::NotFound { .. })
                                         )
                                     })
@@ -624,14 +706,14 @@ impl State<'_> {
                 }
             }
         }
-        let g = grounding::ground(&self.scene, &p.np, &rels, &positions, &self.ctx)?;
+        let g = ground(&self.scene, &rels, &positions, &self.ctx)?;
         self.notes.extend(g.notes.iter().cloned());
         Ok(g)
     }
 
-    /// A mention that must name exactly one object (a reference).
+    /// A mention that must name exactly one object, door or window (a reference).
     fn ground_one(&mut self, p: &Phrase) -> Result<String, PlanError> {
-        let g = self.ground_phrase(p)?;
+        let g = self.ground_mention(p, true)?;
         match g.ids.len() {
             1 => Ok(g.ids[0].clone()),
             _ => Err(PlanError::Ambiguous {
@@ -655,9 +737,15 @@ impl State<'_> {
 
     fn edit(&mut self, action: Action, items: &[Item]) -> Result<(Vec<String>, Option<Head>), PlanError> {
         let elems = build_elems(items);
-        let has_dir = elems
-            .iter()
-            .any(|e| matches!(e, Elem::Item(Item::Dir(_) | Item::Wall { .. } | Item::Center) | Elem::Aim { .. }));
+        let has_dir = elems.iter().any(|e| {
+            matches!(
+                e,
+                Elem::Item(Item::Dir(_) | Item::Wall { .. } | Item::Center)
+                    | Elem::Aim { .. }
+                    | Elem::Between { .. }
+                    | Elem::WallOf { .. }
+            )
+        });
         let attach = |e: &Elem| match action {
             Action::Move => has_dir,
             Action::Rotate { .. } => !matches!(e, Elem::Rel { kind: RelKind::Facing, .. }),
@@ -743,8 +831,21 @@ impl State<'_> {
         match motion {
             Motion::Step(d, dist) => self.step_or_default(id, *d, *dist, default_step),
             Motion::Dest { kind, reference, text } => {
+                let said = match reference {
+                    RefTo::Phrase(p) => format!("{text} {}", p.np.text),
+                    _ => text.clone(),
+                };
                 let r = self.reference_of(reference, text)?;
-                self.move_to(id, *kind, &r, text)
+                self.move_to(id, *kind, &r, text, &said)
+            }
+            Motion::Between { text, a, b } => self.move_between(id, text, a, b.as_deref()),
+            Motion::WallOf { of, mode, away, dist } => {
+                let side = self.wall_of(of)?;
+                if *away {
+                    self.step_or_default(id, side.opposite(), *dist, default_step)
+                } else {
+                    self.move_wall(id, Some(side), *mode, *dist, default_step)
+                }
             }
             Motion::Aim { away, to, dist } => {
                 let point = self.aim_point(id, to)?;
@@ -795,7 +896,7 @@ impl State<'_> {
             AimTo::Missing => {
                 Err(PlanError::NotUnderstood("closer to what? e.g. “move the chair closer to the desk”".into()))
             }
-            AimTo::Wall(_) | AimTo::Dir(_) => unreachable!("read as steps and walls by MoveArgs"),
+            AimTo::Wall(_) | AimTo::WallOf(_) | AimTo::Dir(_) => unreachable!("read as steps and walls by MoveArgs"),
         }
     }
 
@@ -830,11 +931,24 @@ impl State<'_> {
             .ok_or_else(|| PlanError::NotFound { mention: id.to_string(), candidates: Vec::new() })
     }
 
-    fn move_to(&mut self, id: &str, kind: RelKind, reference: &str, text: &str) -> Result<(), PlanError> {
+    /// A reference's box: an object, or a door's or window's stand-in on its wall.
+    fn reference_obj(&self, id: &str) -> Result<Object, PlanError> {
+        self.scene.reference(id).ok_or_else(|| PlanError::NotFound { mention: id.to_string(), candidates: Vec::new() })
+    }
+
+    /// The opening `id` names, if it is a door or window.
+    fn opening(&self, id: &str) -> Option<crate::scene::Opening> {
+        self.scene.room.opening(id).cloned()
+    }
+
+    fn move_to(&mut self, id: &str, kind: RelKind, reference: &str, text: &str, said: &str) -> Result<(), PlanError> {
         if id == reference {
             return Err(PlanError::NotUnderstood(format!("an object cannot be moved {text} itself")));
         }
         let o = self.obj(id)?;
+        if let Some(opening) = self.opening(reference) {
+            return self.move_to_opening(&o, &opening, kind, text, said);
+        }
         let r = self.obj(reference)?;
         let (ohx, ohz) = aabb_half(&o);
         let (rhx, rhz) = aabb_half(&r);
@@ -879,6 +993,69 @@ impl State<'_> {
         Ok(())
     }
 
+    /// "move the desk under the window", "put the chair next to the door": centred in front of
+    /// the opening (past a door's zone) or beside it against its wall (`openings::spot`).
+    fn move_to_opening(
+        &mut self,
+        o: &Object,
+        opening: &crate::scene::Opening,
+        kind: RelKind,
+        text: &str,
+        said: &str,
+    ) -> Result<(), PlanError> {
+        let span = super::openings::span(&self.scene, opening)?;
+        let side =
+            super::openings::side_of(&self.scene, opening, &span, kind, said, Some([o.position[0], o.position[2]]))?;
+        let side = super::openings::fitting_side(&self.scene, opening, &span, side, o);
+        let p = super::openings::spot(&self.scene, opening, &span, side, o);
+        let rel = super::openings::relation(&span, side, false).name();
+        let how = match side {
+            super::openings::Side::Into if opening.is_door() => "into the room, past its zone",
+            super::openings::Side::Into => "into the room from it",
+            super::openings::Side::Along(_) => "beside it along its wall",
+        };
+        if !self.move_by(&o.id, p[0] - o.position[0], p[1] - o.position[2])? {
+            self.note(format!("{} is already {text} {}; nothing to move", o.id, opening.id));
+        } else {
+            self.note(format!("“{said}”: moved {} {rel} {}, {how}", o.id, opening.id));
+        }
+        Ok(())
+    }
+
+    /// "move the chair between the door and the bed": halfway between their centres.
+    fn move_between(&mut self, id: &str, text: &str, a: &Phrase, b: Option<&Phrase>) -> Result<(), PlanError> {
+        let (ra, rb) = self.between_ends(text, a, b)?;
+        if ra.id == id || rb.id == id {
+            return Err(PlanError::NotUnderstood(format!("an object cannot be moved {text} itself and another")));
+        }
+        let o = self.obj(id)?;
+        let mid = [(ra.position[0] + rb.position[0]) / 2.0, (ra.position[2] + rb.position[2]) / 2.0];
+        if !self.move_by(id, mid[0] - o.position[0], mid[1] - o.position[2])? {
+            self.note(format!("{id} is already halfway between {} and {}; nothing to move", ra.id, rb.id));
+        } else {
+            self.note(format!("moved {id} halfway between {} and {}", ra.id, rb.id));
+        }
+        Ok(())
+    }
+
+    /// The two references of "between A and B", each one object, door or window.
+    fn between_ends(&mut self, text: &str, a: &Phrase, b: Option<&Phrase>) -> Result<(Object, Object), PlanError> {
+        let Some(b) = b else {
+            return Err(PlanError::NotUnderstood(format!(
+                "“{text} {}” and what? Name both, e.g. “between the door and the bed”",
+                a.np.text
+            )));
+        };
+        let (ia, ib) = (self.ground_one(a)?, self.ground_one(b)?);
+        if ia == ib {
+            return Err(PlanError::NotUnderstood(format!(
+                "“{text} {} and {}” names {ia} twice; name two different things",
+                a.np.text, b.np.text
+            )));
+        }
+        Ok((self.reference_obj(&ia)?, self.reference_obj(&ib)?))
+    }
+
     fn move_toward(
         &mut self,
         id: &str,
@@ -890,8 +1067,13 @@ impl State<'_> {
         let o = self.obj(id)?;
         let (tx, tz, gap_fn): (f32, f32, Option<Object>) = match &to {
             Target::Object(r) => {
-                let r = self.obj(r)?;
-                (r.position[0], r.position[2], Some(r))
+                // A door or window: toward its centre on the wall, stopping before a door's zone.
+                let stop = match self.opening(r) {
+                    Some(op) => super::openings::obstacle(&self.scene, &op),
+                    None => None,
+                };
+                let r = self.reference_obj(r)?;
+                (r.position[0], r.position[2], Some(stop.unwrap_or(r)))
             }
             Target::Center => {
                 let c = floor_center(&self.scene);
@@ -937,7 +1119,11 @@ impl State<'_> {
             }
             if want > free {
                 let free = round(free, 2);
-                self.note(format!("moved {} m instead of {} m so {id} stops before touching", fmt(free), fmt(want)));
+                let before = match &to {
+                    Target::Object(r) if self.opening(r).is_some_and(|o| o.is_door()) => format!("{r}'s zone"),
+                    _ => "touching".to_string(),
+                };
+                self.note(format!("moved {} m instead of {} m so {id} stops before {before}", fmt(free), fmt(want)));
                 want = free;
             }
         } else {
@@ -948,6 +1134,23 @@ impl State<'_> {
             }
         }
         self.step(id, d, want)
+    }
+
+    /// The wall "the wall with the window" names: the opening's wall, or for furniture the wall
+    /// nearest it.
+    fn wall_of(&mut self, of: &Phrase) -> Result<Direction, PlanError> {
+        let id = self.ground_one(of)?;
+        if let Some(opening) = self.opening(&id) {
+            let span = super::openings::span(&self.scene, &opening)?;
+            let side = super::openings::wall_direction(&span);
+            self.note(format!("the wall with {} is the {} wall", opening.id, side.name()));
+            return Ok(side);
+        }
+        let o = self.obj(&id)?;
+        Ok(Direction::ALL
+            .into_iter()
+            .min_by(|a, b| wall_gap(&self.scene, &o, *a).total_cmp(&wall_gap(&self.scene, &o, *b)))
+            .unwrap_or(Direction::Back))
     }
 
     fn move_wall(
@@ -1075,12 +1278,14 @@ impl State<'_> {
                     if r == id {
                         return Err(PlanError::NotUnderstood("an object cannot face itself".into()));
                     }
-                    let r = self.obj(&r)?;
+                    // A door or window: its centre on the wall.
+                    let r = self.reference_obj(&r)?;
                     yaw_to(&o, [r.position[0], r.position[2]])
                 }
             }
             AimTo::Center => yaw_to(&o, floor_center(&self.scene)),
             AimTo::Wall(Some(d)) | AimTo::Dir(d) => Some(dir_yaw(*d)),
+            AimTo::WallOf(of) => Some(dir_yaw(self.wall_of(of)?)),
             AimTo::Wall(None) => {
                 return Err(PlanError::NotUnderstood("face which wall? Say left, right, front or back wall".into()));
             }
@@ -1297,6 +1502,7 @@ impl State<'_> {
                         allowed(room)
                     )));
                 }
+                NpHead::Opening(_) => return Err(opening_not_furniture(&new.np.text)),
                 _ => {
                     return Err(PlanError::NotUnderstood(format!(
                         "replace {id} with what kind of object? e.g. “with a bigger one” or “with a sofa”"
@@ -1326,7 +1532,7 @@ impl State<'_> {
         for e in elems {
             match e {
                 Elem::Np(p) => specs.push(Spec { phrase: p, loc: None }),
-                e @ (Elem::Rel { .. } | Elem::Pos(_)) => {
+                e @ (Elem::Rel { .. } | Elem::Pos(_) | Elem::Between { .. } | Elem::WallOf { .. }) => {
                     if let Some(s) = specs.last_mut()
                         && s.loc.is_none()
                     {
@@ -1372,6 +1578,7 @@ impl State<'_> {
                         allowed(room)
                     )));
                 }
+                NpHead::Opening(_) => return Err(opening_not_furniture(&np.text)),
                 NpHead::Id(id) => {
                     return Err(PlanError::NotUnderstood(format!(
                         "{id} is already in the room; to add a copy say “add another …”"
@@ -1398,8 +1605,8 @@ impl State<'_> {
             }
             let count = count as usize;
             let description = new_description(np, category);
-            // Where: a reference object and relation(s).
-            let (reference, kind, closely) = match &spec.loc {
+            // Where: a reference (an object, door or window) and relation(s).
+            let (reference, relations) = match &spec.loc {
                 Some(Elem::Rel { kind, closely, reference, text }) => {
                     let r = match reference {
                         RefTo::Phrase(p) => self.ground_one(p)?,
@@ -1413,7 +1620,39 @@ impl State<'_> {
                             return Err(PlanError::NotUnderstood(format!("“{}” what? Name the object", text.trim())));
                         }
                     };
-                    (r, *kind, *closely)
+                    let relations = match self.opening(&r) {
+                        Some(opening) => {
+                            let said = match reference {
+                                RefTo::Phrase(p) => format!("{text} {}", p.np.text),
+                                _ => text.clone(),
+                            };
+                            let (rels, note) =
+                                super::openings::add_relations(&self.scene, &opening, *kind, *closely, count, &said)?;
+                            self.note(note);
+                            rels
+                        }
+                        None => {
+                            let o = self.obj(&r)?;
+                            self.add_relations(&o, category, *kind, *closely, count)?
+                        }
+                    };
+                    (r, relations)
+                }
+                Some(Elem::Between { text, closely, a, b }) => {
+                    let (r, rel) = self.add_between(text, a, b.as_deref(), *closely)?;
+                    (r, vec![rel; count])
+                }
+                Some(Elem::WallOf { of, .. }) => {
+                    let r = self.ground_one(of)?;
+                    let Some(opening) = self.opening(&r) else {
+                        return Err(PlanError::NotUnderstood(format!(
+                            "a new object is placed relative to another object, not a wall; e.g. “add a shelf next to {}”",
+                            of.np.text
+                        )));
+                    };
+                    let (rel, note) = super::openings::against_wall_of(&self.scene, &opening, category)?;
+                    self.note(note);
+                    (r, vec![rel; count])
                 }
                 Some(Elem::Pos(v)) => {
                     let anchor = self.anchor(category)?;
@@ -1427,7 +1666,9 @@ impl State<'_> {
                     self.note(format!(
                         "placed relative to {anchor}, the largest object (say “next to the …” to choose)"
                     ));
-                    (anchor, kind, false)
+                    let o = self.obj(&anchor)?;
+                    let relations = self.add_relations(&o, category, kind, false, count)?;
+                    (anchor, relations)
                 }
                 _ => {
                     let anchor = self.anchor(category)?;
@@ -1437,11 +1678,11 @@ impl State<'_> {
                         category.label(),
                         if category.is_lamp() { "above" } else { "next to" }
                     ));
-                    (anchor, kind, false)
+                    let o = self.obj(&anchor)?;
+                    let relations = self.add_relations(&o, category, kind, false, count)?;
+                    (anchor, relations)
                 }
             };
-            let r = self.obj(&reference)?;
-            let relations = self.add_relations(&r, category, kind, closely, count)?;
             let mut added = Vec::new();
             for relation in relations {
                 let op =
@@ -1457,6 +1698,43 @@ impl State<'_> {
             head_out = Some(head);
         }
         Ok((used, head_out))
+    }
+
+    /// "add a chair between the door and the bed": next to the end that is furniture (the first
+    /// if both are, or both are doors or windows), on its side toward the other end, "closely"
+    /// when the ends are under twice the scene graph's close distance apart, so the new piece
+    /// stands about halfway.
+    fn add_between(
+        &mut self,
+        text: &str,
+        a: &Phrase,
+        b: Option<&Phrase>,
+        closely: bool,
+    ) -> Result<(String, Relation), PlanError> {
+        let (ra, rb) = self.between_ends(text, a, b)?;
+        let (base, other) =
+            if self.opening(&ra.id).is_some() && self.opening(&rb.id).is_none() { (rb, ra) } else { (ra, rb) };
+        let v = [other.position[0] - base.position[0], other.position[2] - base.position[2]];
+        let dist = v[0].hypot(v[1]);
+        if dist < 0.01 {
+            return Err(PlanError::NotUnderstood(format!(
+                "{} and {} are at the same spot; there is no room between them",
+                base.id, other.id
+            )));
+        }
+        let d = super::openings::direction_of(v);
+        if let Some(opening) = self.opening(&base.id) {
+            let span = super::openings::span(&self.scene, &opening)?;
+            if d.vector()[0] * span.inward[0] + d.vector()[1] * span.inward[1] < -0.5 {
+                return Err(PlanError::NotUnderstood(format!(
+                    "“{text} {} and …”: the way from {} to {} leaves the room; name furniture as one end",
+                    a.np.text, base.id, other.id
+                )));
+            }
+        }
+        let rel = super::openings::relation_toward(d, closely || dist < 2.0 * CLOSE_DISTANCE);
+        self.note(format!("“{text}” {} and {}: {rel} {}, on its side toward {}", base.id, other.id, base.id, other.id));
+        Ok((base.id.clone(), rel))
     }
 
     /// The largest non-lamp object: where an add with no place goes.
@@ -1516,6 +1794,9 @@ impl State<'_> {
                 let n = count.max(2);
                 (0..n).map(|k| pick(if k % 2 == 0 { Relation::LeftOf } else { Relation::RightOf })).collect()
             }
+            RelKind::Between => {
+                return Err(PlanError::NotUnderstood(format!("between {} and what? Name both ends", r.id)));
+            }
         })
     }
 }
@@ -1560,6 +1841,7 @@ impl RotateArgs {
                     r.aim = Some((false, AimTo::Phrase(Box::new(p.clone()))));
                 }
                 Elem::Item(Item::Wall { side, .. }) if r.aim.is_none() => r.aim = Some((false, AimTo::Wall(*side))),
+                Elem::WallOf { of, .. } if r.aim.is_none() => r.aim = Some((false, AimTo::WallOf(of.clone()))),
                 _ => {}
             }
             prev_to = matches!(e, Elem::Item(Item::Prep(Prep::To)));
@@ -1659,6 +1941,10 @@ enum Motion {
     Dest { kind: RelKind, reference: RefTo, text: String },
     Aim { away: bool, to: AimTo, dist: Option<f32> },
     Wall { side: Option<Direction>, mode: WallMode, dist: Option<f32> },
+    /// "between the door and the bed".
+    Between { text: String, a: Box<Phrase>, b: Option<Box<Phrase>> },
+    /// "against the wall with the window" (`away`: "away from the wall with the window").
+    WallOf { of: Box<Phrase>, mode: WallMode, away: bool, dist: Option<f32> },
     Center,
 }
 
@@ -1693,7 +1979,7 @@ impl MoveArgs {
     }
 
     fn has_dest(&self) -> bool {
-        self.motions.iter().any(|m| matches!(m, Motion::Dest { .. }))
+        self.motions.iter().any(|m| matches!(m, Motion::Dest { .. } | Motion::Between { .. }))
     }
 
     fn read_one(&mut self, e: &Elem, has_explicit_dir: bool) -> Result<(), PlanError> {
@@ -1721,6 +2007,12 @@ impl MoveArgs {
             }
             Elem::Item(Item::Wall { side, mode }) => {
                 self.motions.push(Motion::Wall { side: *side, mode: *mode, dist: None })
+            }
+            Elem::WallOf { mode, of } => {
+                self.motions.push(Motion::WallOf { of: of.clone(), mode: *mode, away: false, dist: None })
+            }
+            Elem::Between { text, a, b, .. } if !self.has_dest() => {
+                self.motions.push(Motion::Between { text: text.clone(), a: a.clone(), b: b.clone() })
             }
             Elem::Item(Item::Center) => self.motions.push(Motion::Center),
             _ => {}
@@ -1758,6 +2050,9 @@ impl MoveArgs {
                 mode: if away { WallMode::Against } else { WallMode::Toward },
                 dist: None,
             }),
+            AimTo::WallOf(of) => {
+                self.motions.push(Motion::WallOf { of: of.clone(), mode: WallMode::Toward, away, dist: None })
+            }
             to => self.motions.push(Motion::Aim { away, to: to.clone(), dist: None }),
         }
     }
@@ -1781,7 +2076,7 @@ impl MoveArgs {
         for (m, motion) in self.motions.iter_mut().enumerate() {
             match motion {
                 Motion::Step(_, dist) => *dist = dist_of[m],
-                Motion::Aim { dist, .. } | Motion::Wall { dist, .. } => *dist = leftover,
+                Motion::Aim { dist, .. } | Motion::Wall { dist, .. } | Motion::WallOf { dist, .. } => *dist = leftover,
                 _ => {}
             }
         }
@@ -1999,6 +2294,14 @@ fn dir_yaw(d: Direction) -> f32 {
     }
 }
 
+/// "add a window", "replace the bed with a door": doors and windows are part of the room
+/// (docs/FORMATS.md, "Openings"), not pieces an op adds.
+fn opening_not_furniture(text: &str) -> PlanError {
+    PlanError::NotUnderstood(format!(
+        "“{text}”: doors and windows are part of the room, not furniture; add or change them in the Inspector"
+    ))
+}
+
 fn allowed(room: crate::scene::RoomType) -> String {
     room.categories().iter().map(|c| c.label()).collect::<Vec<_>>().join(", ")
 }
@@ -2117,5 +2420,127 @@ mod tests {
         // The same words as an op file of that length.
         let file = serde_json::to_string(&vec![ops[0].clone(); 40]).unwrap();
         assert_eq!(ops::parse_ops(&file).unwrap_err(), e.to_string());
+    }
+
+    /// The bedroom of tests/planner_cli.rs: 4 × 3.6 m, a door in the left wall (wall 3, centre
+    /// z = 1.0), a window in the back wall (wall 0, centre x = 0), a bed on the right, a wardrobe
+    /// in the back-left corner and a chair.
+    fn with_openings() -> Scene {
+        crate::scene::io::from_json_str(
+            r#"{"format": "editroom-scene", "version": 1,
+            "room": {"type": "bedroom", "size": [4.0, 2.6, 3.6], "openings": [
+              {"id": "door-1", "kind": "door", "wall": 3, "offset": 0.8, "width": 0.9, "height": 2.05},
+              {"id": "window-1", "kind": "window", "wall": 0, "offset": 2.0, "width": 1.2, "height": 1.2, "sill": 0.9}]},
+            "objects": [
+              {"id": "double_bed-1", "category": "double_bed", "position": [1.0, 0.3, 0.3], "size": [1.6, 0.6, 2.0], "yaw": -90.0},
+              {"id": "wardrobe-1", "category": "wardrobe", "position": [-1.3, 1.0, -1.5], "size": [1.0, 2.0, 0.6], "yaw": 0.0},
+              {"id": "chair-1", "category": "chair", "position": [-0.5, 0.45, 1.3], "size": [0.5, 0.9, 0.5], "yaw": 0.0}]}"#,
+        )
+        .expect("the bedroom with openings")
+    }
+
+    fn plan_in(s: &Scene, command: &str) -> Result<Plan, PlanError> {
+        RulesPlanner::new().plan(s, command)
+    }
+
+    fn add(category: Category, relation: Relation, reference: &str) -> EditOp {
+        EditOp::Add { category, description: format!("a {}", category.label()), relation, reference: reference.into() }
+    }
+
+    fn translate(target: &str, direction: Direction, distance: f32) -> EditOp {
+        EditOp::Translate { target: target.into(), direction, distance }
+    }
+
+    #[test]
+    fn doors_and_windows_are_places_for_adds() {
+        let s = with_openings();
+        let ops = |c: &str| plan_in(&s, c).unwrap_or_else(|e| panic!("{c}: {e}")).ops;
+        assert_eq!(ops("add a desk under the window"), [add(Category::Desk, Relation::CloselyInFrontOf, "window-1")]);
+        assert_eq!(
+            ops("add a desk in front of window-1"),
+            [add(Category::Desk, Relation::CloselyInFrontOf, "window-1")]
+        );
+        // Along the door's wall, toward the back, where the wall is free up to the wardrobe.
+        assert_eq!(ops("add a cabinet next to the door"), [add(Category::Cabinet, Relation::CloselyBehind, "door-1")]);
+        // In front of a door is past its zone: not "closely".
+        assert_eq!(ops("add a desk in front of the door"), [add(Category::Desk, Relation::RightOf, "door-1")]);
+        assert_eq!(
+            ops("add a wardrobe against the wall with the window"),
+            [add(Category::Wardrobe, Relation::CloselyRightOf, "window-1")]
+        );
+        assert_eq!(
+            ops("add a chair between the door and the bed"),
+            [add(Category::Chair, Relation::LeftOf, "double_bed-1")]
+        );
+        // "… and a lamp above it": "it" is the new desk, not the window.
+        let o = ops("add a desk under the window and a pendant lamp above it");
+        assert_eq!(o[1], add(Category::PendantLamp, Relation::Above, "desk-1"));
+        for (command, words) in [
+            ("add a shelf above the window", "“above the window”"),
+            ("add a desk behind the window", "outside the room"),
+            ("add a cabinet left of the door", "outside the room"),
+            ("add a cabinet under the door", "nothing stands under a door"),
+            ("add a window next to the bed", "part of the room"),
+            ("add a chair between the door and", "and what?"),
+        ] {
+            let e = plan_in(&s, command).unwrap_err().to_string();
+            assert!(e.contains(words) && !e.contains('\n'), "{command}: {e}");
+        }
+    }
+
+    #[test]
+    fn doors_and_windows_are_never_targets() {
+        let s = with_openings();
+        for command in [
+            "move the door",
+            "move the door 30 cm left",
+            "rotate the window 90 degrees",
+            "remove window-1",
+            "make the door bigger",
+            "replace the door with a wardrobe",
+        ] {
+            match plan_in(&s, command) {
+                Err(PlanError::NotUnderstood(m)) => {
+                    assert!(m.contains("part of the room") && m.contains("Inspector"), "{command}: {m}")
+                }
+                other => panic!("{command}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn moves_and_turns_relative_to_doors_and_windows() {
+        let s = with_openings();
+        let ops = |c: &str| plan_in(&s, c).unwrap_or_else(|e| panic!("{c}: {e}")).ops;
+        // The chair (x −0.5, z 1.3) is away from the door (x −2, z 1.0) to its right.
+        assert_eq!(ops("move the chair away from the door"), [translate("chair-1", Direction::Right, 0.5)]);
+        assert_eq!(ops("move the wardrobe toward the door"), [translate("wardrobe-1", Direction::Front, 0.5)]);
+        // 3 m would reach into the door's zone (z 0.55 to 1.45): stop before it.
+        let p = plan_in(&s, "move the wardrobe 3 m toward the door").unwrap();
+        assert_eq!(p.ops, [translate("wardrobe-1", Direction::Front, 1.7)]);
+        assert!(p.notes.iter().any(|n| n.contains("before door-1's zone")), "{:?}", p.notes);
+        // Centred under the window, against the back wall (z −1.8 + 0.05 gap + 0.25).
+        assert_eq!(
+            ops("move the chair under the window"),
+            [translate("chair-1", Direction::Right, 0.5), translate("chair-1", Direction::Back, 2.8)]
+        );
+        // Beside the door: its front side has 0.35 m of wall, too little for the chair, so behind it.
+        assert_eq!(
+            ops("move the chair next to the door"),
+            [translate("chair-1", Direction::Left, 1.24), translate("chair-1", Direction::Back, 1.05)]
+        );
+        assert_eq!(ops("move the chair between the door and the bed"), [translate("chair-1", Direction::Back, 0.65)]);
+        assert_eq!(
+            ops("push the chair against the wall with the window"),
+            [translate("chair-1", Direction::Back, 2.85)]
+        );
+        // Facing the window: the chair's front (sin yaw, cos yaw) turns to the window's centre.
+        let o = ops("turn the chair to face the window");
+        let [EditOp::Rotate { target, angle }] = o.as_slice() else { panic!("{o:?}") };
+        assert_eq!(target, "chair-1");
+        let yaw = angle.to_radians();
+        let (front, to) = ([yaw.sin(), yaw.cos()], [0.5f32, -1.79 - 1.3]);
+        let cos = (front[0] * to[0] + front[1] * to[1]) / to[0].hypot(to[1]);
+        assert!(cos > 0.9999, "{angle}° leaves the chair facing {front:?}, not the window");
     }
 }

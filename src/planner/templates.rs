@@ -164,7 +164,11 @@ impl Reader<'_> {
             let names: Vec<&str> = Relation::ALL.iter().map(|r| r.name()).collect();
             PlanError::NotUnderstood(format!("“{place}” does not start with a relation ({})", names.join(", ")))
         })?;
-        let reference = self.object(reference)?;
+        // A door or window is named by its id, as `ops::template` writes it.
+        let reference = match grounding::opening_by_id(self.scene, reference.trim_end_matches('.')) {
+            Some(o) => o.id.clone(),
+            None => self.object(reference)?,
+        };
         let (head, noun) = new_head(description)?;
         let category = new_category(self.scene, head, &noun)?;
         Ok(EditOp::Add { category, description: description.to_string(), relation, reference })
@@ -339,6 +343,10 @@ fn new_head(description: &str) -> Result<(Head, String), PlanError> {
         Some(NpHead::NonFurniture(name)) => {
             Err(PlanError::NotUnderstood(format!("EditRoom has no {name} category (“{description}”)")))
         }
+        Some(NpHead::Opening(kind)) => Err(PlanError::NotUnderstood(format!(
+            "“{description}”: a {} is part of the room, not furniture; add or change it in the Inspector",
+            kind.name()
+        ))),
         _ => Err(PlanError::NotUnderstood(format!("“{description}” names no kind of furniture"))),
     }
 }

@@ -1,7 +1,10 @@
 //! The chat prompt: conventions, the op schema (docs/FORMATS.md, "The op JSON"), the relation
-//! predicates (docs/FORMATS.md, "Relations"), the room's allowed categories, and the scene's
-//! objects with id, category, position, size, yaw and description.
+//! predicates (docs/FORMATS.md, "Relations"), the room's allowed categories, the scene's
+//! objects with id, category, position, size, yaw and description, and its doors and windows
+//! (docs/FORMATS.md, "Openings") with id, kind, wall, centre, width and the relation that
+//! points into the room from them, so an add may name one as its reference.
 
+use crate::planner::openings;
 use crate::scene::Scene;
 use crate::scene::graph::Relation;
 
@@ -37,6 +40,29 @@ pub fn system(scene: &Scene) -> String {
     if objects.is_empty() {
         objects.push_str("(no objects)\n");
     }
+    let floor = scene.room.floor_polygon();
+    let mut doors = String::new();
+    for o in &scene.room.openings {
+        let Some(s) = o.span(&floor) else { continue };
+        let c = s.centre();
+        let side = |v: [f32; 2]| openings::relation_toward(openings::direction_of(v), true).name();
+        doors.push_str(&format!(
+            "- id={} kind={} wall={} ({} wall) centre=[{}, {}] width={} into the room: {}; along its wall: {} or {}\n",
+            o.id,
+            o.kind.name(),
+            o.wall,
+            openings::wall_direction(&s).name(),
+            num(c[0]),
+            num(c[1]),
+            num(o.width),
+            side(s.inward),
+            side(s.along),
+            side([-s.along[0], -s.along[1]]),
+        ));
+    }
+    if doors.is_empty() {
+        doors.push_str("(none)\n");
+    }
     format!(
         r#"You turn a room designer's command into atomic edit operations on a 3D room layout.
 
@@ -58,6 +84,10 @@ Several edits in one command become several operations in the order given.
 Room: {room_type}, size {sx} x {sz} m, height {sy} m.
 Objects:
 {objects}
+Doors and windows (part of the room: never the target of an operation; an add's reference may be one of these ids):
+{doors}
+"under the window" or "in front of the window" is the add relation listed as into the room for it; "next to the door" is one of the two along its wall.
+
 Answer with JSON only, no prose: {{"ops":[ ...operations... ]}}.
 If a mention fits more than one object, or none, do not guess: answer {{"ambiguous":{{"mention":TEXT,"candidates":[IDS]}}}}."#,
         cats = cats.join(", "),

@@ -1,6 +1,8 @@
 //! Reading a model's answer: find the JSON (bare, or inside ``` fences, or amid prose), accept a
 //! bare array, an object with an "ops" field, or a single op object, deserialise into
-//! [`EditOp`]s, then check them in order against the scene ([`check_ops`]).
+//! [`EditOp`]s, then check them in order against the scene ([`check_ops`]). An add's reference
+//! may be a door or window id; an op whose target is one is refused with a reason the model can
+//! act on (docs/FORMATS.md, "Openings": no op moves them).
 
 use crate::ops::EditOp;
 use crate::planner::check_ops;
@@ -61,7 +63,7 @@ pub fn check_answer(scene: &Scene, text: &str) -> Result<Answer, String> {
                 if candidates.len() < 2 {
                     return Err("an \"ambiguous\" answer must list at least two candidate ids".into());
                 }
-                if let Some(bad) = candidates.iter().find(|c| scene.get(c).is_none()) {
+                if let Some(bad) = candidates.iter().find(|c| scene.reference(c).is_none()) {
                     return Err(format!("candidate \"{bad}\" is not an id in the scene"));
                 }
                 return Ok(Answer::Ambiguous { mention, candidates });
@@ -84,6 +86,15 @@ pub fn check_answer(scene: &Scene, text: &str) -> Result<Answer, String> {
     let mut ops = Vec::with_capacity(items.len());
     for (i, item) in items.into_iter().enumerate() {
         let op: EditOp = serde_json::from_value(item).map_err(|e| format!("operation {}: {e}", i + 1))?;
+        if let Some(o) = op.target().and_then(|t| scene.room.opening(t)) {
+            return Err(format!(
+                "operation {} ({}): {} is a {}, part of the room; no operation changes it (it may only be an add's reference)",
+                i + 1,
+                op.kind(),
+                o.id,
+                o.kind.name()
+            ));
+        }
         ops.push(op);
     }
     check_ops(scene, &ops).map_err(|(i, e)| format!("operation {} ({}): {e}", i + 1, ops[i].kind()))?;
@@ -133,5 +144,32 @@ mod tests {
         assert!(check_answer(&s, "[]").is_err());
         let e = check_answer(&s, r#"[{"op":"add","category":"dining_table","description":"x","relation":"left of","reference":"double_bed-1"}]"#).unwrap_err();
         assert!(e.contains("not allowed"), "{e}");
+    }
+
+    #[test]
+    fn a_window_may_be_a_reference_but_not_a_target() {
+        let mut s = scene();
+        s.room.openings.push(crate::scene::Opening {
+            id: "window-1".into(),
+            kind: crate::scene::OpeningKind::Window,
+            wall: 0,
+            offset: 2.0,
+            width: 1.2,
+            height: 1.2,
+            sill: 0.9,
+            swing: None,
+            hinge: None,
+        });
+        let add = r#"[{"op":"add","category":"desk","description":"a desk","relation":"closely in front of","reference":"window-1"}]"#;
+        assert!(matches!(check_answer(&s, add), Ok(Answer::Ops(v)) if v.len() == 1));
+        let e = check_answer(&s, r#"[{"op":"remove","target":"window-1"}]"#).unwrap_err();
+        assert_eq!(
+            e,
+            "operation 1 (remove): window-1 is a window, part of the room; no operation changes it (it may only be an add's reference)"
+        );
+        let amb = r#"{"ambiguous":{"mention":"the window","candidates":["window-1","double_bed-1"]}}"#;
+        assert!(matches!(check_answer(&s, amb), Ok(Answer::Ambiguous { .. })));
+        let amb = r#"{"ambiguous":{"mention":"the window","candidates":["window-1","window-9"]}}"#;
+        assert!(check_answer(&s, amb).unwrap_err().contains("window-9"));
     }
 }
