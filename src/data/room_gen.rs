@@ -106,10 +106,25 @@ pub fn generate_room(room_type: RoomType, db: &FurnitureDb, rng: &mut ChaCha8Rng
             RoomType::DiningRoom => g.dining_room(),
         };
         if ok && check_room(&g.l.scene).is_ok() {
-            return Ok(g.l.scene);
+            if let Some(scene) = with_openings(g.l.scene) {
+                return Ok(scene);
+            }
         }
     }
     Err(DataError::Other(format!("could not complete a {room_type} in {MAX_ROOM_ATTEMPTS} attempts")))
+}
+
+/// The room with a door where its zone is free and every piece stays reachable, and a window
+/// no tall piece covers (`crate::layout::fit`; no randomness, so the stream is unchanged for
+/// rooms that take them); `None` when no door keeps the room usable (the room is drawn again).
+fn with_openings(mut scene: Scene) -> Option<Scene> {
+    let width = if scene.room.room_type == RoomType::Bedroom { 0.8 } else { 0.9 };
+    let door = crate::layout::fit::best_door(&scene, "door-1", width)?;
+    scene.room.openings.push(door);
+    if let Some(w) = crate::layout::fit::best_window(&scene, "window-1", 1.2, 1.3, 0.9) {
+        scene.room.openings.push(w);
+    }
+    Some(scene)
 }
 
 /// `n` rooms; room `i` comes from [`scene_rng`]`(seed, i)`, so any prefix is reproducible alone.
@@ -1198,4 +1213,17 @@ mod tests {
         s.objects.retain(|o| !matches!(o.category, DoubleBed | SingleBed | KidsBed));
         assert!(check_room(&s).is_err());
     }
+
+    #[test]
+    fn every_generated_room_has_a_free_door_and_reachable_pieces() {
+        for rt in RoomType::ALL {
+            for (k, s) in generate_rooms(rt, 6, 31).unwrap().iter().enumerate() {
+                assert!(s.room.doors().count() >= 1, "{rt} {k}: no door");
+                let v = crate::layout::judge(s);
+                assert!(v.is_usable(), "{rt} {k}: {v:?}");
+                crate::scene::io::validate(s).unwrap();
+            }
+        }
+    }
+
 }

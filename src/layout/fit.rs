@@ -1,6 +1,6 @@
 //! Doors and windows for a furnished room that has none, where a designer would put them (the
 //! room generator and the bundled rooms use it): a door on a wall where its zone is free and
-//! every piece stays reachable, leaving the most floor walkable; a window on a wall away from
+//! every piece stays reachable, with the most room in front of it; a window on a wall away from
 //! the door where no tall piece covers it.
 
 use super::{judge, Verdict};
@@ -11,24 +11,34 @@ const STEP: f32 = 0.1;
 const CORNER: f32 = 0.1;
 
 /// A door of `width` (or, where none fits, up to 10 cm narrower; 2.05 m high) where the room
-/// stays usable and the most of it walkable.
+/// stays usable: of the spots whose zone is free, the one with the most room in front of it
+/// that keeps every piece reachable.
 pub fn best_door(scene: &Scene, id: &str, width: f32) -> Option<Opening> {
     [width, width - 0.05, width - 0.1].into_iter().find_map(|w| best_door_of(scene, id, w))
 }
 
+/// Spots judged in full per door width, the ones with the most room in front of them first.
+const JUDGED: usize = 12;
+
 fn best_door_of(scene: &Scene, id: &str, width: f32) -> Option<Opening> {
     let door = |wall, offset| Opening { id: id.into(), kind: OpeningKind::Door, wall, offset, width, height: 2.05_f32.min(scene.room.height()), sill: 0.0, swing: None, hinge: None };
-    candidates(scene, width)
+    let floor = scene.room.floor_polygon();
+    // Cheap first: the zone must be free; then the spots with the most room around the zone.
+    let mut free: Vec<(f32, Opening)> = candidates(scene, width)
         .into_iter()
         .map(|(wall, offset)| door(wall, offset))
-        .filter_map(|d| {
+        .filter(|d| !scene.objects.iter().any(|o| super::in_door_zone(&floor, d, o)))
+        .map(|d| (room_in_front(scene, &floor, &d), d))
+        .collect();
+    free.sort_by(|a, b| b.0.total_cmp(&a.0));
+    free.into_iter()
+        .take(JUDGED)
+        .map(|(_, d)| d)
+        .find(|d| {
             let mut s = scene.clone();
             s.room.openings.push(d.clone());
-            let v = judge(&s);
-            usable_with(&v, scene).then_some((v.walkable, d))
+            usable_with(&judge(&s), scene)
         })
-        .max_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, d)| d)
 }
 
 /// A window of `width` × `height` at `sill`, uncovered, as far from the doors as the walls allow.
@@ -50,6 +60,24 @@ pub fn best_window(scene: &Scene, id: &str, width: f32, height: f32, sill: f32) 
         })
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, w)| w)
+}
+
+/// How far the nearest floor piece stands from the door's zone (m, up to 2).
+fn room_in_front(scene: &Scene, floor: &[[f32; 2]], d: &Opening) -> f32 {
+    let Some(zone) = d.door_zone(floor) else { return 0.0 };
+    let corners = |p: &[[f32; 2]]| p.to_vec();
+    scene
+        .objects
+        .iter()
+        .filter(|o| super::walkway::blocks_walkways(o))
+        .map(|o| {
+            let f = o.footprint();
+            let z = corners(&zone);
+            let d1 = z.iter().flat_map(|&p| (0..4).map(move |k| (p, k))).map(|(p, k)| super::walkway::segment_distance(p, f[k], f[(k + 1) % 4]));
+            let d2 = f.iter().flat_map(|&p| (0..4).map(move |k| (p, k))).map(|(p, k)| super::walkway::segment_distance(p, z[k], z[(k + 1) % 4]));
+            d1.chain(d2).fold(2.0_f32, f32::min)
+        })
+        .fold(2.0, f32::min)
 }
 
 /// The room is as usable with the opening as without: nothing newly blocked or cut off.

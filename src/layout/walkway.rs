@@ -54,13 +54,17 @@ pub fn blocks_walkways(o: &Object) -> bool {
 /// desk, who reaches the bed reaches its nightstand.
 const SERVES: f32 = 0.35;
 
-/// Whether a piece of class `server` next to one of class `served` gives access to it.
-fn serves(server: Category, served: Category) -> bool {
+/// How near a piece of class `server` must stand to one of class `served` to give access to
+/// it (m), if it can: a desk's chair, a nightstand's bed, and a sofa's or armchair's coffee
+/// table (designers leave 0.35–0.45 m between them: one steps in sideways along the table).
+fn serves(server: Category, served: Category) -> Option<f32> {
     use Category::*;
+    let seat = matches!(served, Sofa | Armchair | LoungeChair | ChaiseLongueSofa | LShapedSofa | LazySofa | LoveseatSofa | MultiSeatSofa);
     match served {
-        Nightstand => matches!(server, DoubleBed | SingleBed | KidsBed),
-        Desk | DressingTable | Table | DiningTable | CoffeeTable | ConsoleTable => is_light_seat(server),
-        _ => false,
+        Nightstand if matches!(server, DoubleBed | SingleBed | KidsBed) => Some(SERVES),
+        Desk | DressingTable | Table | DiningTable | CoffeeTable | ConsoleTable if is_light_seat(server) => Some(SERVES),
+        _ if seat && matches!(server, CoffeeTable | Table | RoundEndTable) => Some(WALKWAY),
+        _ => None,
     }
 }
 
@@ -243,11 +247,31 @@ impl Walkways {
         }
     }
 
+    /// Whether a person can stand on cell `k`: a walkway's half-width clear around it, reached
+    /// from a door (when there is one).
+    fn is_walkable(&self, k: usize) -> bool {
+        self.inside[k] && self.clearance[k] >= HALF && (self.doors == 0 || self.best[k] >= HALF)
+    }
+
     /// The share of the floor a person can stand on (reached from a door, when there is one).
     pub fn walkable(&self) -> f32 {
         let inside = self.inside.iter().filter(|&&x| x).count();
-        let free = (0..self.inside.len()).filter(|&k| self.inside[k] && self.clearance[k] >= HALF && (self.doors == 0 || self.best[k] >= HALF)).count();
+        let free = (0..self.inside.len()).filter(|&k| self.is_walkable(k)).count();
         if inside == 0 { 0.0 } else { free as f32 / inside as f32 }
+    }
+
+    /// The floor a person can stand on (the cells [`Walkways::walkable`] counts) as
+    /// rectangles `[lo, hi]` on `(x, z)`: each a run of such cells along x in one grid row.
+    pub fn walkable_rects(&self) -> impl Iterator<Item = [[f32; 2]; 2]> + '_ {
+        (0..self.nz).flat_map(move |j| {
+            let row = j * self.nx;
+            let starts = (0..self.nx).filter(move |&i| self.is_walkable(row + i) && (i == 0 || !self.is_walkable(row + i - 1)));
+            starts.map(move |i0| {
+                let i1 = (i0..self.nx).find(|&i| !self.is_walkable(row + i)).unwrap_or(self.nx);
+                let (x0, z0) = (self.origin[0] + i0 as f32 * self.step, self.origin[1] + j as f32 * self.step);
+                [[x0, z0], [self.origin[0] + i1 as f32 * self.step, z0 + self.step]]
+            })
+        })
     }
 
     /// The cells from which object `i` is used: a band just over half a walkway out from each
@@ -279,10 +303,8 @@ impl Walkways {
         if direct.is_ok() {
             return direct;
         }
-        let served = (0..scene.objects.len())
-            .filter(|&j| j != i && serves(scene.objects[j].category, c))
-            .filter(|&j| gap(scene, Obstacle::Piece(i), Obstacle::Piece(j)).is_some_and(|g| g <= SERVES))
-            .find_map(|j| self.reach_sides(scene, j).ok());
+        let near = |j: usize| serves(scene.objects[j].category, c).zip(gap(scene, Obstacle::Piece(i), Obstacle::Piece(j))).is_some_and(|(max, g)| g <= max);
+        let served = (0..scene.objects.len()).filter(|&j| j != i && near(j)).find_map(|j| self.reach_sides(scene, j).ok());
         served.map_or(direct, Ok)
     }
 
