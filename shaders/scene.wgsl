@@ -127,7 +127,8 @@ fn apply_object_effects(c: vec3<f32>, n: vec3<f32>, world: vec3<f32>) -> vec3<f3
 @fragment
 fn fs_mesh(in: VOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     if (frame.style.x > 0.5) {
-        return vec4<f32>(obj.flat_color.rgb, 1.0);
+        // Alpha 1 but for a door or window faded with its cut-away wall.
+        return vec4<f32>(obj.flat_color.rgb, obj.flat_color.a);
     }
     var albedo = mat.diffuse.rgb;
     var alpha = mat.diffuse.a;

@@ -56,9 +56,6 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-        /// The findings as JSON (docs/FORMATS.md, "Usable rooms").
-        #[arg(long)]
-        json: bool,
     /// Print the scene graph (the spatial relations between objects).
     #[command(after_help = "Example:\n  editroom graph assets/scenes/bedroom.room.json --json")]
     Graph {
@@ -255,6 +252,12 @@ enum Command {
         /// Use only the bundled catalog (no system or user furniture libraries).
         #[arg(long)]
         bundled_only: bool,
+        /// Tint the floor reached from a door and outline the pieces no walkway reaches.
+        #[arg(long)]
+        walkways: bool,
+        /// Leave out the doors' swing arcs on the floor.
+        #[arg(long)]
+        no_door_arcs: bool,
     },
     /// Take one room of a Sweet Home 3D home (.sh3d) as a scene: its floor, wall height and the
     /// pieces standing on it (docs/FORMATS.md, "Sweet Home 3D homes").
@@ -495,9 +498,10 @@ fn main() -> ExitCode {
         }
         Some(Command::Features { minilm, out_dir }) => features(minilm.as_deref(), out_dir),
         #[cfg(feature = "gui")]
-        Some(Command::Render { scene, out, width, height, view, style, msaa, bundled_only }) => {
+        Some(Command::Render { scene, out, width, height, view, style, msaa, bundled_only, walkways, no_door_arcs }) => {
             let catalog = if bundled_only { editroom::catalog::Catalog::bundled() } else { editroom::catalog::Catalog::standard() };
-            editroom::atomic_file::refuse_input_as_output(&out, &[&scene]).map_err(anyhow::Error::from).and_then(|()| editroom::render::offscreen::render_scene_file(&scene, &out, width, height, view, style, msaa, &catalog).map(|s| println!("{s}")))
+            let options = editroom::render::RenderOptions { style, walkways, door_arcs: !no_door_arcs, ..Default::default() };
+            editroom::atomic_file::refuse_input_as_output(&out, &[&scene]).map_err(anyhow::Error::from).and_then(|()| editroom::render::offscreen::render_scene_file(&scene, &out, width, height, view, options, msaa, &catalog).map(|s| println!("{s}")))
         }
         #[cfg(feature = "gui")]
         Some(Command::Open { file }) => editroom::app::run_file(&file),
@@ -618,10 +622,10 @@ struct EditFiles<'a> {
     yes: bool,
 }
 
-    editroom::atomic_file::refuse_input_as_output(out, &[home])?;
 /// `editroom import`: one room of a home as a scene file.
 fn import_home(home: &std::path::Path, out: &std::path::Path, room: Option<String>, room_type: Option<scene::RoomType>) -> anyhow::Result<()> {
     use editroom::interchange::sh3d;
+    editroom::atomic_file::refuse_input_as_output(out, &[home])?;
     editroom::atomic_file::check_writable(out).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
     let catalog = editroom::catalog::Catalog::bundled();
     let file = sh3d::open(home, catalog.limits())?;
@@ -630,14 +634,14 @@ fn import_home(home: &std::path::Path, out: &std::path::Path, room: Option<Strin
     println!("{}\nwrote {}", imported.summary(&file.home), out.display());
     Ok(())
 }
-    editroom::atomic_file::refuse_input_as_output(out, &std::iter::once(path).chain(base).collect::<Vec<_>>())?;
 
 /// `editroom export`: a scene into its home (`sh3d`) or as a glTF scene (`glb`).
 fn export_scene(path: &std::path::Path, format: ExportFormat, base: Option<&std::path::Path>, room: Option<&str>, out: &std::path::Path) -> anyhow::Result<()> {
+    editroom::atomic_file::refuse_input_as_output(out, &std::iter::once(path).chain(base).collect::<Vec<_>>())?;
     editroom::atomic_file::check_writable(out).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
+    use editroom::interchange::sh3d_export;
     let s = scene::load(path)?;
     let catalog = editroom::catalog::Catalog::standard();
-    use editroom::interchange::sh3d_export;
     match format {
         ExportFormat::Sh3d => {
             let report = match base {
@@ -657,12 +661,12 @@ fn export_scene(path: &std::path::Path, format: ExportFormat, base: Option<&std:
     }
     Ok(())
 }
-    if let Some((_, out)) = &export {
-        editroom::atomic_file::refuse_input_as_output(out, &[path])?;
-    }
 
 /// `editroom history`: the tree as text or JSON, or one node's scene written to a file.
 fn history(path: &std::path::Path, json: bool, export: Option<(usize, PathBuf)>) -> anyhow::Result<()> {
+    if let Some((_, out)) = &export {
+        editroom::atomic_file::refuse_input_as_output(out, &[path])?;
+    }
     let p = editroom::project::Project::load(path)?;
     if let Some((node, out)) = export {
         let n = p.tree.node(node).ok_or_else(|| anyhow::anyhow!("no node {node}: the project has nodes 0 to {}", p.tree.len() - 1))?;
@@ -711,10 +715,10 @@ fn edit(
     planner: &str,
     models: &std::path::Path,
 ) -> anyhow::Result<bool> {
-        editroom::atomic_file::refuse_input_as_output(p, &std::iter::once(scene_path).chain(ops_file).collect::<Vec<_>>())?;
     let s = scene::load(scene_path)?;
     // Every output is checked before anything is computed or written.
     for p in std::iter::once(files.out).chain(files.report) {
+        editroom::atomic_file::refuse_input_as_output(p, &std::iter::once(scene_path).chain(ops_file).collect::<Vec<_>>())?;
         editroom::atomic_file::check_writable(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
     }
     if let Some(dir) = files.trace

@@ -267,3 +267,71 @@ fn a_door_in_a_wall_becomes_an_opening_of_each_room_it_joins() {
         assert!(!im.not_imported.iter().any(|(n, _)| n == "Door"));
     }
 }
+
+/// Doors and windows in the glTF export: a node per opening named by its id, the door mesh
+/// written once for both doors, each frame in its hole, the walls holed behind it; the
+/// object boxes read back exactly as before (docs/FORMATS.md, "glTF scenes").
+#[test]
+fn glb_export_has_the_openings_in_holes_in_the_walls() {
+    use editroom::scene::{Opening, OpeningKind};
+    let mut scene = editroom::scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bedroom.room.json")).unwrap();
+    // A second door, on the front wall (z = 1.8, from x = 2.2 toward −2.2).
+    let door2 = Opening { id: "door-2".into(), offset: 1.0, wall: 2, ..scene.room.opening("door-1").unwrap().clone() };
+    scene.room.openings.push(door2);
+    let (bytes, report) = glb::to_glb(&scene, &Catalog::standard()).unwrap();
+    assert_eq!((report.objects, report.openings), (scene.objects.len(), 3));
+    assert_eq!(glb::read_boxes(&bytes).unwrap().len(), scene.objects.len(), "opening nodes are not object boxes");
+    let gltf = gltf::Gltf::from_slice(&bytes).unwrap();
+    let raw: serde_json::Value = serde_json::from_slice(&gltf::Glb::from_slice(&bytes).unwrap().json).unwrap();
+    let node = |id: &str| gltf.document.nodes().find(|n| raw["nodes"][n.index()]["name"] == id).unwrap_or_else(|| panic!("no node {id}"));
+    let mesh_name = |id: &str| raw["meshes"][node(id).mesh().unwrap().index()]["name"].as_str().unwrap().to_string();
+    assert_eq!(node("door-1").mesh().unwrap().index(), node("door-2").mesh().unwrap().index(), "the doors share one mesh");
+    assert_eq!((mesh_name("door-1"), mesh_name("window-1")), ("opening-door".to_string(), "opening-window".to_string()));
+    let names: Vec<&str> = raw["meshes"].as_array().unwrap().iter().filter_map(|m| m["name"].as_str()).collect();
+    assert_eq!(names.iter().filter(|n| n.starts_with("opening-")).count(), 2, "{names:?}");
+    for o in &scene.room.openings {
+        let extras = &raw["nodes"][node(&o.id).index()]["extras"];
+        assert_eq!(serde_json::from_value::<Opening>(extras["opening"].clone()).unwrap(), *o);
+        assert!(extras.get("category").is_none());
+    }
+    let kept: Vec<Opening> = serde_json::from_value(raw["scenes"][0]["extras"]["room"]["openings"].clone()).unwrap();
+    assert_eq!(kept, scene.room.openings);
+    // door-1 is on wall 3 (x = −2.2), centred at z = −0.9: the frame fills its hole, centred
+    // in the 10 cm wall outside the floor.
+    let (t, _, s) = node("door-1").transform().decomposed();
+    let want = ([-2.25, 2.05 / 2.0, -0.9], [0.8, 2.05, 0.1]);
+    assert!((0..3).all(|k| (t[k] - want.0[k]).abs() < 1e-4 && (s[k] - want.1[k]).abs() < 1e-4), "{t:?} {s:?}");
+    assert_eq!(scene.room.opening("window-1").unwrap().kind, OpeningKind::Window);
+    // The walls have a hole there: no wall triangle crosses the line through the door's middle.
+    let walls = node("walls").mesh().unwrap();
+    let blob = gltf::Glb::from_slice(&bytes).unwrap().bin.unwrap().into_owned();
+    let mut tris = Vec::new();
+    for p in walls.primitives() {
+        let r = p.reader(|_| Some(&blob));
+        let pos: Vec<[f32; 3]> = r.read_positions().unwrap().collect();
+        let idx: Vec<u32> = r.read_indices().unwrap().into_u32().collect();
+        tris.extend(idx.chunks_exact(3).map(|c| [pos[c[0] as usize], pos[c[1] as usize], pos[c[2] as usize]]));
+    }
+    let crosses = |y: f32, z: f32| tris.iter().any(|t| segment_crosses_triangle([-2.0, y, z], [-2.5, y, z], t));
+    assert!(!crosses(1.0, -0.9), "the exported wall has no hole for the door");
+    assert!(crosses(2.5, -0.9) && crosses(1.0, 0.5), "the wall above and beside the door is missing");
+}
+
+/// Whether the segment `p → q` crosses the triangle `t` (Möller–Trumbore).
+fn segment_crosses_triangle(p: [f32; 3], q: [f32; 3], t: &[[f32; 3]; 3]) -> bool {
+    let sub = |a: [f32; 3], b: [f32; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let cross = |a: [f32; 3], b: [f32; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let dot = |a: [f32; 3], b: [f32; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let (d, e1, e2) = (sub(q, p), sub(t[1], t[0]), sub(t[2], t[0]));
+    let h = cross(d, e2);
+    let det = dot(e1, h);
+    if det.abs() < 1e-9 {
+        return false;
+    }
+    let s = sub(p, t[0]);
+    let u = dot(s, h) / det;
+    let qv = cross(s, e1);
+    let v = dot(d, qv) / det;
+    let w = dot(e2, qv) / det;
+    (0.0..=1.0).contains(&u) && v >= 0.0 && u + v <= 1.0 && (0.0..=1.0).contains(&w)
+}

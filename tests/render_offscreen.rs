@@ -150,3 +150,163 @@ fn an_l_shaped_room_is_drawn_with_its_notch() {
     let wall = (0..=28).map(|k| at([2.4, 0.0, 0.3 + k as f32 * 0.05])).any(|c| !close(c, floor, 12) && !close(c, outside, 12));
     assert!(wall, "no wall between the floor and the notch");
 }
+
+/// Doors, windows and the walkway map on real pixels, rendered in-process (lavapipe).
+mod openings {
+    use super::*;
+    use editroom::render::offscreen::Offscreen;
+    use editroom::render::openings::swept;
+    use editroom::render::walkway_map::WalkwayMap;
+    use editroom::render::{FrameInput, RenderOptions, Style};
+    use editroom::scene::{Category, Opening, OpeningKind, Room, RoomType};
+
+    const W: u32 = 640;
+    const H: u32 = 480;
+
+    fn draw(off: &mut Offscreen, s: &Scene, cam: OrbitCamera, options: RenderOptions) -> image::RgbImage {
+        let mut input = FrameInput::new(s.clone(), cam);
+        input.options = options;
+        let img = off.render(&input, &Catalog::bundled(), W, H).expect("render");
+        image::DynamicImage::ImageRgba8(img).to_rgb8()
+    }
+
+    fn at(img: &image::RgbImage, cam: &OrbitCamera, p: [f32; 3]) -> [u8; 3] {
+        let px = cam.project(p, W as f32, H as f32).expect("in front of the camera");
+        assert!(px[0] >= 0.0 && px[0] < W as f32 && px[1] >= 0.0 && px[1] < H as f32, "{p:?} is off the picture at {px:?}");
+        img.get_pixel(px[0] as u32, px[1] as u32).0
+    }
+
+    /// Standing in the room `distance` metres from the point `look_at` on a wall across x
+    /// (at +x or at −x), looking straight at it.
+    fn facing_wall(look_at: [f32; 3], toward_plus_x: bool, distance: f32) -> OrbitCamera {
+        let yaw = if toward_plus_x { -std::f32::consts::FRAC_PI_2 } else { std::f32::consts::FRAC_PI_2 };
+        OrbitCamera { target: look_at, yaw, pitch: 0.0, distance, fov_y: 50f32.to_radians() }
+    }
+
+    fn without_openings(s: &Scene) -> Scene {
+        let mut s = s.clone();
+        s.room.openings.clear();
+        s
+    }
+
+    /// Points of an opening's face toward the room at fractions `(along, up)` of its width
+    /// and height, just inside the wall's inner face.
+    fn on_opening(s: &Scene, o: &Opening, along: f32, up: f32) -> [f32; 3] {
+        let span = o.span(&s.room.floor_polygon()).unwrap();
+        let t = along * o.width;
+        [span.start[0] + span.along[0] * t, o.sill + up * o.height, span.start[1] + span.along[1] * t]
+    }
+
+    /// The bedroom's window (wall 1, x = 2.2) seen from inside: where the wall was, the glass
+    /// shows the dark outside tinted blue; the wall under the sill and above the head is wall.
+    #[test]
+    fn a_window_is_a_hole_with_glass_in_the_wall() {
+        let s = scene::load(&scene_path("bedroom")).unwrap();
+        let window = s.room.opening("window-1").unwrap().clone();
+        let mut off = Offscreen::new(1).expect("a GPU adapter (lavapipe)");
+        let cam = facing_wall(on_opening(&s, &window, 0.5, 0.5), true, 2.6);
+        let opts = RenderOptions::default();
+        let (with, wall) = (draw(&mut off, &s, cam, opts), draw(&mut off, &without_openings(&s), cam, opts));
+        // Beside the glazing bar, in both panes.
+        for along in [0.25, 0.75] {
+            for up in [0.3, 0.7] {
+                let p = on_opening(&s, &window, along, up);
+                let (glass, plain) = (at(&with, &cam, p), at(&wall, &cam, p));
+                let lum = |c: [u8; 3]| c.iter().map(|&v| v as i32).sum::<i32>();
+                assert!(lum(glass) + 120 < lum(plain), "({along}, {up}): {glass:?} is not darker than the wall {plain:?}");
+                assert!(glass[2] as i32 - glass[0] as i32 > 20, "({along}, {up}): {glass:?} shows no blue glass (the bare outside is grey)");
+            }
+        }
+        // Under the sill and over the head the wall stands, as without the window.
+        for up in [-0.25, 1.12] {
+            let p = on_opening(&s, &window, 0.3, up);
+            assert!(close(at(&with, &cam, p), at(&wall, &cam, p), 6), "at {up} of the window's height the wall is missing");
+        }
+    }
+
+    /// The bedroom's door (wall 3, x = −2.2) seen from inside, over the emptied room: its
+    /// wooden leaf stands where the wall was, and the wall above it is unchanged.
+    #[test]
+    fn a_door_stands_in_its_hole() {
+        let mut s = scene::load(&scene_path("bedroom")).unwrap();
+        s.objects.clear();
+        let door = s.room.opening("door-1").unwrap().clone();
+        let mut off = Offscreen::new(1).expect("a GPU adapter (lavapipe)");
+        let cam = facing_wall(on_opening(&s, &door, 0.5, 0.55), false, 3.0);
+        let opts = RenderOptions { door_arcs: false, ..Default::default() };
+        let (with, wall) = (draw(&mut off, &s, cam, opts), draw(&mut off, &without_openings(&s), cam, opts));
+        for (along, up) in [(0.3, 0.3), (0.5, 0.7), (0.6, 0.2)] {
+            let p = on_opening(&s, &door, along, up);
+            let (leaf, plain) = (at(&with, &cam, p), at(&wall, &cam, p));
+            assert!(!close(leaf, plain, 12), "({along}, {up}): the door looks like the wall ({leaf:?})");
+            assert!(leaf[0] as i32 - leaf[2] as i32 > 25, "({along}, {up}): {leaf:?} is not the wooden leaf (the wall is {plain:?})");
+        }
+        let above = on_opening(&s, &door, 0.5, 1.15);
+        assert!(close(at(&with, &cam, above), at(&wall, &cam, above), 6), "the wall over the door changed");
+    }
+
+    /// In the top view the door's swing arc is drawn on the floor with `door_arcs`, not without.
+    #[test]
+    fn the_door_arc_is_drawn_on_the_floor_when_asked() {
+        let s = scene::load(&scene_path("bedroom")).unwrap();
+        let mut off = Offscreen::new(1).expect("a GPU adapter (lavapipe)");
+        let cam = OrbitCamera::preset(&s, ViewPreset::Top, W as f32 / H as f32);
+        let on = draw(&mut off, &s, cam, RenderOptions { style: Style::Flat, door_arcs: true, ..Default::default() });
+        let off_ = draw(&mut off, &s, cam, RenderOptions { style: Style::Flat, door_arcs: false, ..Default::default() });
+        let arc = swept(s.room.opening("door-1").unwrap(), &s.room.floor_polygon()).unwrap();
+        let marked = arc.arc.iter().filter(|p| {
+            let q = [p[0], 0.0, p[1]];
+            let (a, b) = (at(&on, &cam, q), at(&off_, &cam, q));
+            !close(a, b, 20) && a[2] > a[0] + 30
+        });
+        let n = marked.count();
+        assert!(n * 10 >= arc.arc.len() * 7, "only {n} of {} arc points are drawn", arc.arc.len());
+        assert!(arc.arc.iter().all(|p| (p[0] + 2.2).abs() <= 0.81), "the arc sweeps into the room from the left wall");
+        assert!(arc.arc.iter().all(|p| close(at(&on, &cam, [p[0] + 0.9, 0.0, p[1]]), at(&off_, &cam, [p[0] + 0.9, 0.0, p[1]]), 3)), "floor away from the arc changed");
+    }
+
+    /// The walkway map tints exactly the walkable floor (the judge's cells) and outlines the
+    /// piece no walkway reaches.
+    #[test]
+    fn the_walkway_map_tints_the_free_floor_and_outlines_the_unreachable_piece() {
+        let door = Opening { id: "door-1".into(), kind: OpeningKind::Door, wall: 0, offset: 2.0, width: 0.9, height: 2.05, sill: 0.0, swing: None, hinge: None };
+        let room = Room { openings: vec![door], ..Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 3.0) };
+        let piece = |id: &str, category, position, size| Object { id: id.into(), category, description: String::new(), asset: None, position, size, yaw: 180.0 };
+        // A cabinet across the room walls a wardrobe off from the door.
+        let objects = vec![piece("cabinet-1", Category::Cabinet, [0.0, 0.4, 0.0], [4.0, 0.8, 0.4]), piece("wardrobe-1", Category::Wardrobe, [1.0, 1.0, 1.25], [1.0, 2.0, 0.5])];
+        let s = Scene { room, objects };
+        let map = WalkwayMap::of(&s);
+        assert_eq!(map.unreachable, ["wardrobe-1"]);
+        let mut off = Offscreen::new(1).expect("a GPU adapter (lavapipe)");
+        let cam = OrbitCamera::preset(&s, ViewPreset::Top, W as f32 / H as f32);
+        let opts = RenderOptions { door_arcs: false, shadows: false, ..Default::default() };
+        let plain = draw(&mut off, &s, cam, opts);
+        let tinted = draw(&mut off, &s, cam, RenderOptions { walkways: true, ..opts });
+        // On a 10 cm lattice over the floor: tinted (greener) exactly where the map is free.
+        let (mut free, mut not) = (0, 0);
+        for i in 0..40 {
+            for j in 0..30 {
+                let p = [-1.95 + i as f32 * 0.1, -1.45 + j as f32 * 0.1];
+                let (a, b) = (at(&tinted, &cam, [p[0], 0.0, p[1]]), at(&plain, &cam, [p[0], 0.0, p[1]]));
+                let greener = (a[1] as i32 - a[0] as i32) > (b[1] as i32 - b[0] as i32) + 15;
+                // Cells are 5 cm: points within a cell of the map's edge may go either way.
+                let near_edge = [[-0.06, 0.0], [0.06, 0.0], [0.0, -0.06], [0.0, 0.06]].iter().any(|d| map.is_free([p[0] + d[0], p[1] + d[1]]) != map.is_free(p));
+                if near_edge {
+                    continue;
+                }
+                if map.is_free(p) {
+                    assert!(greener, "free floor at {p:?} is not tinted: {a:?} vs {b:?}");
+                    free += 1;
+                } else {
+                    assert!(close(a, b, 4), "floor at {p:?} is not free but changed: {a:?} vs {b:?}");
+                    not += 1;
+                }
+            }
+        }
+        assert!(free > 100 && not > 100, "{free} free and {not} other points checked");
+        // The wardrobe's outline: magenta pixels appear with the map, none without.
+        let magenta = |img: &image::RgbImage| img.pixels().filter(|p| p.0[0] > 200 && p.0[2] > 180 && p.0[1] < 110).count();
+        assert_eq!(magenta(&plain), 0);
+        assert!(magenta(&tinted) > 100, "{} outline pixels", magenta(&tinted));
+    }
+}

@@ -67,7 +67,7 @@ pub fn render(off: &mut Offscreen, scene: &Scene, catalog: &Catalog) -> Result<e
     let mut camera = OrbitCamera::default();
     camera.set_preset(scene, ViewPreset::Top, w as f32 / h as f32);
     let mut input = FrameInput::new(scene.clone(), camera);
-    input.options = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: false };
+    input.options = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: false, door_arcs: true, walkways: false };
     let img = off.render(&input, catalog, w, h).map_err(|e| e.to_string())?;
     Ok(egui::ColorImage::from_rgba_unmultiplied([w as usize, h as usize], img.as_raw()))
 }

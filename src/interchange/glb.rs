@@ -1,7 +1,10 @@
 //! A room as one binary glTF 2.0 file (`.glb`) for Blender, game engines and web viewers: the
-//! floor and walls, every object's mesh (catalog, imported or stand-in) placed by a node named
-//! by its id, materials with their textures, y up, metres. Each object node's `extras` hold its
-//! category, description, asset and scene-graph relations; the scene's `extras` hold the room.
+//! floor and walls (holed for the doors and windows), every object's mesh (catalog, imported or
+//! stand-in) placed by a node named by its id, each door and window's frame in its hole by a
+//! node named by the opening's id, materials with their textures, y up, metres. Each object
+//! node's `extras` hold its category, description, asset and scene-graph relations, each
+//! opening node's the opening; the scene's `extras` hold the room (docs/FORMATS.md, "glTF
+//! scenes").
 //! [`read_boxes`] reads the object boxes back (the round trip the tests check).
 
 use std::collections::HashMap;
@@ -10,12 +13,14 @@ use std::path::Path;
 use serde_json::{Value, json};
 
 use crate::catalog::{Catalog, Material, Mesh, Vertex};
-use crate::scene::{Object, Scene};
+use crate::scene::{Object, Opening, OpeningKind, Scene};
 
 /// What the export wrote.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct GlbReport {
     pub objects: usize,
+    /// Door and window nodes.
+    pub openings: usize,
     pub meshes: usize,
     pub textures: usize,
     pub bytes: usize,
@@ -23,7 +28,7 @@ pub struct GlbReport {
 
 impl std::fmt::Display for GlbReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} objects, {} meshes, {} textures, {} KB", self.objects, self.meshes, self.textures, self.bytes.div_ceil(1024))
+        write!(f, "{} objects, {} doors and windows, {} meshes, {} textures, {} KB", self.objects, self.openings, self.meshes, self.textures, self.bytes.div_ceil(1024))
     }
 }
 
@@ -67,7 +72,10 @@ pub fn to_glb(scene: &Scene, catalog: &Catalog) -> std::io::Result<(Vec<u8>, Glb
         };
         nodes.push(object_node(o, mesh, relations[i].clone()));
     }
-    let room = json!({"type": scene.room.room_type, "size": scene.room.size, "floor": scene.room.floor_polygon()});
+    let openings = opening_nodes(&mut b, scene)?;
+    let opening_count = openings.len();
+    nodes.extend(openings);
+    let room = json!({"type": scene.room.room_type, "size": scene.room.size, "floor": scene.room.floor_polygon(), "openings": scene.room.openings});
     let doc = json!({
         "asset": {"version": "2.0", "generator": concat!("EditRoom ", env!("CARGO_PKG_VERSION"))},
         "scene": 0,
@@ -83,7 +91,7 @@ pub fn to_glb(scene: &Scene, catalog: &Catalog) -> std::io::Result<(Vec<u8>, Glb
         "buffers": [{"byteLength": b.bin.len()}],
     });
     let bytes = container(&doc, &b.bin);
-    let report = GlbReport { objects: scene.objects.len(), meshes: doc["meshes"].as_array().map_or(0, Vec::len), textures: doc["images"].as_array().map_or(0, Vec::len), bytes: bytes.len() };
+    let report = GlbReport { objects: scene.objects.len(), openings: opening_count, meshes: doc["meshes"].as_array().map_or(0, Vec::len), textures: doc["images"].as_array().map_or(0, Vec::len), bytes: bytes.len() };
     Ok((bytes, report))
 }
 
@@ -120,6 +128,41 @@ fn verify(bytes: &[u8], scene: &Scene) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// One node per door or window on an edge of the floor, named by its id: the kind's mesh
+/// (written once, shared) in its hole (`scene::shell::opening_placement`), the opening itself
+/// in its `extras` (no `category`, so [`read_boxes`] passes it by).
+fn opening_nodes(b: &mut Builder, scene: &Scene) -> std::io::Result<Vec<Value>> {
+    let floor = scene.room.floor_polygon();
+    let mut mesh_of: HashMap<OpeningKind, Option<usize>> = HashMap::new();
+    let mut nodes = Vec::new();
+    for o in &scene.room.openings {
+        let Some(p) = crate::scene::shell::opening_placement(o, &floor) else { continue };
+        let mesh = match mesh_of.get(&o.kind) {
+            Some(&m) => m,
+            None => {
+                let m = b.mesh(&format!("opening-{}", o.kind.name()), &crate::catalog::standin::opening_mesh(o.kind))?;
+                *mesh_of.entry(o.kind).or_insert(m)
+            }
+        };
+        nodes.push(opening_node(o, &p, mesh));
+    }
+    Ok(nodes)
+}
+
+fn opening_node(o: &Opening, p: &crate::scene::shell::Placement, mesh: Option<usize>) -> Value {
+    let mut node = json!({
+        "name": o.id,
+        "translation": p.translation,
+        "rotation": p.rotation().to_array(),
+        "scale": p.scale,
+        "extras": {"opening": o},
+    });
+    if let Some(m) = mesh {
+        node["mesh"] = json!(m);
+    }
+    node
 }
 
 fn object_node(o: &Object, mesh: Option<usize>, relations: Vec<Value>) -> Value {

@@ -49,3 +49,22 @@ pub fn front_arrow(m: &glam::Mat4, color: [f32; 4], out: &mut Vec<LineVertex>) {
         out.push(LineVertex { position: b, color });
     }
 }
+
+/// A flat band on the floor plane at height `y` from `a` to `b`, `half` metres each side of
+/// the segment, as two triangles (triangle-list vertices).
+pub fn band(a: [f32; 2], b: [f32; 2], half: f32, y: f32, color: [f32; 4], out: &mut Vec<LineVertex>) {
+    let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
+    let len = dx.hypot(dz);
+    if len < 1e-6 {
+        return;
+    }
+    let (nx, nz) = (-dz / len * half, dx / len * half);
+    let q = [[a[0] - nx, y, a[1] - nz], [b[0] - nx, y, b[1] - nz], [b[0] + nx, y, b[1] + nz], [a[0] + nx, y, a[1] + nz]];
+    out.extend([0, 1, 2, 0, 2, 3].map(|i| LineVertex { position: q[i], color }));
+}
+
+/// The axis-aligned rectangle `lo..hi` on the floor plane at height `y`, as two triangles.
+pub fn floor_rect(lo: [f32; 2], hi: [f32; 2], y: f32, color: [f32; 4], out: &mut Vec<LineVertex>) {
+    let q = [[lo[0], y, lo[1]], [hi[0], y, lo[1]], [hi[0], y, hi[1]], [lo[0], y, hi[1]]];
+    out.extend([0, 1, 2, 0, 2, 3].map(|i| LineVertex { position: q[i], color }));
+}

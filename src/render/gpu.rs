@@ -11,8 +11,11 @@ use wgpu::util::DeviceExt;
 
 use super::geometry::{self, LineVertex};
 use super::pick::object_matrix;
+use super::openings::{self, OpeningDraw};
+use super::walkway_map::WalkwayMap;
 use super::{FrameInput, Style, srgb_to_linear};
 use crate::catalog::{Catalog, Mesh, TextureImage, Vertex};
+use crate::scene::Scene;
 
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -20,6 +23,12 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub const SHADOW_SIZE: u32 = 1024;
 const MAX_AO: usize = 48;
 const BACKGROUND: wgpu::Color = wgpu::Color { r: 0.055, g: 0.06, b: 0.07, a: 1.0 };
+/// sRGB colours: the door arcs, the walkway tint, the outline of unreachable pieces.
+const ARC_COLOR: [f32; 4] = [0.16, 0.36, 0.78, 0.9];
+const WALKWAY_COLOR: [f32; 4] = [0.2, 0.85, 0.4, 0.38];
+const UNREACHABLE_COLOR: [f32; 4] = [0.95, 0.2, 0.85, 1.0];
+/// How opaque a door or window is in a cut-away wall (the wall itself: 0.13).
+const FADED_OPENING_ALPHA: f32 = 0.25;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -132,6 +141,8 @@ pub struct Renderer {
     ghost_pipe: wgpu::RenderPipeline,
     line_pipe: wgpu::RenderPipeline,
     overlay_line_pipe: wgpu::RenderPipeline,
+    /// Flat coloured triangles on the floor (door arcs, the walkway tint), depth-tested.
+    floor_mark_pipe: wgpu::RenderPipeline,
     meshes: HashMap<String, GpuMesh>,
     textures: HashMap<String, wgpu::TextureView>,
     cube: GpuMesh,
@@ -140,6 +151,10 @@ pub struct Renderer {
     walls: DynBuffer,
     lines: DynBuffer,
     overlay_lines: DynBuffer,
+    floor_marks: DynBuffer,
+    /// The walkway map of the last scene it was asked for (the judge is not re-run while
+    /// only the camera moves).
+    walkway_cache: Option<(Scene, WalkwayMap)>,
     target: Option<Target>,
     /// What the shadow map holds (a hash of room, placements and meshes): it does not depend
     /// on the camera, so orbiting re-uses it.
@@ -310,12 +325,12 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
-        let line_pipe_of = |label: &str, compare: wgpu::CompareFunction| {
+        let line_pipe_of = |label: &str, compare: wgpu::CompareFunction, topology: wgpu::PrimitiveTopology| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&line_layout),
                 vertex: wgpu::VertexState { module: &shader, entry_point: Some("vs_line"), compilation_options: Default::default(), buffers: std::slice::from_ref(&line_layout_v) },
-                primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+                primitive: wgpu::PrimitiveState { topology, ..Default::default() },
                 depth_stencil: Some(depth(false, compare)),
                 multisample: ms,
                 fragment: Some(wgpu::FragmentState {
@@ -328,8 +343,10 @@ impl Renderer {
                 cache: None,
             })
         };
-        let line_pipe = line_pipe_of("lines", wgpu::CompareFunction::LessEqual);
-        let overlay_line_pipe = line_pipe_of("overlay lines", wgpu::CompareFunction::Always);
+        let lines = wgpu::PrimitiveTopology::LineList;
+        let line_pipe = line_pipe_of("lines", wgpu::CompareFunction::LessEqual, lines);
+        let overlay_line_pipe = line_pipe_of("overlay lines", wgpu::CompareFunction::Always, lines);
+        let floor_mark_pipe = line_pipe_of("floor marks", wgpu::CompareFunction::LessEqual, wgpu::PrimitiveTopology::TriangleList);
 
         let white = Self::upload_texture_raw(&device, &queue, "white", 1, 1, &[255, 255, 255, 255]);
         let plain_material = Self::material_bind_group(&device, &mat_bgl, &white, &sampler, MatUniform { diffuse: [0.7, 0.7, 0.7, 1.0], specular: [0.05, 0.05, 0.05, 16.0], flags: [0.0; 4] });
@@ -350,6 +367,8 @@ impl Renderer {
             walls: DynBuffer::new(&device, "walls", vb, 16384),
             lines: DynBuffer::new(&device, "lines", vb, 16384),
             overlay_lines: DynBuffer::new(&device, "overlay lines", vb, 4096),
+            floor_marks: DynBuffer::new(&device, "floor marks", vb, 16384),
+            walkway_cache: None,
             device,
             queue,
             sample_count,
@@ -376,6 +395,7 @@ impl Renderer {
             ghost_pipe,
             line_pipe,
             overlay_line_pipe,
+            floor_mark_pipe,
             meshes: HashMap::new(),
             textures: HashMap::new(),
             cube,
@@ -497,6 +517,40 @@ impl Renderer {
         }
     }
 
+    /// Uploads the door or window mesh once (`catalog::standin::opening_mesh`).
+    fn ensure_opening_mesh(&mut self, kind: crate::scene::OpeningKind) -> String {
+        let key = openings::mesh_key(kind);
+        if !self.meshes.contains_key(&key) {
+            self.ensure_mesh(&key, &Arc::new(crate::catalog::standin::opening_mesh(kind)));
+        }
+        key
+    }
+
+    /// The walkway map of `scene`, computed again only when the scene changed.
+    fn walkway_map(&mut self, scene: &Scene) -> &WalkwayMap {
+        if !self.walkway_cache.as_ref().is_some_and(|(s, _)| s == scene) {
+            self.walkway_cache = Some((scene.clone(), WalkwayMap::of(scene)));
+        }
+        &self.walkway_cache.as_ref().expect("filled above").1
+    }
+
+    /// Draws the parts of mesh `key` that `keep` selects with the object slot at `offset`.
+    fn draw_parts(&self, pass: &mut wgpu::RenderPass<'_>, key: &str, offset: u32, keep: impl Fn(&GpuPart) -> bool, stats: &mut FrameStats) {
+        let g = &self.meshes[key];
+        if !g.parts.iter().any(&keep) {
+            return;
+        }
+        pass.set_bind_group(1, &self.obj_bg, &[offset]);
+        pass.set_vertex_buffer(0, g.vertices.slice(..));
+        pass.set_index_buffer(g.indices.slice(..), wgpu::IndexFormat::Uint32);
+        for p in g.parts.iter().filter(|p| keep(p)) {
+            pass.set_bind_group(2, &p.bind_group, &[]);
+            pass.draw_indexed(p.first..p.first + p.count, 0, 0..1);
+            stats.draw_calls += 1;
+            stats.triangles += p.count as usize / 3;
+        }
+    }
+
     fn ensure_target(&mut self, size: [u32; 2]) {
         if self.target.as_ref().is_some_and(|t| t.size == size) {
             return;
@@ -535,8 +589,10 @@ impl Renderer {
                 object_meshes.push(r.key);
             }
         }
+        let opening_draws = openings::opening_draws(&scene.room, eye);
+        let opening_keys: Vec<String> = opening_draws.iter().map(|d| self.ensure_opening_mesh(d.kind)).collect();
 
-        // Object slots: objects, floor, ground, solid walls, faded walls, ghosts.
+        // Object slots: objects, floor, ground, solid walls, faded walls, ghosts, openings.
         let mut slots: Vec<ObjUniform> = Vec::new();
         let ident = ObjUniform { model: mat4(Mat4::IDENTITY), normal_m: mat4(Mat4::IDENTITY), tint: [0.0; 4], flat_color: [1.0; 4], params: [0.0, 0.0, 1.0, 0.0] };
         for o in &scene.objects {
@@ -585,6 +641,8 @@ impl Renderer {
             let m = object_matrix(&o);
             slots.push(ObjUniform { model: mat4(m), normal_m: mat4(m.inverse().transpose()), tint: [0.0; 4], flat_color: linear(g.color), params: [0.0; 4] });
         }
+        let opening_base = slots.len();
+        slots.extend(opening_draws.iter().map(opening_slot));
         if slots.len() > self.obj_capacity {
             self.obj_capacity = slots.len().next_power_of_two();
             let (b, g) = Self::make_obj_buffer(&self.device, &self.obj_bgl, self.obj_capacity, self.obj_stride, std::mem::size_of::<ObjUniform>() as u64);
@@ -665,9 +723,21 @@ impl Renderer {
             let c = [g.color[0], g.color[1], g.color[2], (g.color[3] + 0.35).min(1.0)];
             geometry::box_edges(&object_matrix(&o), linear(c), &mut lines);
         }
-        for l in lines.iter_mut().chain(overlay.iter_mut()) {
+        let mut marks: Vec<LineVertex> = Vec::new();
+        if input.options.walkways {
+            let map = self.walkway_map(scene);
+            map.tint_triangles(WALKWAY_COLOR, &mut marks);
+            for o in map.unreachable.iter().filter_map(|id| scene.get(id)) {
+                geometry::box_edges(&object_matrix(o), UNREACHABLE_COLOR, &mut lines);
+            }
+        }
+        if input.options.door_arcs {
+            openings::door_arc_triangles(&scene.room, ARC_COLOR, &mut marks);
+        }
+        for l in lines.iter_mut().chain(overlay.iter_mut()).chain(marks.iter_mut()) {
             l.color = linear(l.color);
         }
+        self.floor_marks.write(&self.device, &self.queue, bytemuck::cast_slice(&marks));
         self.lines.write(&self.device, &self.queue, bytemuck::cast_slice(&lines));
         self.overlay_lines.write(&self.device, &self.queue, bytemuck::cast_slice(&overlay));
 
@@ -759,6 +829,10 @@ impl Renderer {
                 stats.triangles += p.count as usize / 3;
             }
         }
+        // Doors and windows in standing walls (the glass comes with the translucent parts).
+        for (i, key) in opening_keys.iter().enumerate().filter(|&(i, _)| !opening_draws[i].faded) {
+            self.draw_parts(&mut pass, key, off(opening_base + i), |p| !p.blend, &mut stats);
+        }
 
         // Walls: solid ones now, the faded ones between eye and room after everything opaque.
         pass.set_bind_group(2, &self.plain_material, &[]);
@@ -779,6 +853,14 @@ impl Renderer {
         pass.draw(0..6, 0..1);
         stats.draw_calls += 2;
 
+        // On the floor: the walkway tint, then the door arcs.
+        if !marks.is_empty() {
+            pass.set_pipeline(&self.floor_mark_pipe);
+            pass.set_vertex_buffer(0, self.floor_marks.buffer.slice(..));
+            pass.draw(0..marks.len() as u32, 0..1);
+            stats.draw_calls += 1;
+        }
+
 
         // Translucent furniture parts (glass).
         pass.set_pipeline(&self.mesh_blend_pipe);
@@ -795,6 +877,11 @@ impl Renderer {
                 pass.draw_indexed(p.first..p.first + p.count, 0, 0..1);
                 stats.draw_calls += 1;
             }
+        }
+        // Window glass, and the whole of each door and window in a cut-away wall.
+        for (i, key) in opening_keys.iter().enumerate() {
+            let faded = opening_draws[i].faded;
+            self.draw_parts(&mut pass, key, off(opening_base + i), |p| faded || p.blend, &mut stats);
         }
         pass.set_bind_group(2, &self.plain_material, &[]);
 
@@ -842,6 +929,14 @@ impl Renderer {
         self.meshes.clear();
         self.textures.clear();
     }
+}
+
+/// The object slot of a door or window: its placement, its flat colour, and in a cut-away wall
+/// the alpha that fades it with the wall.
+fn opening_slot(d: &OpeningDraw) -> ObjUniform {
+    let c = openings::flat_color(d.kind);
+    let alpha = if d.faded { FADED_OPENING_ALPHA } else { 1.0 };
+    ObjUniform { model: mat4(d.matrix), normal_m: mat4(d.matrix.inverse().transpose()), tint: [0.0; 4], flat_color: linear([c[0], c[1], c[2], alpha]), params: [0.0, 0.0, 1.0, 0.0] }
 }
 
 fn upload_texture_image(device: &wgpu::Device, queue: &wgpu::Queue, t: &TextureImage) -> wgpu::TextureView {

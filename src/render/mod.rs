@@ -7,7 +7,9 @@
 
 pub mod camera;
 pub mod geometry;
+pub mod openings;
 pub mod pick;
+pub mod walkway_map;
 
 #[cfg(feature = "gui")]
 pub mod callback;
@@ -56,11 +58,22 @@ pub struct RenderOptions {
     pub shadows: bool,
     /// Draw the front arrow of the selected object.
     pub arrows: bool,
+    /// Draw each swinging door's quarter-circle arc and open leaf on the floor (on by default).
+    #[serde(default = "on")]
+    pub door_arcs: bool,
+    /// The walkway map: tint the floor a person reaches from a door and outline the pieces no
+    /// walkway reaches (off by default).
+    #[serde(default)]
+    pub walkways: bool,
+}
+
+fn on() -> bool {
+    true
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        RenderOptions { style: Style::Shaded, grid: true, shadows: true, arrows: true }
+        RenderOptions { style: Style::Shaded, grid: true, shadows: true, arrows: true, door_arcs: true, walkways: false }
     }
 }
 

@@ -186,7 +186,7 @@ pub fn render_scene_file(
     width: u32,
     height: u32,
     view: super::ViewPreset,
-    style: super::Style,
+    options: super::RenderOptions,
     msaa: u32,
     catalog: &Catalog,
 ) -> anyhow::Result<String> {
@@ -198,7 +198,7 @@ pub fn render_scene_file(
     let scene = crate::scene::load(scene_path)?;
     let camera = super::OrbitCamera::preset(&scene, view, width as f32 / height as f32);
     let mut input = FrameInput::new(scene, camera);
-    input.options.style = style;
+    input.options = options;
     let issues = crate::report::SceneSummary::of(&input.scene);
     input.flagged = issues.collisions.iter().flat_map(|(a, b)| [a.clone(), b.clone()]).chain(issues.outside.iter().cloned()).collect();
     let mut off = Offscreen::new(msaa)?;
