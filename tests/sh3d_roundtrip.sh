@@ -29,6 +29,17 @@ for room in "$ROOT/assets/scenes/bedroom.room.json" "$ROOT/assets/scenes/living_
   "$BIN" export "$room" --format sh3d --out "$WORK/$name.sh3d" >/dev/null
   "$SH3D" read "$WORK/$name.sh3d" --load-models > "$WORK/$name.json"
   python3 "$COMPARE" scene "$room" "$WORK/$name.json"
+  # Its doors and windows: door-or-window pieces centred in the new walls (10 cm: 5 cm out).
+  python3 - "$room" > "$WORK/$name.box" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))["room"]
+pts = r.get("floor") or [[-r["size"][0] / 2, -r["size"][2] / 2], [r["size"][0] / 2, r["size"][2] / 2]]
+xs, zs = [p[0] * 100 for p in pts], [p[1] * 100 for p in pts]
+print(min(xs), min(zs), max(xs), max(zs))
+PY
+  # (the floor's bounding box centred on the origin: an exported room keeps its coordinates)
+  read -r x0 z0 x1 z1 < "$WORK/$name.box"
+  python3 "$COMPARE" openings "$room" "$WORK/$name.json" "$x0" "$z0" "$x1" "$z1" 6
 done
 
 echo "== 2. A home written by Sweet Home 3D, imported, edited, saved back"
@@ -39,6 +50,11 @@ echo "== 2. A home written by Sweet Home 3D, imported, edited, saved back"
 # pieces (not the flat TV and the plant).
 python3 "$COMPARE" imported "$WORK/bedroom.room.json" "$WORK/home.json" 605 5 995 345 4
 python3 "$COMPARE" imported "$WORK/living.room.json" "$WORK/home.json" 5 5 595 595 10
+# Their doors and windows, placed by Sweet Home 3D in its walls (10 cm thick), are the rooms'
+# openings: the bedroom's door in the partition and window in the north wall; the living
+# room's door, front door and double window.
+python3 "$COMPARE" openings "$WORK/bedroom.room.json" "$WORK/home.json" 605 5 995 345 6
+python3 "$COMPARE" openings "$WORK/living.room.json" "$WORK/home.json" 5 5 595 595 6
 cat > "$WORK/ops.json" <<'EOF'
 [{"op":"translate","target":"coffee_table-1","direction":"right","distance":0.3},
  {"op":"remove","target":"armchair-1"},

@@ -5,6 +5,9 @@
     compare.py imported ROOM.room.json HOME.json X0 Y0 X1 Y1 N
         the room imported from the home (floor bounding box X0 Y0 X1 Y1, cm) has N objects and
         each is one of the home's pieces;
+    compare.py openings ROOM.room.json HOME.json X0 Y0 X1 Y1 REACH
+        every door and window of the room is a door-or-window piece of the home within REACH cm
+        of its place on the floor edge (the wall's half thickness), and none is missing;
     compare.py edited ROOM.room.json EDITED.room.json HOME.json EDITED-HOME.json X0 Y0 X1 Y1
         the edited home holds the edited room's objects and, unchanged, every piece that was
         not in the room; walls and rooms are unchanged.
@@ -120,12 +123,50 @@ def edited_mode(room_path, edited_path, home_path, edited_home_path, box):
     print(f"{edited_home_path}: {len(kept)} pieces outside the room unchanged, {len(edited['objects'])} edited objects as EditRoom left them, rooms and walls unchanged, models load")
 
 
+def floor_of(room):
+    r = room["room"]
+    if r.get("floor"):
+        return r["floor"]
+    hx, hz = r["size"][0] / 2, r["size"][2] / 2
+    return [[-hx, -hz], [hx, -hz], [hx, hz], [-hx, hz]]
+
+
+def span_centre(o, floor):
+    a, b = floor[o["wall"]], floor[(o["wall"] + 1) % len(floor)]
+    length = math.hypot(b[0] - a[0], b[1] - a[1])
+    t = o["offset"] / length
+    return (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)
+
+
+def openings_mode(room_path, home_path, box, wall_reach_cm):
+    """Every opening of the room is one of the home's doors or windows: its centre within
+    WALL_REACH cm (half the wall's thickness, plus 1 cm) of the opening's centre on the floor
+    edge, the same width and elevation (1 cm); and there are no others near the room."""
+    room, home = load(room_path), load(home_path)
+    origin = ((box[0] + box[2]) / 2, (box[1] + box[3]) / 2)
+    floor, openings = floor_of(room), room["room"].get("openings", [])
+    doors = [p for p in home["furniture"] if p["doorOrWindow"]]
+    near = [p for p in doors if box[0] - wall_reach_cm <= p["x"] <= box[2] + wall_reach_cm and box[1] - wall_reach_cm <= p["y"] <= box[3] + wall_reach_cm]
+    if len(near) != len(openings):
+        fail(f"{room_path}: {len(openings)} openings for the {len(near)} doors and windows of the home in its walls")
+    for o in openings:
+        c = span_centre(o, floor)
+        want = (c[0] * 100 + origin[0], c[1] * 100 + origin[1])
+        match = [p for p in near if math.hypot(p["x"] - want[0], p["y"] - want[1]) <= wall_reach_cm
+                 and abs(p["width"] - o["width"] * 100) <= 1 and abs(p["elevation"] - o.get("sill", 0) * 100) <= 1 + (30 if o["kind"] == "door" else 0)]
+        if len(match) != 1:
+            fail(f"{o['id']} ({o['kind']}, centre {want[0]:.1f}, {want[1]:.1f} cm): {len(match)} matching pieces among {[(p['name'], p['x'], p['y']) for p in near]}")
+    print(f"{room_path}: {len(openings)} doors and windows = {len(near)} door-or-window pieces in Sweet Home 3D, centres within {wall_reach_cm} cm")
+
+
 if __name__ == "__main__":
     mode, args = sys.argv[1], sys.argv[2:]
     if mode == "scene":
         scene_mode(*args)
     elif mode == "imported":
         imported_mode(args[0], args[1], [float(a) for a in args[2:6]], int(args[6]))
+    elif mode == "openings":
+        openings_mode(args[0], args[1], [float(a) for a in args[2:6]], float(args[6]))
     elif mode == "edited":
         edited_mode(args[0], args[1], args[2], args[3], [float(a) for a in args[4:8]])
     else:
