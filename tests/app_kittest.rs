@@ -736,3 +736,135 @@ fn a_variant_picked_after_the_room_changed_keeps_the_change() {
     assert!(scene.get("stool-1").is_none(), "the stool deleted meanwhile stays deleted");
     assert_eq!(scene.objects.len(), before.objects.len());
 }
+
+/// Presses at `from`, drags by `by` in ten steps and releases (a drag, not a click).
+fn drag(h: &mut Harness<'_, EditRoomApp>, from: Pos2, by: egui::Vec2) {
+    h.event(Event::PointerMoved(from));
+    h.run_steps(1);
+    h.event(Event::PointerButton { pos: from, button: PointerButton::Primary, pressed: true, modifiers: Modifiers::NONE });
+    h.run_steps(1);
+    for k in 1..=10 {
+        h.event(Event::PointerMoved(from + by * (k as f32 / 10.0)));
+        h.run_steps(1);
+    }
+    h.event(Event::PointerButton { pos: from + by, button: PointerButton::Primary, pressed: false, modifiers: Modifiers::NONE });
+    h.run_steps(2);
+}
+
+fn door(h: &Harness<'_, EditRoomApp>) -> editroom::scene::Opening {
+    h.state().doc().scene().room.opening("door-1").expect("the bedroom has door-1").clone()
+}
+
+#[test]
+fn a_door_is_selected_from_the_list_and_by_a_click_edited_in_the_inspector_undone_and_a_window_added() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    h.get_by_label("door-1 (door, 0.80 m wide, wall 3)").click();
+    h.run_steps(2);
+    assert_eq!(h.state().view().selection(), Some("door-1"));
+    assert!(h.query_by_label("door in wall 3 (3.60 m long)").is_some(), "the inspector shows the door");
+
+    // A typed offset is one step, undone in one go.
+    let steps = h.state().doc().history().len();
+    h.get_by_label("offset").set_value_accesskit(2.2);
+    h.run_steps(2);
+    assert_eq!(door(&h).offset, 2.2);
+    assert_eq!((h.state().doc().history().len(), h.state().doc().history().undo_label()), (steps + 1, Some("move door-1")));
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert_eq!(door(&h).offset, 2.7);
+
+    // An offset off the wall is refused in the rule's words and changes nothing.
+    h.get_by_label("offset").set_value_accesskit(3.5);
+    h.run_steps(2);
+    assert!(h.state().status_line().starts_with("cannot: door-1 runs from 3.10 m to 3.90 m along wall 3"), "{}", h.state().status_line());
+    assert_eq!((door(&h).offset, h.state().doc().history().current_id()), (2.7, 0));
+
+    // Dragging the width previews; the release records one "resize" step.
+    let width = h.get_by_label("width").rect().center();
+    drag(&mut h, width, egui::vec2(20.0, 0.0));
+    // 1 cm a point, less the few points the drag needs to start.
+    assert!(door(&h).width > 0.9 && door(&h).width <= 1.001, "{}", door(&h).width);
+    assert!(!h.state().doc().previewing());
+    assert_eq!(h.state().doc().history().undo_label(), Some("resize door-1"));
+
+    // A click on the door in the 3D view selects it.
+    h.state().send(Command::Select(None));
+    h.run_steps(2);
+    let t = h.state().opening_click_targets();
+    let p = t.get("door-1").unwrap_or_else(|| panic!("no click target for door-1: {t:?}"));
+    let ppp = h.state().viewport().pixels_per_point;
+    let at = Pos2::new(p[0] / ppp, p[1] / ppp);
+    click(&mut h, at, Modifiers::NONE);
+    assert_eq!(h.state().view().selection(), Some("door-1"));
+
+    // Dragging it in the 3D view slides it along its wall (x = −2.2): 0.5 m toward the wall's
+    // start (+z) is 0.5 m less offset, one "move" step.
+    let cam = *h.state().view().camera();
+    let ray = h.state().viewport().ray_at(&cam, at).unwrap();
+    let on_wall = ray.at((-2.2 - ray.origin.x) / ray.dir.x);
+    let to = h.state().viewport().to_screen(&cam, [on_wall.x, on_wall.y, on_wall.z + 0.5]).unwrap();
+    drag(&mut h, at, to - at);
+    assert!((door(&h).offset - 2.2).abs() < 0.051, "{}", door(&h).offset);
+    assert_eq!(h.state().doc().history().undo_label(), Some("move door-1"));
+    // Delete removes the selected door as it does a piece; undo brings it back.
+    h.key_press(Key::Delete);
+    h.run_steps(2);
+    assert!(h.state().doc().scene().room.opening("door-1").is_none());
+    assert_eq!((h.state().view().selection(), h.state().doc().history().undo_label()), (None, Some("delete door-1")));
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert!((door(&h).offset - 2.2).abs() < 0.051);
+
+    // "Add window" adds one where nothing covers it, selected; undo takes it away.
+    h.get_by_label("Add window").click();
+    h.run_steps(2);
+    let room = &h.state().doc().scene().room;
+    assert_eq!((room.openings.len(), h.state().view().selection()), (3, Some("window-2")));
+    assert_eq!(h.state().doc().history().undo_label(), Some("add window-2"));
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert_eq!((h.state().doc().scene().room.openings.len(), h.state().view().selection()), (2, None));
+}
+
+#[test]
+fn the_problems_panel_lists_a_door_the_wardrobe_blocks_and_the_view_menu_toggles_the_walkway_map() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    assert_eq!(h.state().problems_panel().count(), 0, "{:?}", h.state().problems_panel().problems());
+    // The wardrobe moved by hand into door-1's zone (z −1.3 … −0.5 of the left wall, 0.9 m deep).
+    let w = h.state().doc().scene().get("wardrobe-1").unwrap().clone();
+    let position = [w.position[0], w.position[1], -0.9];
+    h.state().send(Command::Edit(editroom::app::edit::Edit::Place { id: w.id.clone(), position, size: w.size, yaw: w.yaw }));
+    h.run_steps(2);
+    assert!(h.state().problems_panel().count() >= 1);
+    assert!(!h.state().problems_panel().is_open());
+    // The status bar's count opens the panel; its entry selects the wardrobe.
+    h.get_by_label_contains("problem(s)").click();
+    // A new window takes a frame to size itself before it shows.
+    h.run_steps(3);
+    assert!(h.state().problems_panel().is_open());
+    h.get_by_label("door-1 blocked by wardrobe-1").click();
+    h.run_steps(2);
+    assert_eq!(h.state().view().selection(), Some("wardrobe-1"));
+    // Undo: the door is free again and the entry goes.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert!(h.query_by_label("door-1 blocked by wardrobe-1").is_none());
+    assert_eq!(h.state().problems_panel().count(), 0);
+
+    let before = h.state().view().render();
+    assert!(!before.walkways && before.door_arcs);
+    h.get_by_label("View").click();
+    h.run_steps(2);
+    h.get_by_label("Walkway map").click();
+    h.run_steps(2);
+    assert!(h.state().view().render().walkways);
+    if h.query_by_label("Door swing arcs").is_none() {
+        h.get_by_label("View").click();
+        h.run_steps(2);
+    }
+    h.get_by_label("Door swing arcs").click();
+    h.run_steps(2);
+    assert_eq!(h.state().view().render(), editroom::render::RenderOptions { walkways: true, door_arcs: false, ..before });
+}

@@ -66,6 +66,8 @@ pub enum Command {
     Highlight(Option<String>),
     /// Opens the settings window.
     ShowSettings,
+    /// Opens the Problems panel.
+    ShowProblems,
     /// New settings: stored, and applied to the planner, the editor and snapping.
     ApplySettings(Box<super::settings::Settings>),
     /// A line for the status bar.

@@ -1,8 +1,10 @@
 //! Manual edits as data: the UI builds an [`Edit`], [`apply`] turns the current scene into the
-//! next one (checked like a loaded file), and the app commits it to the history. Pure.
+//! next one (checked like a loaded file), and the app commits it to the history. Pure. Doors
+//! and windows are edited by [`super::opening_edit`].
 
+use super::opening_edit;
 use crate::scene::collision::{collides, inside_room};
-use crate::scene::{Category, Object, Scene, io};
+use crate::scene::{Category, Object, Opening, OpeningKind, Scene, io};
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Edit {
@@ -10,10 +12,15 @@ pub enum Edit {
     Place { id: String, position: [f32; 3], size: [f32; 3], yaw: f32 },
     Describe { id: String, description: String },
     Recategorize { id: String, category: Category },
+    /// Delete an object, or a door or window.
     Delete { id: String },
     Duplicate { id: String },
     /// Add a catalog item near `near` (`[x, z]`), on a free spot when one exists.
     Add { category: Category, description: String, size: [f32; 3], asset: Option<String>, near: [f32; 2] },
+    /// Set a door's or window's wall, offset, size, sill, swing and hinge (found by its id).
+    SetOpening(Opening),
+    /// Add a door or a window where one fits best.
+    AddOpening(OpeningKind),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -25,13 +32,19 @@ pub struct Outcome {
 }
 
 fn find<'a>(scene: &'a Scene, id: &str) -> Result<(usize, &'a Object), String> {
-    scene.index_of(id).map(|i| (i, &scene.objects[i])).ok_or_else(|| format!("no object \"{id}\""))
+    scene.index_of(id).map(|i| (i, &scene.objects[i])).ok_or_else(|| match scene.room.opening(id) {
+        Some(o) => format!("{id} is a {}: its inspector moves and resizes it, and Add door / Add window add one", o.kind.name()),
+        None => format!("no object \"{id}\""),
+    })
 }
 
 /// Applies an edit; the result passes the same checks as a loaded scene file.
 pub fn apply(scene: &Scene, edit: &Edit) -> Result<Outcome, String> {
     let mut next = scene.clone();
     let outcome = match edit {
+        Edit::Delete { id } if scene.get(id).is_none() && scene.room.opening(id).is_some() => opening_edit::delete(scene, id)?,
+        Edit::SetOpening(o) => opening_edit::set(scene, o)?,
+        Edit::AddOpening(kind) => opening_edit::add(scene, *kind)?,
         Edit::Place { id, position, size, yaw } => {
             let (i, o) = find(scene, id)?;
             if !position.iter().chain(size.iter()).all(|v| v.is_finite()) || !yaw.is_finite() {

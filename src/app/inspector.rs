@@ -1,5 +1,6 @@
 //! The inspector: category, description, position, size and yaw of the selection, editable.
-//! Dragging a number previews; releasing (or typing a value) records one undo step.
+//! Dragging a number previews; releasing (or typing a value) records one undo step. A selected
+//! door or window has its own inspector ([`super::opening_inspector`]).
 
 use super::command::{Command, CommandSender};
 use super::document::Document;
@@ -16,8 +17,11 @@ pub struct Inspector {
 impl Inspector {
     pub fn ui(&mut self, ui: &mut egui::Ui, doc: &Document, view: &ViewState, catalog: &Catalog, tx: &CommandSender) {
         ui.heading("Inspector");
+        if let Some(o) = view.selected_opening(doc.scene()) {
+            return super::opening_inspector::ui(ui, doc, o, tx);
+        }
         let Some(o) = view.selected(doc.scene()).cloned() else {
-            ui.label("Click an object to select it.");
+            ui.label("Click an object, a door or a window to select it.");
             ui.add_space(6.0);
             ui.label(egui::RichText::new("Drag: move · Shift+drag: rotate · Ctrl+drag: scale\nDel: delete · Ctrl+D: duplicate · Ctrl+Z / Ctrl+Shift+Z\nT / F / I: top, front, iso view").small().weak());
             return;
@@ -137,6 +141,9 @@ impl Inspector {
         }
         if doc.issues().outside.contains(&o.id) {
             problems.push("leaves the room".into());
+        }
+        for d in crate::layout::doors_blocked_by(doc.scene(), o) {
+            problems.push(format!("blocks {d}"));
         }
         for p in problems {
             ui.colored_label(egui::Color32::from_rgb(230, 80, 60), p);

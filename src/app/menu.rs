@@ -1,4 +1,4 @@
-//! The menu bar: File, Edit and View. Every item sends a command.
+//! The menu bar: File, Edit and View (with the Problems panel). Every item sends a command.
 
 use std::path::PathBuf;
 
@@ -89,7 +89,14 @@ fn view_menu(ui: &mut egui::Ui, view: &ViewState, tx: &CommandSender) {
     ui.radio_value(&mut r.style, Style::Boxes, "Boxes  (B)");
     ui.checkbox(&mut r.grid, "Grid");
     ui.checkbox(&mut r.shadows, "Shadows");
+    ui.checkbox(&mut r.door_arcs, "Door swing arcs");
+    ui.checkbox(&mut r.walkways, "Walkway map");
     if r != view.render() {
         tx.send(Command::SetRenderOptions(r));
+    }
+    ui.separator();
+    if ui.button("Problems…").clicked() {
+        ui.close();
+        tx.send(Command::ShowProblems);
     }
 }

@@ -1,10 +1,10 @@
 //! The desktop app (eframe 0.37 on wgpu). The state is split in two: the [`document::Document`]
 //! (scene and history) and the [`view::ViewState`] (selection, camera, overlays); each panel
-//! (viewport, inspector, catalog, chat, timeline, status, menu) has its own small file and
-//! state. Data flows one way: a panel sends a [`command::Command`] (a manual [`edit::Edit`], or
-//! a chat command that [`edit_loop`] hands to the [`worker`], whose result comes back as a
-//! command) → the app handles the queue once per frame → new node of the project's [`crate::project::HistoryTree`] →
-//! renderer.
+//! (viewport, inspector, doors and windows, catalog, chat, timeline, problems, status, menu)
+//! has its own small file and state. Data flows one way: a panel sends a [`command::Command`]
+//! (a manual [`edit::Edit`], or a chat command that [`edit_loop`] hands to the [`worker`],
+//! whose result comes back as a command) → the app handles the queue once per frame → new
+//! node of the project's [`crate::project::HistoryTree`] → renderer.
 
 pub mod catalog_panel;
 pub mod chat;
@@ -17,6 +17,11 @@ pub mod history_panel;
 pub mod homes;
 pub mod inspector;
 pub mod menu;
+pub mod opening_edit;
+pub mod opening_inspector;
+pub mod opening_pick;
+pub mod openings_panel;
+pub mod problems_panel;
 pub mod recent;
 pub mod settings;
 pub mod settings_window;
@@ -73,6 +78,7 @@ pub struct EditRoomApp {
     /// The chat, the worker and the timeline.
     edits: edit_loop::EditLoop,
     history_panel: history_panel::HistoryPanel,
+    problems_panel: problems_panel::ProblemsPanel,
     settings: settings::Settings,
     settings_window: settings_window::SettingsWindow,
     /// What the left panel shows.
@@ -171,6 +177,7 @@ impl EditRoomApp {
             // still gets its frames at once.
             edits: edit_loop::EditLoop::new(Arc::new(move || ctx.request_repaint_after(WORKER_REDRAW)), planner, note),
             history_panel: history_panel::HistoryPanel::default(),
+            problems_panel: problems_panel::ProblemsPanel::default(),
             settings: settings::Settings::default(),
             settings_window: settings_window::SettingsWindow::default(),
             tab: Tab::Inspector,
@@ -228,6 +235,10 @@ impl EditRoomApp {
         &self.status_line
     }
 
+    pub fn problems_panel(&self) -> &problems_panel::ProblemsPanel {
+        &self.problems_panel
+    }
+
     /// Queues a command, as a panel would (handled at the end of the next frame).
     pub fn send(&self, c: Command) {
         self.tx.send(c);
@@ -236,6 +247,11 @@ impl EditRoomApp {
     /// For each object, a window pixel where a click selects it (tests, the status file).
     pub fn click_targets(&self) -> std::collections::BTreeMap<String, [f32; 2]> {
         status::click_targets(self.doc.scene(), self.view.camera(), &self.catalog, &self.viewport)
+    }
+
+    /// For each door and window in view, a window pixel where a click selects it (tests).
+    pub fn opening_click_targets(&self) -> std::collections::BTreeMap<String, [f32; 2]> {
+        status::opening_click_targets(self.doc.scene(), self.view.camera(), &self.catalog, &self.viewport)
     }
 
     /// Handles every queued command, in order; true when there were any.
@@ -272,6 +288,7 @@ impl EditRoomApp {
             Command::Quit => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
             Command::Status(s) => self.status_line = s,
             Command::ShowSettings => self.settings_window.show(&self.settings),
+            Command::ShowProblems => self.problems_panel.show(),
             Command::Rerun(id) => self.rerun(id),
             Command::ApplySettings(s) => self.apply_settings(*s, true),
             c => {
@@ -468,7 +485,7 @@ impl EditRoomApp {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     self.inspector.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx);
                     ui.separator();
-                    status::problems(ui, &self.doc, &self.tx);
+                    openings_panel::ui(ui, &self.doc, &self.view, &self.tx);
                 });
             }
             Tab::Catalog => self.catalog_panel.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx),
@@ -551,7 +568,12 @@ impl EditRoomApp {
 
     fn panels(&mut self, ui: &mut egui::Ui, triangles: usize) {
         egui::Panel::top("menu").show(ui, |ui| menu::menu_bar(ui, &self.doc, &self.view, self.recent.list(), &self.tx));
-        egui::Panel::bottom("status").show(ui, |ui| status::status_bar(ui, &self.doc, &self.view, &self.status_line, self.frame_ms, triangles));
+        self.problems_panel.update(&self.doc);
+        let problems = self.problems_panel.count();
+        egui::Panel::bottom("status").show(ui, |ui| {
+            let bar = status::Bar { line: &self.status_line, problems, frame_ms: self.frame_ms, triangles };
+            status::status_bar(ui, &self.doc, &self.view, &bar, &self.tx)
+        });
         egui::Panel::bottom("timeline").resizable(false).show(ui, |ui| self.edits.timeline.ui(ui));
         egui::Panel::left("tools").default_size(290.0).resizable(true).show(ui, |ui| self.tools(ui));
         let room = self.doc.scene().room.room_type;
@@ -581,6 +603,7 @@ impl eframe::App for EditRoomApp {
         self.recovery_dialog(&ctx);
         self.room_choice_dialog(&ctx);
         self.settings_window.ui(&ctx, &self.tx);
+        self.problems_panel.ui(&ctx, self.view.selection(), &self.tx);
         if self.handle_commands(&ctx) {
             // Show what the commands changed.
             ctx.request_repaint();

@@ -1,7 +1,7 @@
-//! The status bar, the problems list, and the machine-readable status file
+//! The status bar (with the Problems panel's count), and the machine-readable status file
 //! (`EDITROOM_STATUS_FILE`) that window tests read: selection, counts, the window pixel
-//! where each object can be clicked, and the editing loop's state (scene, job, chat, history,
-//! frame rates, focus).
+//! where each object can be clicked, and the editing loop's state (scene, job, chat,
+//! history, frame rates, focus). The app's tests also get a pixel for each door and window.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -16,18 +16,30 @@ use crate::catalog::Catalog;
 use crate::render::OrbitCamera;
 use crate::scene::Scene;
 
-/// The bottom line: the last thing the app said, the problems, counts and the selection.
-pub fn status_bar(ui: &mut egui::Ui, doc: &Document, view: &ViewState, line: &str, frame_ms: f32, triangles: usize) {
+/// What the status bar says besides the document and the view.
+pub struct Bar<'a> {
+    /// The last thing the app said.
+    pub line: &'a str,
+    /// The Problems panel's count.
+    pub problems: usize,
+    pub frame_ms: f32,
+    pub triangles: usize,
+}
+
+/// The bottom line: the last thing the app said, the problems (a click opens their panel),
+/// counts and the selection.
+pub fn status_bar(ui: &mut egui::Ui, doc: &Document, view: &ViewState, bar: &Bar<'_>, tx: &CommandSender) {
     ui.horizontal(|ui| {
-        ui.label(line);
+        ui.label(bar.line);
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-            ui.label(egui::RichText::new(format!("ui {:.1} ms · {} triangles", frame_ms, triangles)).small().weak());
+            ui.label(egui::RichText::new(format!("ui {:.1} ms · {} triangles", bar.frame_ms, bar.triangles)).small().weak());
             ui.separator();
-            let n = doc.issues().len();
-            if n > 0 {
-                ui.colored_label(egui::Color32::from_rgb(230, 80, 60), format!("{n} problem(s)"));
-            } else {
-                ui.label(egui::RichText::new("no collisions").small().weak());
+            let text = match bar.problems {
+                0 => egui::RichText::new("no problems").small().weak(),
+                n => egui::RichText::new(format!("{n} problem(s)")).color(egui::Color32::from_rgb(230, 80, 60)),
+            };
+            if ui.link(text).on_hover_text("Open the Problems panel").clicked() {
+                tx.send(Command::ShowProblems);
             }
             ui.separator();
             ui.label(format!("{} objects", doc.scene().objects.len()));
@@ -36,31 +48,6 @@ pub fn status_bar(ui: &mut egui::Ui, doc: &Document, view: &ViewState, line: &st
                 ui.label(egui::RichText::new(format!("selected: {s}")).monospace());
             }
         });
-    });
-}
-
-/// Lists collisions and objects outside the room; clicking one selects it.
-pub fn problems(ui: &mut egui::Ui, doc: &Document, tx: &CommandSender) {
-    let issues = doc.issues();
-    let n = issues.len();
-    egui::CollapsingHeader::new(format!("Problems ({n})")).default_open(true).show(ui, |ui| {
-        if n == 0 {
-            ui.label(egui::RichText::new("No overlaps; everything is inside the room.").small().weak());
-        }
-        let mut pick = None;
-        for (a, b) in &issues.collisions {
-            if ui.link(format!("{a} overlaps {b}")).clicked() {
-                pick = Some(a.clone());
-            }
-        }
-        for o in &issues.outside {
-            if ui.link(format!("{o} leaves the room")).clicked() {
-                pick = Some(o.clone());
-            }
-        }
-        if let Some(p) = pick {
-            tx.send(Command::Select(Some(p)));
-        }
     });
 }
 
@@ -224,6 +211,30 @@ pub fn click_targets(scene: &Scene, camera: &OrbitCamera, catalog: &Catalog, vie
                 out.insert(o.id.clone(), [s.x * ppp, s.y * ppp]);
                 break;
             }
+        }
+    }
+    out
+}
+
+/// For each door and window, a window pixel on it where a click selects it: points across
+/// its face, its centre first.
+pub fn opening_click_targets(scene: &Scene, camera: &OrbitCamera, catalog: &Catalog, viewport: &Viewport) -> BTreeMap<String, [f32; 2]> {
+    let mut out = BTreeMap::new();
+    let Some(rect) = viewport.rect else { return out };
+    let floor = scene.room.floor_polygon();
+    for o in &scene.room.openings {
+        let Some(c) = super::opening_pick::outline(o, &floor) else { continue };
+        let at = |u: f32, v: f32| {
+            let (lo, hi) = (glam::Vec3::from(c[0]).lerp(glam::Vec3::from(c[1]), u), glam::Vec3::from(c[3]).lerp(glam::Vec3::from(c[2]), u));
+            lo.lerp(hi, v)
+        };
+        let grid = [0.5f32, 0.3, 0.7, 0.15, 0.85];
+        let found = grid.iter().flat_map(|&v| grid.iter().map(move |&u| at(u, v))).find_map(|p| {
+            let s = viewport.to_screen(camera, p.to_array()).filter(|s| rect.shrink(2.0).contains(*s))?;
+            (viewport.selectable_at(scene, camera, catalog, s).as_deref() == Some(o.id.as_str())).then_some(s)
+        });
+        if let Some(s) = found {
+            out.insert(o.id.clone(), [s.x * viewport.pixels_per_point, s.y * viewport.pixels_per_point]);
         }
     }
     out

@@ -3,7 +3,7 @@
 //! saved with the scene or undone. Panels read it; commands change it.
 
 use crate::render::{OrbitCamera, RenderOptions};
-use crate::scene::{Object, Scene};
+use crate::scene::{Object, Opening, Scene};
 
 use super::timeline::Overlay;
 
@@ -41,6 +41,11 @@ impl ViewState {
     /// The selected object of `scene`.
     pub fn selected<'a>(&self, scene: &'a Scene) -> Option<&'a Object> {
         self.selection.as_deref().and_then(|id| scene.get(id))
+    }
+
+    /// The selected door or window of `scene`.
+    pub fn selected_opening<'a>(&self, scene: &'a Scene) -> Option<&'a Opening> {
+        self.selection.as_deref().and_then(|id| scene.room.opening(id))
     }
 
     pub fn camera(&self) -> &OrbitCamera {
@@ -94,14 +99,14 @@ impl ViewState {
         self.compare = c;
     }
 
-    /// Selects `id` if `scene` has it (else nothing).
+    /// Selects `id` if `scene` has it as an object, a door or a window (else nothing).
     pub(super) fn select(&mut self, id: Option<String>, scene: &Scene) {
-        self.selection = id.filter(|i| scene.get(i).is_some());
+        self.selection = id.filter(|i| selectable(scene, i));
     }
 
     /// Drops a selection the scene no longer has.
     pub(super) fn follow(&mut self, scene: &Scene) {
-        if self.selection.as_deref().is_some_and(|id| scene.get(id).is_none()) {
+        if self.selection.as_deref().is_some_and(|id| !selectable(scene, id)) {
             self.selection = None;
         }
     }
@@ -125,4 +130,9 @@ impl ViewState {
     pub(super) fn set_highlight(&mut self, id: Option<String>) {
         self.highlight = id;
     }
+}
+
+/// An object's, a door's or a window's id in `scene` (ids are unique across all three).
+fn selectable(scene: &Scene, id: &str) -> bool {
+    scene.get(id).is_some() || scene.room.opening(id).is_some()
 }

@@ -2,8 +2,10 @@
 //! pointer input into camera moves, selection and edits.
 //!
 //! * left-drag on empty space: orbit; right/middle-drag: pan; wheel: zoom
-//! * click: select (ray picking against meshes, then boxes); click on nothing: deselect
+//! * click: select (ray picking against meshes, then doors and windows, then boxes); click on
+//!   nothing: deselect
 //! * double-click: focus the camera on the object
+//! * left-drag a door or window: slide it along its wall
 //! * left-drag an object: move it on the floor; Shift+drag or the round handle: rotate;
 //!   Ctrl+drag or the square handle: scale. Snapping (10 cm, 15°, 5 % unless the settings say
 //!   otherwise) is on unless toggled;
@@ -17,7 +19,8 @@ use glam::Vec3;
 
 use super::command::{Command, CommandSender};
 use super::document::Document;
-use super::edit::wrap_degrees;
+use super::edit::{Edit, wrap_degrees};
+use super::opening_pick;
 use super::view::ViewState;
 use crate::catalog::Catalog;
 use crate::render::callback::SceneCallback;
@@ -34,6 +37,15 @@ enum DragKind {
     Move { offset: [f32; 2], plane_y: f32 },
     Rotate { start_angle: f32, start_yaw: f32 },
     Scale { start_dist: f32, start_size: [f32; 3], bottom: f32 },
+    /// A door or window along its wall; `grab`: its offset minus the wall point under the press.
+    Slide { grab: f32 },
+}
+
+/// What a click lands on: a piece (its pick hit) or a door or window (its index).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Target {
+    Object(Hit),
+    Opening(usize),
 }
 
 #[derive(Debug, Clone)]
@@ -114,6 +126,28 @@ impl Viewport {
         pick::pick(scene, &ray, &|o: &Object| Some(catalog.resolve_object(o).mesh))
     }
 
+    /// What a click at a screen position selects: a piece's mesh, else the nearer of a door or
+    /// window and a piece's box (the room's pieces stand in front of its far walls, and a
+    /// faded near wall does not hide what is behind it).
+    pub fn target_at(&self, scene: &Scene, camera: &OrbitCamera, catalog: &Catalog, pos: Pos2) -> Option<Target> {
+        let hit = self.pick_at(scene, camera, catalog, pos);
+        let hole = self.ray_at(camera, pos).and_then(|r| opening_pick::pick(scene, &r));
+        match (hit, hole) {
+            (Some(h), Some((k, t))) if !h.on_mesh && t < h.distance => Some(Target::Opening(k)),
+            (Some(h), _) => Some(Target::Object(h)),
+            (None, Some((k, _))) => Some(Target::Opening(k)),
+            (None, None) => None,
+        }
+    }
+
+    /// The id a click at a screen position selects.
+    pub fn selectable_at(&self, scene: &Scene, camera: &OrbitCamera, catalog: &Catalog, pos: Pos2) -> Option<String> {
+        self.target_at(scene, camera, catalog, pos).map(|t| match t {
+            Target::Object(h) => scene.objects[h.index].id.clone(),
+            Target::Opening(k) => scene.room.openings[k].id.clone(),
+        })
+    }
+
     fn handles(&self, f: &Frame<'_>, camera: &OrbitCamera) -> Vec<(Handle, Pos2)> {
         let Some(o) = f.view.selected(f.doc.scene()) else { return Vec::new() };
         let y = o.bottom().max(0.0) + 0.01;
@@ -174,7 +208,7 @@ impl Viewport {
             && let Some(id) = &drag.id
         {
             let what = match drag.kind {
-                DragKind::Move { .. } => "move",
+                DragKind::Move { .. } | DragKind::Slide { .. } => "move",
                 DragKind::Rotate { .. } => "rotate",
                 DragKind::Scale { .. } => "resize",
                 _ => "",
@@ -186,16 +220,22 @@ impl Viewport {
 
         if response.double_clicked() {
             if let Some(pos) = response.interact_pointer_pos()
-                && let Some(hit) = self.pick_at(f.doc.scene(), camera, f.catalog, pos)
+                && let Some(t) = self.target_at(f.doc.scene(), camera, f.catalog, pos)
             {
-                let o = &f.doc.scene().objects[hit.index];
-                f.tx.send(Command::Select(Some(o.id.clone())));
-                camera.focus(o, aspect);
+                let scene = f.doc.scene();
+                match t {
+                    Target::Object(hit) => {
+                        let o = &scene.objects[hit.index];
+                        f.tx.send(Command::Select(Some(o.id.clone())));
+                        camera.focus(o, aspect);
+                    }
+                    Target::Opening(k) => f.tx.send(Command::Select(Some(scene.room.openings[k].id.clone()))),
+                }
             }
         } else if response.clicked() {
             // A click on a handle (without dragging it) keeps the selection.
             if let Some(pos) = response.interact_pointer_pos().filter(|p| self.handle_at(f, camera, *p).is_none()) {
-                let id = self.pick_at(f.doc.scene(), camera, f.catalog, pos).map(|h| f.doc.scene().objects[h.index].id.clone());
+                let id = self.selectable_at(f.doc.scene(), camera, f.catalog, pos);
                 f.tx.send(Command::Status(match &id {
                     Some(i) => format!("selected {i}"),
                     None => "nothing selected".into(),
@@ -246,6 +286,7 @@ impl Viewport {
                 painter.text(at, egui::Align2::CENTER_CENTER, text, egui::FontId::proportional(18.0), Color32::WHITE);
             }
         }
+        self.draw_selected_opening(&painter, f, camera);
         let hover_handle = response.hover_pos().and_then(|p| self.handle_at(f, camera, p));
         for (h, p) in self.handles(f, camera) {
             let hot = hover_handle == Some(h);
@@ -267,14 +308,27 @@ impl Viewport {
         painter.text(rect.left_bottom() + Vec2::new(8.0, -8.0), egui::Align2::LEFT_BOTTOM, hint, egui::FontId::proportional(11.0), Color32::from_gray(170));
     }
 
+    /// The selected door or window, outlined on its wall.
+    fn draw_selected_opening(&self, painter: &egui::Painter, f: &Frame<'_>, camera: &OrbitCamera) {
+        let scene = f.doc.scene();
+        let Some(o) = f.view.selected_opening(scene) else { return };
+        let Some(corners) = opening_pick::outline(o, &scene.room.floor_polygon()) else { return };
+        let points: Option<Vec<Pos2>> = corners.iter().map(|c| self.to_screen(camera, *c)).collect();
+        if let Some(points) = points {
+            painter.add(egui::Shape::closed_line(points, Stroke::new(2.5, Color32::from_rgb(255, 158, 26))));
+        }
+    }
+
     fn begin_drag(&self, f: &Frame<'_>, camera: &OrbitCamera, origin: Pos2, button: PointerButton, shift: bool, ctrl: bool) -> Drag {
         if button != PointerButton::Primary {
             return Drag { kind: DragKind::Pan, id: None };
         }
         let handle = self.handle_at(f, camera, origin);
-        let target = match handle {
-            Some(_) => f.view.selected(f.doc.scene()).cloned().map(|o| (o, None)),
-            None => self.pick_at(f.doc.scene(), camera, f.catalog, origin).map(|h| (f.doc.scene().objects[h.index].clone(), Some(h))),
+        let target = match (handle, self.target_at(f.doc.scene(), camera, f.catalog, origin)) {
+            (Some(_), _) => f.view.selected(f.doc.scene()).cloned().map(|o| (o, None)),
+            (None, Some(Target::Opening(k))) => return self.begin_slide(f, camera, origin, k),
+            (None, Some(Target::Object(h))) => Some((f.doc.scene().objects[h.index].clone(), Some(h))),
+            (None, None) => None,
         };
         let Some((o, hit)) = target else { return Drag { kind: DragKind::Orbit, id: None } };
         f.tx.send(Command::Select(Some(o.id.clone())));
@@ -298,16 +352,42 @@ impl Viewport {
         Drag { kind, id: Some(o.id) }
     }
 
+    /// Selects door or window `k` and starts sliding it along its wall.
+    fn begin_slide(&self, f: &Frame<'_>, camera: &OrbitCamera, origin: Pos2, k: usize) -> Drag {
+        let scene = f.doc.scene();
+        let o = &scene.room.openings[k];
+        f.tx.send(Command::Select(Some(o.id.clone())));
+        let at = self.ray_at(camera, origin).and_then(|r| opening_pick::along_wall(&scene.room.floor_polygon(), o.wall, &r));
+        Drag { kind: DragKind::Slide { grab: at.map_or(0.0, |a| o.offset - a) }, id: Some(o.id.clone()) }
+    }
+
+    /// Previews the slid opening where the room's rules accept it; says why not elsewhere.
+    fn continue_slide(&self, f: &Frame<'_>, camera: &OrbitCamera, id: &str, grab: f32, pos: Pos2, snap: bool) {
+        let committed = f.doc.committed();
+        let Some(o) = committed.room.opening(id) else { return };
+        let Some(at) = self.ray_at(camera, pos).and_then(|r| opening_pick::along_wall(&committed.room.floor_polygon(), o.wall, &r)) else { return };
+        let step = f.view.snap_steps()[0];
+        let offset = if snap { ((at + grab) / step).round() * step } else { at + grab };
+        let moved = crate::scene::Opening { offset: (offset * 1000.0).round() / 1000.0, ..o.clone() };
+        match super::edit::apply(committed, &Edit::SetOpening(moved)) {
+            Ok(out) => f.tx.send(Command::Preview(out.scene)),
+            Err(e) => f.tx.send(Command::Status(format!("cannot: {e}"))),
+        }
+    }
+
     fn continue_drag(&self, f: &Frame<'_>, camera: &mut OrbitCamera, drag: &Drag, delta: Vec2, pos: Pos2, snap: bool) {
         let [_, h] = self.size_px();
         let ppp = self.pixels_per_point;
-        if let DragKind::Orbit | DragKind::Pan = drag.kind {
-            match drag.kind {
-                DragKind::Orbit => camera.orbit(delta.x * ppp, delta.y * ppp),
-                _ => camera.pan(delta.x * ppp, delta.y * ppp, h),
-            }
-            return;
+        match (&drag.kind, &drag.id) {
+            (DragKind::Orbit, _) => camera.orbit(delta.x * ppp, delta.y * ppp),
+            (DragKind::Pan, _) => camera.pan(delta.x * ppp, delta.y * ppp, h),
+            (DragKind::Slide { grab }, Some(id)) => self.continue_slide(f, camera, id, *grab, pos, snap),
+            _ => self.continue_piece_drag(f, camera, drag, pos, snap),
         }
+    }
+
+    /// Moves, turns or scales the dragged piece (a preview until the drag ends).
+    fn continue_piece_drag(&self, f: &Frame<'_>, camera: &OrbitCamera, drag: &Drag, pos: Pos2, snap: bool) {
         let Some(id) = &drag.id else { return };
         let Some(o) = f.doc.committed().get(id) else { return };
         let floor_y = match drag.kind {
@@ -344,7 +424,7 @@ impl Viewport {
                 // Floor-standing things stay on the floor; lamps keep their top.
                 x.position[1] = if o.category.is_lamp() { o.top() - x.size[1] / 2.0 } else { bottom + x.size[1] / 2.0 };
             }
-            DragKind::Orbit | DragKind::Pan => {}
+            DragKind::Orbit | DragKind::Pan | DragKind::Slide { .. } => {}
         }
         f.tx.send(Command::Preview(s));
     }
