@@ -171,3 +171,26 @@ fn an_add_next_to_the_door_or_under_the_window_keeps_the_door_free() {
     let door = s.reference("door-1").unwrap();
     assert_eq!(editroom::scene::graph::relation(cabinet, &door), Some(editroom::scene::graph::Relation::CloselyBehind), "{cabinet:?}");
 }
+
+/// An add whose relation holds only near its reference's corner: a stool closely left of a tall
+/// cabinet whose side stands 0.4 m from the left wall (too narrow for the stool straight
+/// left), with free floor in front of that gap. The placement searches the whole free floor.
+#[test]
+fn an_add_finds_the_free_spot_where_its_relation_holds() {
+    let scene = json!({
+        "format": "editroom-scene", "version": 1,
+        "room": {"type": "bedroom", "size": [4.0, 2.6, 3.6], "openings": [
+            {"id": "door-1", "kind": "door", "wall": 1, "offset": 3.0, "width": 0.9, "height": 2.05}]},
+        "objects": [
+            {"id": "cabinet-1", "category": "cabinet", "position": [-1.1, 0.9, -1.55], "size": [1.0, 1.8, 0.5], "yaw": 0.0},
+            {"id": "double_bed-1", "category": "double_bed", "position": [0.9, 0.3, -0.6], "size": [1.6, 0.6, 2.0], "yaw": 0.0}
+        ]
+    });
+    let (code, err, out, _) = edit(&scene, r#"[{"op":"add","category":"stool","description":"a small round stool","relation":"closely left of","reference":"cabinet-1"}]"#, &[]);
+    assert_eq!(code, 0, "{err}");
+    let s = editroom::scene::io::from_json_str(&out.unwrap().to_string()).unwrap();
+    let stool = s.objects.iter().find(|o| o.category == editroom::scene::Category::Stool).unwrap();
+    assert_eq!(editroom::scene::graph::relation(stool, s.get("cabinet-1").unwrap()), Some(editroom::scene::graph::Relation::CloselyLeftOf), "{stool:?}");
+    let v = editroom::layout::judge(&s);
+    assert!(v.collisions.is_empty() && v.outside.is_empty() && v.blocked.is_empty(), "{v:?}");
+}

@@ -169,16 +169,42 @@ pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference
     };
     // The sensible facing first, then a quarter turn from it (a long table that fits only the
     // other way round between chairs).
-    let at = |p: [f32; 2], turn: f32| {
+    // A spot that covers a window only when no other serves (tall pieces against a window).
+    let at = |p: [f32; 2], turn: f32, spare_windows: bool| {
         let mut o = proto.clone();
         o.position = [p[0], y, p[1]];
         o.yaw = yaw.unwrap_or_else(|| super::wrap_degrees(sensible_yaw(scene, proto.category, p, Some(reference)) + turn));
-        (relation_holds(&o, reference, rel) && is_free(scene, &o, None)).then_some(o)
+        (relation_holds(&o, reference, rel) && is_free(scene, &o, None) && !(spare_windows && covers_a_window(scene, &o))).then_some(o)
     };
     let turns: &[f32] = if yaw.is_some() { &[0.0] } else { &[0.0, 90.0] };
-    [SPOT_STEP, FINE_SPOT_STEP]
-        .into_iter()
-        .find_map(|step| turns.iter().find_map(|&turn| relation_centres(rel, reference, near, step).into_iter().find_map(|p| at(p, turn))))
+    let sector = |spare: bool| {
+        [SPOT_STEP, FINE_SPOT_STEP]
+            .into_iter()
+            .find_map(|step| turns.iter().find_map(|&turn| relation_centres(rel, reference, near, step).into_iter().find_map(|p| at(p, turn, spare))))
+    };
+    // Then the whole floor: a relation's region ends at its 45° lines, which the sector's
+    // spots stop just short of.
+    let floor = |spare: bool| turns.iter().find_map(|&turn| floor_spots(scene, near.unwrap_or([reference.position[0], reference.position[2]])).into_iter().find_map(|p| at(p, turn, spare)));
+    [true, false].into_iter().find_map(|spare| sector(spare).or_else(|| floor(spare)))
+}
+
+/// Whether `o` stands against a window of the room, taller than its sill.
+fn covers_a_window(scene: &Scene, o: &Object) -> bool {
+    let floor = scene.room.floor_polygon();
+    scene.room.openings.iter().any(|w| crate::layout::covers_window(&floor, w, o))
+}
+
+/// Every point of the floor on a [`SPOT_STEP`] grid, nearest `to` first.
+fn floor_spots(scene: &Scene, to: [f32; 2]) -> Vec<[f32; 2]> {
+    let poly = scene.room.floor_polygon();
+    let (lo, hi) = poly.iter().fold(([f32::MAX; 2], [f32::MIN; 2]), |(lo, hi), p| ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])]));
+    let (nx, nz) = (((hi[0] - lo[0]) / SPOT_STEP) as usize, ((hi[1] - lo[1]) / SPOT_STEP) as usize);
+    let mut spots: Vec<[f32; 2]> = (0..=nz)
+        .flat_map(|j| (0..=nx).map(move |i| [lo[0] + i as f32 * SPOT_STEP, lo[1] + j as f32 * SPOT_STEP]))
+        .filter(|&p| crate::scene::collision::point_in_polygon(p, &poly))
+        .collect();
+    spots.sort_by(|a, b| dist2(*a, to).total_cmp(&dist2(*b, to)));
+    spots
 }
 
 /// `new` (with its real size) at the spot of object `i`: the old centre and yaw, standing as
@@ -209,6 +235,20 @@ mod tests {
         s.objects.push(ob("double_bed-1", Category::DoubleBed, 0.0, -0.9, [1.8, 1.0, 2.1], 0.0));
         s.objects.push(ob("desk-1", Category::Desk, 1.4, 1.6, [1.2, 0.75, 0.6], 180.0));
         s
+    }
+
+    /// A stool "closely left of" a cabinet whose left side is 0.16 m from the wall: it fits only
+    /// in front of that gap, on the relation's 45° line, beyond the sector's spots. The whole
+    /// floor is searched.
+    #[test]
+    fn an_add_on_the_edge_of_its_relation_is_found_on_the_whole_floor() {
+        let mut s = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 3.6));
+        s.objects.push(ob("cabinet-1", Category::Cabinet, -1.34, -1.55, [1.0, 1.8, 0.5], 0.0));
+        let stool = ob("stool-1", Category::Stool, 0.0, 0.0, [0.4, 0.45, 0.4], 0.0);
+        let o = place_in_relation(&s, &stool, Relation::CloselyLeftOf, &s.objects[0], None, Some(0.0)).expect("a free spot exists");
+        assert!(relation_holds(&o, &s.objects[0], Relation::CloselyLeftOf) && is_free(&s, &o, None), "{o:?}");
+        let (along, lateral) = (s.objects[0].position[0] - o.position[0], o.position[2] - s.objects[0].position[2]);
+        assert!(lateral > 0.95 * along, "the spot lies on the 45° line ({along}, {lateral}), where only the floor search looks");
     }
 
     #[test]
