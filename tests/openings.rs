@@ -194,3 +194,18 @@ fn an_add_finds_the_free_spot_where_its_relation_holds() {
     let v = editroom::layout::judge(&s);
     assert!(v.collisions.is_empty() && v.outside.is_empty() && v.blocked.is_empty(), "{v:?}");
 }
+
+/// An add whose relation cannot hold anywhere free (behind a wardrobe that stands against the
+/// back wall) goes to the free spot nearest its reference, says so, and keeps the room usable.
+#[test]
+fn an_add_with_no_place_in_its_relation_stands_at_the_nearest_free_spot() {
+    let (code, err, out, report) = edit(&bedroom(), r#"[{"op":"add","category":"stool","description":"a small round stool","relation":"closely behind","reference":"wardrobe-1"}]"#, &[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("no free spot is closely behind wardrobe-1"), "{err}");
+    assert_eq!(report["feasible"], true);
+    let s = editroom::scene::io::from_json_str(&out.unwrap().to_string()).unwrap();
+    let stool = s.objects.iter().find(|o| o.category == editroom::scene::Category::Stool).unwrap();
+    let w = s.get("wardrobe-1").unwrap();
+    assert!((stool.position[0] - w.position[0]).hypot(stool.position[2] - w.position[2]) < 1.2, "near the wardrobe: {stool:?}");
+    assert!(editroom::layout::judge(&s).is_usable(), "{:?}", editroom::layout::judge(&s));
+}

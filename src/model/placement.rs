@@ -20,6 +20,11 @@ use crate::ops::{EditOp, OpKind};
 use crate::scene::collision;
 use crate::scene::{Category, Object, Scene};
 
+/// The source of an add placed at the free spot nearest its reference because no free spot
+/// meets its relation; and the cost that puts it behind every candidate that meets it.
+const NEAREST_FREE: &str = "nearest-free";
+const RELATION_MISSED: f32 = 10_000.0;
+
 /// What the layout diffusion holds the op's target at.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Pin {
@@ -153,7 +158,7 @@ impl Plan {
             (Some(want), Some(t)) if source_name == "model" => cost(&self.op, &source.objects[t], want, &out.objects[i]),
             _ => cost_pts,
         };
-        let rejected = self.rejection(source, &out, i);
+        let rejected = self.rejection(source, &out, i, source_name == NEAREST_FREE);
         Candidate { scene: out, changed, source: source_name, cost: cost_pts, rejected, settled }
     }
 
@@ -180,6 +185,11 @@ impl Plan {
                 } else if let Some(p) = place_in_relation(source, &o, *relation, &reference, Some([o.position[0], o.position[2]]), None) {
                     let d = xz_dist(&p, &o);
                     (p, "relation", d * 100.0)
+                } else if let Some(p) = crate::ops::place::nearest_usable_spot(source, &o, &reference) {
+                    // No free spot meets the relation: where a designer would put it instead,
+                    // the free spot nearest the reference, against nothing it would block.
+                    let d = xz_dist(&p, &reference);
+                    (p, NEAREST_FREE, RELATION_MISSED + d * 100.0)
                 } else {
                     (o, "model", 0.0)
                 }
@@ -198,8 +208,9 @@ impl Plan {
         }
     }
 
-    /// Why the changed object `i` of `out` is not acceptable.
-    fn rejection(&self, source: &Scene, out: &Scene, i: usize) -> Option<String> {
+    /// Why the changed object `i` of `out` is not acceptable (`relation_missed`: an add placed
+    /// where its relation cannot hold, on purpose).
+    fn rejection(&self, source: &Scene, out: &Scene, i: usize, relation_missed: bool) -> Option<String> {
         let o = &out.objects[i];
         if let (Some(t), Some(_)) = (self.target, &self.exact) {
             if !conflict::does_some_of(&self.op, &source.objects[t], o) {
@@ -207,7 +218,7 @@ impl Plan {
             }
         }
         if let EditOp::Add { relation, reference, .. } = &self.op {
-            if let Some(r) = out.reference(reference).filter(|r| !relation_holds(o, r, *relation)) {
+            if let Some(r) = out.reference(reference).filter(|r| !relation_missed && !relation_holds(o, r, *relation)) {
                 let got = crate::scene::graph::relation(o, &r).map_or("no relation".to_string(), |g| g.name().to_string());
                 return Some(format!("relation not met ({got} instead of {})", relation.name()));
             }
@@ -290,6 +301,9 @@ impl Plan {
         match (self.target.map(|t| &source.objects[t]), achieved, &self.exact) {
             (Some(s), Some(a), Some(e)) => conflict::numeric_message(&self.op, s, e, a, &self.obstacles, if self.in_conflict() { kept.source } else { "exact" }),
             (_, Some(a), None) => match (&self.op, kept.source) {
+                (EditOp::Add { relation, reference, .. }, NEAREST_FREE) => {
+                    format!("added {} near {reference}: no free spot is {} {reference}, so it stands at the free spot nearest to it", a.id, relation.name())
+                }
                 (EditOp::Add { relation, reference, .. }, "relation") => {
                     format!("added {} {} {reference} (moved {:.2} m from the model's proposal to make it hold)", a.id, relation.name(), kept.cost / 100.0)
                 }

@@ -188,6 +188,21 @@ pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference
     [true, false].into_iter().find_map(|spare| sector(spare).or_else(|| floor(spare)))
 }
 
+/// Where `proto` goes when no free spot meets its relation to `reference`: the free floor spot
+/// nearest the reference (sensibly turned; covering no window when another spot serves).
+pub fn nearest_usable_spot(scene: &Scene, proto: &Object, reference: &Object) -> Option<Object> {
+    let y = standing_y(scene, proto.category, proto.size);
+    let spots = floor_spots(scene, [reference.position[0], reference.position[2]]);
+    [true, false].into_iter().find_map(|spare| {
+        spots.iter().find_map(|&p| {
+            let mut o = proto.clone();
+            o.position = [p[0], y, p[1]];
+            o.yaw = sensible_yaw(scene, proto.category, p, Some(reference));
+            (is_free(scene, &o, None) && !(spare && covers_a_window(scene, &o))).then_some(o)
+        })
+    })
+}
+
 /// Whether `o` stands against a window of the room, taller than its sill.
 fn covers_a_window(scene: &Scene, o: &Object) -> bool {
     let floor = scene.room.floor_polygon();
