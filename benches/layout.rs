@@ -12,17 +12,19 @@ fn room() -> Scene {
     let mut r = Room::rectangle(RoomType::LivingRoom, 6.0, 2.8, 5.0);
     let opening = |id: &str, kind, wall, offset, width, height, sill| Opening { id: id.into(), kind, wall, offset, width, height, sill, swing: None, hinge: None };
     r.openings = vec![
-        opening("door-1", OpeningKind::Door, 3, 1.0, 0.9, 2.05, 0.0),
-        opening("door-2", OpeningKind::Door, 1, 4.0, 0.8, 2.05, 0.0),
+        opening("door-1", OpeningKind::Door, 2, 1.5, 0.9, 2.05, 0.0),
+        opening("door-2", OpeningKind::Door, 2, 4.5, 0.8, 2.05, 0.0),
         opening("window-1", OpeningKind::Window, 0, 3.0, 1.6, 1.3, 0.9),
     ];
     let mut s = Scene::new(r);
-    // Four rows of five pieces, 1.1 m apart, with walkways between them.
+    // Four rows of five pieces with 0.65 m walkways between them; the front strip (the doors'
+    // zones) free.
     let kinds = [Category::Armchair, Category::CoffeeTable, Category::Cabinet, Category::Stool, Category::LoungeChair];
     for k in 0..20 {
         let (col, row) = ((k % 5) as f32, (k / 5) as f32);
         let c = kinds[k % 5];
-        s.objects.push(Object { id: format!("{}-{k}", c.name()), category: c, description: String::new(), asset: None, position: [-2.2 + col * 1.1, 0.4, -1.6 + row * 1.05], size: [0.6, 0.8, 0.5], yaw: if row as usize % 2 == 0 { 0.0 } else { 180.0 } });
+        let yaw = if (k / 5) % 2 == 0 { 0.0 } else { 180.0 };
+        s.objects.push(Object { id: format!("{}-{k}", c.name()), category: c, description: String::new(), asset: None, position: [-2.5 + col * 1.25, 0.4, -2.1 + row * 1.05], size: [0.6, 0.8, 0.4], yaw });
     }
     s
 }
