@@ -32,7 +32,8 @@ fn references_on_a_bedroom_split() {
     let exact = conflicts["editors"].as_array().unwrap().iter().find(|e| e["editor"] == "exact").unwrap();
     let pairs = exact["pairs"].as_array().unwrap();
     assert!(pairs.len() >= 10, "{} forced conflicts", pairs.len());
-    assert!(pairs.iter().all(|p| p["collision"] == true || p["out_of_room"] == true), "{pairs:?}");
+    assert!(pairs.iter().all(|p| p["collision"] == true || p["out_of_room"] == true || p["unusable"] == true), "{pairs:?}");
+    assert!(pairs.iter().any(|p| p["unusable"] == true), "the generated rooms have doors: some forced conflicts block one or cut a piece off");
     assert_eq!(num(row(&conflicts, "identity", "overall"), "collision_rate"), 0.0);
 
     let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("eval.json")).unwrap()).unwrap();

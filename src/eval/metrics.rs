@@ -194,6 +194,10 @@ pub struct SceneScores {
     pub collision: bool,
     /// The output has an object outside the room that the target does not have there.
     pub out_of_room: bool,
+    /// The output blocks a door or cuts a piece off from every door where the target does
+    /// not (the usability judge, `crate::layout`).
+    #[serde(default)]
+    pub unusable: bool,
     /// Add: the op's relation holds between the new object and its reference in the output's
     /// scene graph. Translate: the object moved the stated way (within 45° of the direction,
     /// at least half the distance). `None` for other ops.
@@ -350,6 +354,20 @@ pub fn new_out_of_room(output: &Scene, target: &Scene) -> bool {
     out_of_room(output).into_iter().any(|i| !had.contains(output.objects[i].id.as_str()))
 }
 
+/// Whether `output` has a door blocked or a piece cut off that `target` does not have (by ids).
+pub fn new_unusable(output: &Scene, target: &Scene) -> bool {
+    if output.room.doors().next().is_none() {
+        return false;
+    }
+    let problems = |s: &Scene| -> HashSet<String> {
+        let v = crate::layout::judge(s);
+        let blocked = v.blocked.iter().flat_map(|(d, by)| by.iter().map(move |&i| format!("{}|{}", s.room.openings[*d].id, s.objects[i].id)));
+        blocked.chain(v.unreachable.iter().map(|u| s.objects[u.object].id.clone())).collect()
+    };
+    let had = problems(target);
+    problems(output).iter().any(|p| !had.contains(p))
+}
+
 /// All measures of `output` for `pair`.
 pub fn score_pair(pair: &EditPair, output: &Scene, similarity: Option<Similarity<'_>>) -> SceneScores {
     let (gen_objs, tgt_objs) = (&output.objects, &pair.target.objects);
@@ -384,6 +402,7 @@ pub fn score_pair(pair: &EditPair, output: &Scene, similarity: Option<Similarity
         untouched_iou: untouched_iou(pair, output),
         collision: new_collision(output, &pair.target),
         out_of_room: new_out_of_room(output, &pair.target),
+        unusable: new_unusable(output, &pair.target),
     }
 }
 

@@ -40,6 +40,9 @@ pub struct Row {
     pub collision_rate: Option<f64>,
     /// Fraction of pairs whose output has an object outside the room the target does not have.
     pub out_of_room_rate: Option<f64>,
+    /// Fraction of pairs whose output blocks a door or cuts a piece off where the target does not.
+    #[serde(default)]
+    pub unusable_rate: Option<f64>,
     /// Median wall time of one edit, in milliseconds.
     pub median_ms: Option<f64>,
     /// Shares of the pairs where the measure applies (see `SceneScores`).
@@ -96,6 +99,7 @@ impl Row {
             untouched_iou: mean(scores.iter().filter_map(|p| p.scores.untouched_iou)),
             collision_rate: rate(|s| s.collision),
             out_of_room_rate: rate(|s| s.out_of_room),
+            unusable_rate: rate(|s| s.unusable),
             median_ms: median(scores.iter().map(|p| p.ms).collect()),
             relation_accuracy: share(scores.iter().filter_map(|p| p.scores.relation_ok)),
             size_plausibility: share(scores.iter().filter_map(|p| p.scores.size_ok)),
@@ -189,8 +193,8 @@ impl EvalReport {
         if !self.notes.is_empty() {
             s += "\n";
         }
-        s += "| op | editor | n | failed | IOU | S-IOU | sym. IOU | edited IOU | untouched IOU | relation | size ok | within tol. | shortfall | collisions | out of room | ms/edit |\n";
-        s += "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        s += "| op | editor | n | failed | IOU | S-IOU | sym. IOU | edited IOU | untouched IOU | relation | size ok | within tol. | shortfall | collisions | out of room | doors & ways | ms/edit |\n";
+        s += "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
         let mut kinds: Vec<&str> = OpKind::ALL.iter().map(|k| k.name()).collect();
         kinds.push("overall");
         for kind in kinds {
@@ -198,7 +202,7 @@ impl EvalReport {
                 let Some(r) = e.row(kind) else { continue };
                 let k = if kind == "overall" { "**overall**".to_string() } else { kind.to_string() };
                 s += &format!(
-                    "| {k} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                    "| {k} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                     e.editor,
                     r.count,
                     r.failed,
@@ -213,6 +217,7 @@ impl EvalReport {
                     f3(r.mean_shortfall),
                     pct(r.collision_rate),
                     pct(r.out_of_room_rate),
+                    pct(r.unusable_rate),
                     ms(r.median_ms),
                 );
             }
@@ -223,7 +228,8 @@ impl EvalReport {
               edited IOU: the edited object alone (remove: 1 when it is gone and nothing new \
               appeared). untouched IOU: the objects the op does not name, by id. collisions / out of \
               room: pairs whose output has a collision or an object outside the room that the target \
-              does not. relation: adds whose relation to the reference holds in the output's scene \
+              does not. doors & ways: pairs whose output blocks a door or leaves a piece no 0.6 m \
+              walkway from a door reaches, where the target does not. relation: adds whose relation to the reference holds in the output's scene \
               graph, translates that moved the stated way (within 45°, at least half the distance). \
               size ok: added or replaced objects at a real piece's size or within their class's \
               5th–95th size percentiles. within tol.: translate, rotate and scale pairs whose exact \

@@ -104,12 +104,18 @@ fn add_classes(room: RoomType) -> &'static [Category] {
     }
 }
 
-/// Numeric ops whose exact result is free on `scene`: per object at most one translate (0.3 m),
-/// one rotate and one scale.
+/// Numeric ops whose exact result is free on `scene` (clear of everything, out of the doors'
+/// zones, closing no one's way): per object at most one translate (0.3 m), one rotate and one
+/// scale.
 fn free_numeric_ops(scene: &Scene, rng: &mut ChaCha8Rng) -> Vec<EditOp> {
     let mut out = Vec::new();
     for (i, o) in scene.objects.iter().enumerate().filter(|(_, o)| movable(o)) {
-        let free = |op: &EditOp| exact_numeric(scene, op).is_some_and(|e| is_free(scene, &e, Some(i)));
+        let usable = |e: &crate::scene::Object| {
+            let mut after = scene.clone();
+            after.objects[i] = e.clone();
+            crate::ops::conflict::cut_off(scene, &after).is_empty()
+        };
+        let free = |op: &EditOp| exact_numeric(scene, op).is_some_and(|e| is_free(scene, &e, Some(i)) && usable(&e));
         let mut dirs = Direction::ALL.to_vec();
         dirs.shuffle(rng);
         let id = o.id.clone();

@@ -721,8 +721,13 @@ mod tests {
         RoomEditor::new(graph, layout, meta, Arc::new(ObjectCodes::new(vq, known).unwrap())).unwrap()
     }
 
+    /// The demo bedroom without its door and window: these tests are about the conflict
+    /// alternatives and the models (walkways are tested in `layout` and tests/openings.rs; with
+    /// the door, a wardrobe turned a quarter against the wall closes the way to the TV stand).
     fn bedroom() -> Scene {
-        crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap()
+        let mut s = crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap();
+        s.room.openings.clear();
+        s
     }
 
     fn ops() -> Vec<EditOp> {
