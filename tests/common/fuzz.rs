@@ -1,28 +1,117 @@
 //! A stable-Rust fuzzer (cargo-fuzz needs nightly): for each parser a seed corpus of good
-//! inputs, mutated by bytes (flips, inserts, deletes, splices, repeats) and, for JSON and text,
-//! by structure (extreme numbers, long or control-character strings, deep nesting, dropped and
-//! repeated keys). Every input must end in a result or a one-line error, without a panic and
-//! within a time bound. `tests/fuzz.rs` runs a few thousand inputs per parser;
+//! inputs, mutated by bytes (flips, inserts, deletes, splices, repeats), for JSON and text by
+//! structure (extreme numbers, long or control-character strings, deep nesting, dropped and
+//! repeated keys), and by what the format is: `Home.xml` elements and entities
+//! (`fuzz_xml.rs`), `.sh3d` zip entries (`fuzz_zip.rs`), project history trees
+//! (`fuzz_tree.rs`). Every input must end in a result or a one-line error, without a panic and
+//! within a time bound; and what an accepted input gives is read back (a scene or project
+//! saved and parsed again is the same, an edit exported into a home is found again where it
+//! was put). `tests/fuzz.rs` runs a few thousand inputs per parser;
 //! `cargo run --release --example fuzz -- INPUTS` runs long campaigns.
 #![allow(dead_code)]
 
+#[path = "fuzz_bytes.rs"]
+pub mod bytes;
+#[path = "fuzz_targets.rs"]
+pub mod targets;
+#[path = "fuzz_tree.rs"]
+pub mod tree;
+#[path = "fuzz_xml.rs"]
+pub mod xml;
+#[path = "fuzz_zip.rs"]
+pub mod zip_home;
+
+use std::cell::RefCell;
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::panic::AssertUnwindSafe;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use editroom::catalog::archive::FileSource;
-use editroom::catalog::{ImportError, Limits};
+pub use bytes::mutate;
+pub use targets::targets;
 
 /// The longest one input may take (generous: CI machines are slow and shared).
 pub const MAX_INPUT_TIME: Duration = Duration::from_secs(3);
+/// Distinct failures kept (saved and minimized) per target; more are only counted.
+const MAX_KEPT_FAILURES: usize = 24;
+
+/// How an input that did not give a result ended.
+#[derive(Debug)]
+pub enum Verdict {
+    /// The parser refused it with this message (which must be one line).
+    Refused(String),
+    /// A defect: what an accepted input gave does not read back (or a check saw harm).
+    Failed(String),
+}
+
+impl From<String> for Verdict {
+    fn from(e: String) -> Verdict {
+        Verdict::Refused(e)
+    }
+}
+
+impl From<&str> for Verdict {
+    fn from(e: &str) -> Verdict {
+        Verdict::Refused(e.to_string())
+    }
+}
+
+/// A read-back failure.
+pub fn failed(message: impl Into<String>) -> Verdict {
+    Verdict::Failed(message.into())
+}
+
+pub type Run = Box<dyn Fn(&[u8]) -> Result<(), Verdict>>;
+pub type Mutator = Box<dyn Fn(&mut Rng) -> Vec<u8>>;
+/// Splits an input into named parts (an archive's entries) and joins them again.
+pub type Parts = (fn(&[u8]) -> Option<Vec<(String, Vec<u8>)>>, fn(&[(String, Vec<u8>)]) -> Vec<u8>);
 
 pub struct Target {
     pub name: &'static str,
     pub seeds: Vec<Vec<u8>>,
     /// Text (JSON, commands): structure-aware mutations too.
     pub text: bool,
-    pub run: Box<dyn Fn(&[u8]) -> Result<(), String>>,
+    /// Mutations that know the format; when there are some, 3 inputs in 4 come from them.
+    pub aware: Option<Mutator>,
+    /// For archives: the minimizer cuts entries and their bytes, not the zip's.
+    pub parts: Option<Parts>,
+    pub run: Run,
+}
+
+impl Target {
+    pub fn new(name: &'static str, seeds: Vec<Vec<u8>>, text: bool, run: Run) -> Target {
+        Target { name, seeds, text, aware: None, parts: None, run }
+    }
+
+    pub fn aware(mut self, f: impl Fn(&mut Rng) -> Vec<u8> + 'static) -> Target {
+        self.aware = Some(Box::new(f));
+        self
+    }
+
+    /// One input: the format's own mutations (sometimes with byte ones on top), or byte and
+    /// text mutations of a seed.
+    pub fn input(&self, rng: &mut Rng) -> Vec<u8> {
+        match &self.aware {
+            Some(f) if rng.below(4) != 0 => {
+                let b = f(rng);
+                if rng.below(8) == 0 { mutate(rng, &[b], self.text) } else { b }
+            }
+            _ => mutate(rng, &self.seeds, self.text),
+        }
+    }
+}
+
+/// A defect found: the first input that showed it, minimized, and how many showed it.
+#[derive(Debug, Clone)]
+pub struct Found {
+    pub kind: &'static str,
+    pub message: String,
+    pub count: usize,
+    pub input: usize,
+    pub bytes: usize,
+    pub minimized: usize,
+    pub saved: PathBuf,
 }
 
 #[derive(Debug, Default)]
@@ -30,7 +119,39 @@ pub struct Report {
     pub inputs: usize,
     pub accepted: usize,
     pub refused: usize,
+    /// Inputs that showed a defect (a panic, a slow input, a multi-line error, a read-back
+    /// mismatch); the distinct ones are in `found`.
+    pub failed: usize,
     pub slowest: Duration,
+    pub slowest_input: usize,
+    pub found: Vec<Found>,
+    /// What the read-backs did (`note`), by name.
+    pub counts: BTreeMap<&'static str, usize>,
+    /// A few distinct messages of each kind of event that has them (`note_message`).
+    pub samples: BTreeMap<&'static str, Vec<String>>,
+}
+
+thread_local! {
+    static COUNTS: RefCell<BTreeMap<&'static str, usize>> = const { RefCell::new(BTreeMap::new()) };
+    static SAMPLES: RefCell<BTreeMap<&'static str, Vec<String>>> = const { RefCell::new(BTreeMap::new()) };
+}
+
+/// Counts an event of a run (a read-back done, an export refused) for the campaign's report.
+pub fn note(what: &'static str) {
+    COUNTS.with(|c| *c.borrow_mut().entry(what).or_insert(0) += 1);
+}
+
+/// Counts an event and keeps its message when it is one of the first distinct ones.
+pub fn note_message(what: &'static str, message: &str) {
+    note(what);
+    let sig = Failure { kind: "", message: message.to_string() }.signature();
+    SAMPLES.with(|s| {
+        let mut s = s.borrow_mut();
+        let list = s.entry(what).or_default();
+        if list.len() < 8 && !list.iter().any(|m| Failure { kind: "", message: m.clone() }.signature() == sig) {
+            list.push(message.chars().take(300).collect());
+        }
+    });
 }
 
 /// A small deterministic generator (xorshift), so a failing input can be found again by seed.
@@ -49,316 +170,279 @@ impl Rng {
     pub fn below(&mut self, n: usize) -> usize {
         if n == 0 { 0 } else { (self.next() % n as u64) as usize }
     }
+    pub fn pick<'a, T>(&mut self, items: &'a [T]) -> &'a T {
+        &items[self.below(items.len())]
+    }
+    /// One of `items`, for text.
+    pub fn text<'a>(&mut self, items: &[&'a str]) -> &'a str {
+        items[self.below(items.len())]
+    }
+    /// True one time in `n`.
+    pub fn one_in(&mut self, n: usize) -> bool {
+        self.below(n) == 0
+    }
 }
 
-const NASTY_NUMBERS: &[&str] = &["1e308", "-1e308", "1e-320", "0", "-0", "NaN", "1e999", "18446744073709551616", "-1", "0.0000001", "99999999", "3.4e38", "1e20"];
-const NASTY_STRINGS: &[&str] = &["\"\"", "\"\\u001b[31m\"", "\"\\u0000\"", "\"../../etc/passwd\"", "null", "true", "[]", "{}", "\"nightstand-1\"", "\"bedroom\""];
+struct Failure {
+    kind: &'static str,
+    message: String,
+}
 
-/// One mutation of one seed (sometimes spliced with another).
-pub fn mutate(rng: &mut Rng, seeds: &[Vec<u8>], text: bool) -> Vec<u8> {
-    let mut b = seeds[rng.below(seeds.len())].clone();
-    for _ in 0..1 + rng.below(4) {
-        let len = b.len().max(1);
-        match rng.below(if text { 12 } else { 7 }) {
-            0 if !b.is_empty() => {
-                let i = rng.below(b.len());
-                b[i] ^= 1 << rng.below(8);
+impl Failure {
+    /// What makes two failures the same defect: the kind and the message with its numbers
+    /// (line numbers, sizes, indices, durations) blanked.
+    fn signature(&self) -> String {
+        let mut s = String::from(self.kind);
+        s.push(':');
+        let mut digit = false;
+        for c in self.message.chars().take(90) {
+            if c.is_ascii_digit() {
+                if !digit {
+                    s.push('#');
+                }
+                digit = true;
+            } else {
+                digit = false;
+                s.push(c);
             }
-            1 => {
-                let i = rng.below(len).min(b.len());
-                b.insert(i, rng.next() as u8);
+        }
+        s
+    }
+}
+
+fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default()
+}
+
+thread_local! {
+    static PARSED: std::cell::Cell<Option<Instant>> = const { std::cell::Cell::new(None) };
+}
+
+/// Marks the end of parsing in a run: the time bound and `slowest` are the parser's, and the
+/// read-back after it gets three times the bound.
+pub fn parsed() {
+    PARSED.with(|p| p.set(Some(Instant::now())));
+}
+
+/// Runs one input: accepted or not, or how it failed, and how long its parsing took.
+fn judge(t: &Target, input: &[u8]) -> (Result<bool, Failure>, Duration) {
+    PARSED.with(|p| p.set(None));
+    let start = Instant::now();
+    let out = std::panic::catch_unwind(AssertUnwindSafe(|| (t.run)(input)));
+    let total = start.elapsed();
+    let took = PARSED.with(|p| p.get()).map_or(total, |p| p - start);
+    let verdict = match out {
+        Err(p) => Err(Failure { kind: "panic", message: format!("panicked: {}", panic_text(&*p)) }),
+        Ok(_) if took > MAX_INPUT_TIME => Err(Failure { kind: "slow", message: format!("took {took:.1?}") }),
+        Ok(_) if total > 3 * MAX_INPUT_TIME => Err(Failure { kind: "slow", message: format!("parsed in {took:.1?}, read back in {:.1?}", total - took) }),
+        Ok(Err(Verdict::Refused(e))) if e.contains('\n') => Err(Failure { kind: "multi-line", message: format!("a multi-line error: {e:?}") }),
+        Ok(Err(Verdict::Failed(e))) => Err(Failure { kind: "read-back", message: e }),
+        Ok(Err(Verdict::Refused(_))) => Ok(false),
+        Ok(Ok(())) => Ok(true),
+    };
+    (verdict, took)
+}
+
+thread_local! {
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` with the panics of this thread unreported (the campaign catches and counts them);
+/// other threads (the suite's other tests) keep the hook they had.
+fn quietly<R>(f: impl FnOnce() -> R) -> R {
+    static INSTALL: std::sync::Once = std::sync::Once::new();
+    INSTALL.call_once(|| {
+        let before = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(|q| q.get()) {
+                before(info)
             }
-            2 if !b.is_empty() => {
-                let i = rng.below(b.len());
-                let n = rng.below(16).min(b.len() - i);
-                b.drain(i..i + n);
-            }
-            3 => {
-                // Splice with another seed.
-                let other = &seeds[rng.below(seeds.len())];
-                let cut = rng.below(len).min(b.len());
-                let from = rng.below(other.len().max(1)).min(other.len());
-                b.truncate(cut);
-                b.extend_from_slice(&other[from..]);
-            }
-            4 if !b.is_empty() => {
-                // Repeat a chunk (lists that grow).
-                let i = rng.below(b.len());
-                let n = (1 + rng.below(64)).min(b.len() - i);
-                let chunk = b[i..i + n].to_vec();
-                for _ in 0..1 + rng.below(8) {
-                    b.splice(i..i, chunk.iter().copied());
+        }));
+    });
+    let was = QUIET.with(|q| q.replace(true));
+    let r = f();
+    QUIET.with(|q| q.set(was));
+    r
+}
+
+/// Runs one saved input through its target: `Ok(accepted)`, or the failure it still shows.
+pub fn replay(t: &Target, input: &[u8]) -> Result<bool, String> {
+    let (verdict, _) = quietly(|| judge(t, input));
+    verdict.map_err(|f| format!("{}: {}", f.kind, f.message))
+}
+
+/// The message a target refuses an input with (empty when it accepts it).
+pub fn refusal(t: &Target, input: &[u8]) -> String {
+    match quietly(|| std::panic::catch_unwind(AssertUnwindSafe(|| (t.run)(input)))) {
+        Ok(Err(Verdict::Refused(e) | Verdict::Failed(e))) => e,
+        _ => String::new(),
+    }
+}
+
+/// How long the minimizer may spend on one failure (`EDITROOM_FUZZ_MINIMIZE_S`, default 20).
+fn minimize_budget() -> Duration {
+    Duration::from_secs(std::env::var("EDITROOM_FUZZ_MINIMIZE_S").ok().and_then(|v| v.parse().ok()).unwrap_or(20))
+}
+
+/// Runs the seeds, then `inputs` mutated inputs of `t`, past any failures: every distinct
+/// failure is minimized, saved to `crash_dir` and listed in the report. An error only when a
+/// seed is refused (the corpus is broken).
+pub fn campaign(t: &Target, inputs: usize, seed: u64, crash_dir: &Path) -> Result<Report, String> {
+    quietly(|| campaign_quietly(t, inputs, seed, crash_dir))
+}
+
+fn campaign_quietly(t: &Target, inputs: usize, seed: u64, crash_dir: &Path) -> Result<Report, String> {
+    let mut rng = Rng::new(seed);
+    let mut r = Report::default();
+    COUNTS.with(|c| c.borrow_mut().clear());
+    SAMPLES.with(|c| c.borrow_mut().clear());
+    // (signature, failure, input index, bytes)
+    let mut first: Vec<(String, Failure, usize, Vec<u8>)> = Vec::new();
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    let mut seed_refused = None;
+    for n in 0..t.seeds.len() + inputs {
+        let input = if n < t.seeds.len() {
+            t.seeds[n].clone()
+        } else {
+            match std::panic::catch_unwind(AssertUnwindSafe(|| t.input(&mut rng))) {
+                Ok(b) => b,
+                Err(p) => {
+                    // A defect of the harness itself: said out loud.
+                    QUIET.with(|q| q.set(false));
+                    panic!("{}: the mutator panicked at input {}: {}", t.name, n - t.seeds.len(), panic_text(&*p));
                 }
             }
-            5 => b.truncate(rng.below(len)),
-            6 if !b.is_empty() => {
-                let i = rng.below(b.len());
-                b[i] = [0u8, 0xff, b'"', b'{', b'[', b'\\', b'\n'][rng.below(7)];
+        };
+        let (verdict, took) = judge(t, &input);
+        if n < t.seeds.len() && verdict.as_ref().is_ok_and(|a| !a) {
+            seed_refused = Some(format!("{}: seed {n} is refused: {:?}", t.name, (t.run)(&input).err()));
+            break;
+        }
+        if n >= t.seeds.len() {
+            r.inputs += 1;
+            if took > r.slowest {
+                (r.slowest, r.slowest_input) = (took, n - t.seeds.len());
             }
-            7 => replace_token(rng, &mut b, NASTY_NUMBERS, |c| c.is_ascii_digit() || c == b'.' || c == b'-'),
-            8 => replace_token(rng, &mut b, NASTY_STRINGS, |c| c == b'"'),
-            9 => {
-                let i = rng.below(len).min(b.len());
-                let depth = 1 + rng.below(300);
-                let nest: Vec<u8> = std::iter::repeat_n(b'[', depth).chain(std::iter::repeat_n(b']', depth)).collect();
-                b.splice(i..i, nest);
-            }
-            10 => {
-                // Repeat a "key": value pair (duplicate keys).
-                if let Some(i) = find_byte(rng, &b, b',') {
-                    let end = (i + 1 + rng.below(40)).min(b.len());
-                    let pair = b[i..end].to_vec();
-                    b.splice(i..i, pair);
+        }
+        match verdict {
+            Ok(true) => r.accepted += usize::from(n >= t.seeds.len()),
+            Ok(false) => r.refused += 1,
+            Err(f) => {
+                r.failed += 1;
+                let sig = f.signature();
+                let count = counts.entry(sig.clone()).or_insert(0);
+                *count += 1;
+                if *count == 1 && first.len() < MAX_KEPT_FAILURES {
+                    first.push((sig, f, n, input));
                 }
             }
-            _ => {
-                // A long run of one character.
-                let i = rng.below(len).min(b.len());
-                let c = [b'a', b'9', b' ', 0xe2][rng.below(4)];
-                b.splice(i..i, std::iter::repeat_n(c, 1 + rng.below(5000)));
+        }
+    }
+    r.counts = COUNTS.with(|c| std::mem::take(&mut *c.borrow_mut()));
+    r.samples = SAMPLES.with(|c| std::mem::take(&mut *c.borrow_mut()));
+    if seed_refused.is_none() {
+        for (sig, f, n, input) in first {
+            let small = minimize(t, &input, &sig, minimize_budget());
+            let slug: String = f.kind.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '-' }).collect();
+            let at = if n < t.seeds.len() { format!("seed{n}") } else { format!("{seed}-{}", n - t.seeds.len()) };
+            let path = crash_dir.join(format!("{}-{slug}-{at}.bin", t.name));
+            let _ = std::fs::create_dir_all(crash_dir);
+            let _ = std::fs::File::create(&path).and_then(|mut file| file.write_all(&small));
+            let message = match judge(t, &small).0 {
+                Err(g) => g.message,
+                Ok(_) => f.message,
+            };
+            r.found.push(Found { kind: f.kind, message, count: counts[&sig], input: n.saturating_sub(t.seeds.len()), bytes: input.len(), minimized: small.len(), saved: path });
+        }
+    }
+    match seed_refused {
+        Some(e) => Err(e),
+        None => Ok(r),
+    }
+}
+
+impl Found {
+    pub fn describe(&self, target: &str) -> String {
+        format!(
+            "{target}: {} ({} inputs, first input {}, {} bytes minimized to {}, saved to {}): {}",
+            self.kind,
+            self.count,
+            self.input,
+            self.bytes,
+            self.minimized,
+            self.saved.display(),
+            self.message.chars().take(600).collect::<String>()
+        )
+    }
+}
+
+/// A smaller input that fails the same way: whole entries of an archive and runs of markup,
+/// then lines, words and bytes, cut while the failure stays (within `budget`).
+pub fn minimize(t: &Target, input: &[u8], sig: &str, budget: Duration) -> Vec<u8> {
+    let deadline = Instant::now() + budget;
+    let same = |b: &[u8]| judge(t, b).0.err().is_some_and(|f| f.signature() == sig);
+    if let Some((split, join)) = t.parts
+        && let Some(mut parts) = split(input)
+        && same(&join(&parts))
+    {
+        let mut i = 0;
+        while i < parts.len() && Instant::now() < deadline {
+            let mut fewer = parts.clone();
+            fewer.remove(i);
+            if same(&join(&fewer)) { parts = fewer } else { i += 1 }
+        }
+        for i in 0..parts.len() {
+            let whole = parts.clone();
+            let small = cut(&parts[i].1, deadline, |b| {
+                let mut p = whole.clone();
+                p[i].1 = b.to_vec();
+                same(&join(&p))
+            });
+            parts[i].1 = small;
+        }
+        // A deflated archive written again stored may be longer than it was.
+        let joined = join(&parts);
+        return if joined.len() < input.len() { joined } else { input.to_vec() };
+    }
+    cut(input, deadline, same)
+}
+
+/// Delta debugging over units: markup (`<`), lines and JSON items, words, then bytes.
+fn cut(input: &[u8], deadline: Instant, same: impl Fn(&[u8]) -> bool) -> Vec<u8> {
+    let mut b = input.to_vec();
+    let levels: [&dyn Fn(u8) -> bool; 4] = [&|c| c == b'<' || c == b'\n', &|c| b"{[,".contains(&c), &|c| b" '\"=>".contains(&c), &|_| true];
+    for starts_unit in levels {
+        let units = |b: &[u8]| -> Vec<usize> {
+            let mut u: Vec<usize> = (0..b.len()).filter(|&i| i == 0 || starts_unit(b[i])).collect();
+            u.push(b.len());
+            u
+        };
+        let mut n = units(&b).len() / 2;
+        while n >= 1 {
+            let mut progressed = false;
+            let mut k = 0;
+            loop {
+                if Instant::now() > deadline {
+                    return b;
+                }
+                let u = units(&b);
+                if k + 1 >= u.len() {
+                    break;
+                }
+                let (s, e) = (u[k], u[(k + n).min(u.len() - 1)]);
+                let mut c = b.clone();
+                c.drain(s..e);
+                if same(&c) {
+                    b = c;
+                    progressed = true;
+                } else {
+                    k += n;
+                }
+            }
+            if !progressed {
+                n /= 2;
             }
         }
     }
     b
-}
-
-fn find_byte(rng: &mut Rng, b: &[u8], c: u8) -> Option<usize> {
-    let hits: Vec<usize> = b.iter().enumerate().filter(|(_, x)| **x == c).map(|(i, _)| i).collect();
-    (!hits.is_empty()).then(|| hits[rng.below(hits.len())])
-}
-
-/// Replaces a run of bytes that `is_part` accepts, starting at a random match, with a token.
-fn replace_token(rng: &mut Rng, b: &mut Vec<u8>, tokens: &[&str], is_part: impl Fn(u8) -> bool) {
-    let starts: Vec<usize> = (0..b.len()).filter(|&i| is_part(b[i]) && (i == 0 || !is_part(b[i - 1]))).collect();
-    if starts.is_empty() {
-        return;
-    }
-    let s = starts[rng.below(starts.len())];
-    let mut e = s + 1;
-    while e < b.len() && (is_part(b[e]) || (b[s] == b'"' && b[e - 1] != b'"')) {
-        e += 1;
-        if b[s] == b'"' && b[e - 1] == b'"' {
-            break;
-        }
-    }
-    let t = tokens[rng.below(tokens.len())].as_bytes();
-    b.splice(s..e.min(b.len()), t.iter().copied());
-}
-
-/// Runs `inputs` mutated inputs of `t`; the first failure (a panic, a slow input, a
-/// multi-line error) is saved to `crash_dir` and returned.
-pub fn campaign(t: &Target, inputs: usize, seed: u64, crash_dir: &Path) -> Result<Report, String> {
-    let mut rng = Rng::new(seed);
-    let mut r = Report::default();
-    // The seeds themselves first: they must pass.
-    for (k, s) in t.seeds.iter().enumerate() {
-        (t.run)(s).map_err(|e| format!("{}: seed {k} is refused: {e}", t.name))?;
-    }
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
-    let result = (|| {
-        for n in 0..inputs {
-            let input = mutate(&mut rng, &t.seeds, t.text);
-            let start = Instant::now();
-            let out = std::panic::catch_unwind(AssertUnwindSafe(|| (t.run)(&input)));
-            let took = start.elapsed();
-            r.inputs += 1;
-            r.slowest = r.slowest.max(took);
-            let failure = match &out {
-                Err(p) => Some(format!("panicked: {}", p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default())),
-                Ok(_) if took > MAX_INPUT_TIME => Some(format!("took {took:?}")),
-                Ok(Err(e)) if e.contains('\n') => Some(format!("a multi-line error: {e:?}")),
-                _ => None,
-            };
-            if let Some(f) = failure {
-                let _ = std::fs::create_dir_all(crash_dir);
-                let path = crash_dir.join(format!("{}-{seed}-{n}.bin", t.name));
-                let _ = std::fs::File::create(&path).and_then(|mut file| file.write_all(&input));
-                return Err(format!("{}: input {n} (seed {seed}) {f}; saved to {}", t.name, path.display()));
-            }
-            match out {
-                Ok(Ok(())) => r.accepted += 1,
-                _ => r.refused += 1,
-            }
-        }
-        Ok(())
-    })();
-    std::panic::set_hook(hook);
-    result.map(|_| r)
-}
-
-/// Files in memory, for the model importers.
-pub struct MemSource(pub Vec<(String, Vec<u8>)>);
-
-impl FileSource for MemSource {
-    fn read(&self, path: &str) -> Result<Vec<u8>, ImportError> {
-        self.0.iter().find(|(p, _)| p == path).map(|(_, b)| b.clone()).ok_or_else(|| ImportError::Missing(path.to_string()))
-    }
-    fn exists(&self, path: &str) -> bool {
-        self.0.iter().any(|(p, _)| p == path)
-    }
-    fn describe(&self) -> String {
-        "memory".into()
-    }
-}
-
-fn repo(rel: &str) -> Vec<u8> {
-    std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
-}
-
-fn text_of(b: &[u8]) -> Result<&str, String> {
-    std::str::from_utf8(b).map_err(|e| e.to_string())
-}
-
-fn bedroom() -> editroom::scene::Scene {
-    editroom::scene::io::from_json_str(&String::from_utf8(repo("assets/scenes/bedroom.room.json")).unwrap()).unwrap()
-}
-
-fn png(w: u32, h: u32) -> Vec<u8> {
-    let img = image::RgbaImage::from_fn(w, h, |x, y| image::Rgba([(x * 40) as u8, (y * 40) as u8, 90, 255]));
-    let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageFormat::Png).unwrap();
-    out.into_inner()
-}
-
-fn jpeg(w: u32, h: u32) -> Vec<u8> {
-    let img = image::RgbImage::from_fn(w, h, |x, y| image::Rgb([(x * 30) as u8, 120, (y * 30) as u8]));
-    let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageFormat::Jpeg).unwrap();
-    out.into_inner()
-}
-
-const CUBE_OBJ: &str = "mtllib cube.mtl\nv 0 0 0\nv 40 0 0\nv 40 80 0\nv 0 80 0\nv 0 0 20\nv 40 0 20\nv 40 80 20\nv 0 80 20\nvt 0 0\nvt 1 0\nvt 1 1\nusemtl wood\nf 1/1 2/2 3/3 4/1\nf 5/1 6/2 7/3 8/1\nf 1/1 5/2 6/3 2/1\n";
-const CUBE_MTL: &str = "newmtl wood\nKd 0.6 0.4 0.2\nmap_Kd wood.png\n";
-
-fn triangle_gltf() -> Vec<u8> {
-    let mut buf = Vec::new();
-    for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.5] {
-        buf.extend_from_slice(&v.to_le_bytes());
-    }
-    for i in [0u16, 1, 2, 0] {
-        buf.extend_from_slice(&i.to_le_bytes());
-    }
-    use base64::Engine;
-    let uri = format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&buf));
-    format!(
-        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
-        "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}}],
-        "buffers":[{{"byteLength":{},"uri":"{uri}"}}],
-        "bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":36}},{{"buffer":0,"byteOffset":36,"byteLength":6}}],
-        "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,2,0.5]}},
-                     {{"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}}]}}"#,
-        buf.len()
-    )
-    .into_bytes()
-}
-
-fn sh3f() -> Vec<u8> {
-    let mut out = std::io::Cursor::new(Vec::new());
-    let mut z = zip::ZipWriter::new(&mut out);
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    let props = "id=Fuzz#Lib\nname=Fuzz\nlicense=CC0\n\nid#1=Fuzz#box\nname#1=Box\ncategory#1=Bedroom\nmodel#1=/lib/cube.obj\nicon#1=/lib/icon.png\nwidth#1=40\ndepth#1=20\nheight#1=80\n";
-    for (name, bytes) in [("PluginFurnitureCatalog.properties", props.as_bytes().to_vec()), ("lib/cube.obj", CUBE_OBJ.as_bytes().to_vec()), ("lib/cube.mtl", CUBE_MTL.as_bytes().to_vec()), ("lib/wood.png", png(4, 4)), ("lib/icon.png", png(8, 8))] {
-        z.start_file(name, opts).unwrap();
-        z.write_all(&bytes).unwrap();
-    }
-    z.finish().unwrap();
-    out.into_inner()
-}
-
-/// Every parser of user input, with its seed corpus.
-pub fn targets() -> Vec<Target> {
-    let limits = Limits::default();
-    let scene = bedroom();
-    let scene2 = scene.clone();
-    let scenes: Vec<Vec<u8>> = ["assets/scenes/bedroom.room.json", "assets/scenes/living_room.room.json", "tests/data/rooms/bedroom_attic.room.json"].iter().map(|p| repo(p)).collect();
-    let tmp = std::env::temp_dir().join(format!("editroom-fuzz-{}", std::process::id()));
-    let _ = std::fs::create_dir_all(&tmp);
-    let project = {
-        let mut t = editroom::project::HistoryTree::new(scene.clone());
-        let mut s = scene.clone();
-        s.objects.pop();
-        t.commit(s, editroom::project::NodeInfo::new(editroom::project::Origin::Manual, "delete"));
-        editroom::project::Project::new(t).to_json_string().into_bytes()
-    };
-    vec![
-        Target {
-            name: "scene",
-            seeds: scenes,
-            text: true,
-            run: Box::new(|b| {
-                let s = editroom::scene::io::from_json_str(text_of(b)?).map_err(|e| e.to_string())?;
-                let _ = editroom::report::SceneSummary::of(&s);
-                Ok(())
-            }),
-        },
-        Target {
-            name: "ops",
-            seeds: [r#"[{"op":"translate","target":"desk-1","direction":"left","distance":0.5}]"#, r#"[{"op":"rotate","target":"chair-1","angle":90},{"op":"scale","target":"wardrobe-1","factor":0.9}]"#, r#"{"op":"add","category":"nightstand","description":"a small nightstand","relation":"right of","reference":"double_bed-1"}"#, r#"[{"op":"remove","target":"stool-1"},{"op":"replace","target":"desk-1","category":"desk","description":"a glass desk"}]"#]
-                .iter()
-                .map(|s| s.as_bytes().to_vec())
-                .collect(),
-            text: true,
-            run: Box::new(move |b| {
-                let ops = editroom::ops::parse_ops(text_of(b)?)?;
-                editroom::planner::check_ops(&scene, &ops).map(|_| ()).map_err(|(i, e)| format!("op {i}: {e}"))
-            }),
-        },
-        Target {
-            name: "planner",
-            seeds: ["move the bed 30 cm left", "rotate the desk 90 degrees and add a nightstand closely right of the wardrobe", "make the wardrobe 10% smaller", "remove the stool", "move the desk a quarter metre back", "put a stool in front of the desk, then turn the chair to face the bed"].iter().map(|s| s.as_bytes().to_vec()).collect(),
-            text: true,
-            run: Box::new(move |b| {
-                use editroom::planner::Planner;
-                editroom::planner::RulesPlanner::new().plan(&scene2, text_of(b)?).map(|_| ()).map_err(|e| e.to_string())
-            }),
-        },
-        #[cfg(feature = "gui")]
-        Target {
-            name: "settings",
-            seeds: vec![serde_json::to_vec_pretty(&editroom::app::settings::Settings::default()).unwrap()],
-            text: true,
-            run: Box::new(|b| editroom::app::settings::Settings::from_json_str(text_of(b)?).map(|_| ())),
-        },
-        Target {
-            name: "home_xml",
-            seeds: vec![repo("tests/data/homes/flat.Home.xml")],
-            text: true,
-            run: Box::new(|b| editroom::interchange::home_xml::parse(text_of(b)?.to_string()).map(|_| ())),
-        },
-        Target { name: "project", seeds: vec![project], text: true, run: Box::new(|b| editroom::project::Project::from_json_str(text_of(b)?).map(|_| ()).map_err(|e| e.to_string())) },
-        Target {
-            name: "obj",
-            seeds: vec![CUBE_OBJ.as_bytes().to_vec()],
-            text: true,
-            run: Box::new(move |b| {
-                let src = MemSource(vec![("a.obj".into(), b.to_vec()), ("cube.mtl".into(), CUBE_MTL.as_bytes().to_vec()), ("wood.png".into(), png(4, 4))]);
-                editroom::catalog::obj::load(&src, "a.obj", &limits).map(|_| ()).map_err(|e| e.to_string())
-            }),
-        },
-        Target {
-            name: "gltf",
-            seeds: vec![triangle_gltf()],
-            text: true,
-            run: Box::new(move |b| {
-                let src = MemSource(vec![("a.gltf".into(), b.to_vec())]);
-                editroom::catalog::gltf_import::load(&src, "a.gltf", &limits).map(|_| ()).map_err(|e| e.to_string())
-            }),
-        },
-        Target { name: "texture", seeds: vec![png(8, 8), jpeg(8, 8)], text: false, run: Box::new(move |b| editroom::catalog::texture::decode("fuzz", "fuzz", b, &limits).map(|_| ()).map_err(|e| e.to_string())) },
-        Target {
-            name: "sh3f",
-            seeds: vec![sh3f()],
-            text: false,
-            run: Box::new(move |b| {
-                let path = tmp.join("fuzz.sh3f");
-                std::fs::write(&path, b).map_err(|e| e.to_string())?;
-                let lib = editroom::catalog::Library::open(&path, &limits).map_err(|e| e.to_string())?;
-                for entry in lib.entries.iter().take(4) {
-                    let _ = lib.load_model(entry, &limits);
-                }
-                Ok(())
-            }),
-        },
-    ]
 }
