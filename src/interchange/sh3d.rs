@@ -92,7 +92,7 @@ impl Imported {
 const LISTED: usize = 20;
 
 /// The first [`LISTED`] items, comma-separated, and how many more there are.
-fn bounded_list(items: impl Iterator<Item = String>, count: usize) -> String {
+pub(super) fn bounded_list(items: impl Iterator<Item = String>, count: usize) -> String {
     let shown: Vec<String> = items.take(LISTED).collect();
     if count > LISTED { format!("{} and {} more", shown.join(", "), count - LISTED) } else { shown.join(", ") }
 }

@@ -142,7 +142,7 @@ pub fn matching_room(file: &Sh3dFile, scene: &Scene, choice: RoomChoice, catalog
     let rooms = &file.home.rooms;
     let candidates: Vec<usize> = (0..rooms.len()).filter(|&i| rooms[i].points.len() >= 3 && same(&sh3d::scene_room(&rooms[i], scene.room.room_type, 250.0).0.floor_polygon(), &want)).collect();
     let invalid = |m: String| Sh3dError::Invalid(format!("{}: {m}", file.path.display()));
-    let list = |c: &[usize]| c.iter().map(|&i| rooms[i].label(i)).collect::<Vec<_>>().join(", ");
+    let list = |c: &[usize]| sh3d::bounded_list(c.iter().map(|&i| rooms[i].label(i)), c.len());
     let picked: Vec<usize> = match choice {
         RoomChoice::ByFloor => candidates.clone(),
         RoomChoice::Named(name) => {
