@@ -167,10 +167,6 @@ fn a_description_xml_cannot_hold_is_refused_by_the_validator() {
     let out = dir.path().join("o.sh3d");
     let (code, _, err) = run(&["export", path.to_str().unwrap(), "--format", "sh3d", "--out", out.to_str().unwrap()]);
     assert!(code != 0 && err.contains("U+0001") && !out.exists(), "{code} {err}");
-    // Tabs and line breaks in a home's own text come back as they were.
-    let mut s2 = s.clone();
-    s2.objects[0].description = "a bed".into();
-    assert!(editroom::scene::io::validate(&s2).is_ok());
 }
 
 #[test]

@@ -114,18 +114,7 @@ fn free_stretches(scene: &Scene) -> Vec<(usize, f32, f32)> {
     for wall in 0..n {
         let (p, q) = (floor[wall], floor[(wall + 1) % n]);
         let len = (q[0] - p[0]).hypot(q[1] - p[1]);
-        let mut taken: Vec<(f32, f32)> = scene.room.openings.iter().filter(|o| o.wall == wall).map(|o| (o.offset - o.width / 2.0, o.offset + o.width / 2.0)).collect();
-        taken.sort_by(|x, y| x.0.total_cmp(&y.0));
-        let mut from = 0.0f32;
-        for (lo, hi) in taken {
-            if lo > from {
-                out.push((wall, from, lo));
-            }
-            from = from.max(hi);
-        }
-        if len > from {
-            out.push((wall, from, len));
-        }
+        out.extend(crate::scene::openings::wall_stretches(scene.room.openings.iter().filter(|o| o.wall == wall), len).into_iter().map(|(a, b)| (wall, a, b)));
     }
     out
 }

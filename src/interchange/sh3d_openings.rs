@@ -40,7 +40,7 @@ fn wall_thickness(home: &HomeXml, room: &HomeRoom, at: [f32; 2]) -> Option<f32> 
     home.wall_lines
         .iter()
         .filter(|w| w.level == room.level && w.thickness > 0.0)
-        .filter(|w| crate::layout::walkway::segment_distance(at, w.start, w.end) <= w.thickness / 2.0 + 2.0)
+        .filter(|w| crate::scene::collision::segment_distance(at, w.start, w.end) <= w.thickness / 2.0 + 2.0)
         .map(|w| w.thickness)
         .next()
 }

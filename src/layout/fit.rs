@@ -65,18 +65,11 @@ pub fn best_window(scene: &Scene, id: &str, width: f32, height: f32, sill: f32) 
 /// How far the nearest floor piece stands from the door's zone (m, up to 2).
 fn room_in_front(scene: &Scene, floor: &[[f32; 2]], d: &Opening) -> f32 {
     let Some(zone) = d.door_zone(floor) else { return 0.0 };
-    let corners = |p: &[[f32; 2]]| p.to_vec();
     scene
         .objects
         .iter()
         .filter(|o| super::walkway::blocks_walkways(o))
-        .map(|o| {
-            let f = o.footprint();
-            let z = corners(&zone);
-            let d1 = z.iter().flat_map(|&p| (0..4).map(move |k| (p, k))).map(|(p, k)| super::walkway::segment_distance(p, f[k], f[(k + 1) % 4]));
-            let d2 = f.iter().flat_map(|&p| (0..4).map(move |k| (p, k))).map(|(p, k)| super::walkway::segment_distance(p, z[k], z[(k + 1) % 4]));
-            d1.chain(d2).fold(2.0_f32, f32::min)
-        })
+        .map(|o| crate::scene::collision::polygon_distance(&zone, &o.footprint()))
         .fold(2.0, f32::min)
 }
 

@@ -8,7 +8,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use crate::scene::collision::point_in_polygon;
+use crate::scene::collision::{point_in_polygon, polygon_distance, segment_distance};
 use crate::scene::{Category, Object, Scene};
 
 /// Grid step (m).
@@ -373,22 +373,7 @@ fn gap(scene: &Scene, a: Obstacle, b: Obstacle) -> Option<f32> {
             Obstacle::Wall(w) => floor.get(w).map(|&p| vec![p, floor[(w + 1) % floor.len()]]),
         }
     };
-    let (pa, pb) = (outline(a)?, outline(b)?);
-    if crate::scene::collision::polygon_overlap_depth(&pa, &pb) > 0.0 && pa.len() > 2 && pb.len() > 2 {
-        return Some(0.0);
-    }
-    let edges = |p: &[[f32; 2]]| -> Vec<([f32; 2], [f32; 2])> {
-        if p.len() == 2 { vec![(p[0], p[1])] } else { (0..p.len()).map(|i| (p[i], p[(i + 1) % p.len()])).collect() }
-    };
-    let mut d = f32::INFINITY;
-    for (q, e) in [(&pa, edges(&pb)), (&pb, edges(&pa))] {
-        for &p in q.iter() {
-            for &(s, t) in &e {
-                d = d.min(segment_distance(p, s, t));
-            }
-        }
-    }
-    Some(d)
+    Some(polygon_distance(&outline(a)?, &outline(b)?))
 }
 
 /// The walls, minus the doors' gaps.
@@ -398,18 +383,9 @@ fn segments(scene: &Scene, floor: &[[f32; 2]]) -> Vec<Segment> {
     for w in 0..n {
         let (a, b) = (floor[w], floor[(w + 1) % n]);
         let len = (b[0] - a[0]).hypot(b[1] - a[1]);
-        let mut gaps: Vec<(f32, f32)> = scene.room.doors().filter(|d| d.wall == w).map(|d| (d.offset - d.width / 2.0, d.offset + d.width / 2.0)).collect();
-        gaps.sort_by(|x, y| x.0.total_cmp(&y.0));
         let at = |t: f32| [a[0] + (b[0] - a[0]) * t / len, a[1] + (b[1] - a[1]) * t / len];
-        let mut from = 0.0;
-        for (g0, g1) in gaps {
-            if g0 > from {
-                out.push(Segment { a: at(from), b: at(g0), owner: Obstacle::Wall(w) });
-            }
-            from = from.max(g1);
-        }
-        if from < len {
-            out.push(Segment { a: at(from), b, owner: Obstacle::Wall(w) });
+        for (from, to) in crate::scene::openings::wall_stretches(scene.room.doors().filter(|d| d.wall == w), len) {
+            out.push(Segment { a: at(from), b: at(to), owner: Obstacle::Wall(w) });
         }
     }
     out
@@ -417,12 +393,4 @@ fn segments(scene: &Scene, floor: &[[f32; 2]]) -> Vec<Segment> {
 
 fn bounds(p: &[[f32; 2]]) -> ([f32; 2], [f32; 2]) {
     p.iter().fold(([f32::MAX; 2], [f32::MIN; 2]), |(lo, hi), q| ([lo[0].min(q[0]), lo[1].min(q[1])], [hi[0].max(q[0]), hi[1].max(q[1])]))
-}
-
-/// Distance from `p` to the segment `a`–`b`.
-pub(crate) fn segment_distance(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
-    let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
-    let len2 = dx * dx + dz * dz;
-    let t = if len2 <= f32::EPSILON { 0.0 } else { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dz) / len2).clamp(0.0, 1.0) };
-    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dz)
 }

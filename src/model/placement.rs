@@ -61,6 +61,9 @@ pub struct Plan {
     pub obstacles: Vec<String>,
     /// The pieces the exact result would cut off from every door, with why.
     pub cuts_off: Vec<String>,
+    /// Which pieces of the source a person reaches (judged once for all the candidates; empty
+    /// for a room without a door).
+    reached: Vec<bool>,
 }
 
 impl Plan {
@@ -68,15 +71,19 @@ impl Plan {
         let target = op.target().and_then(|t| scene.index_of(t));
         let exact = exact_numeric(scene, op);
         let obstacles = exact.as_ref().map(|e| obstacles(scene, e, target)).unwrap_or_default();
-        let cuts_off = match (&exact, target) {
-            (Some(e), Some(t)) if obstacles.is_empty() => {
-                let mut after = scene.clone();
-                after.objects[t] = e.clone();
-                conflict::cut_off(scene, &after)
-            }
-            _ => Vec::new(),
-        };
-        Plan { op: op.clone(), target, exact, obstacles, cuts_off }
+        let reached = if scene.room.doors().next().is_some() { crate::layout::reachable(scene) } else { Vec::new() };
+        let mut plan = Plan { op: op.clone(), target, exact, obstacles, cuts_off: Vec::new(), reached };
+        if let (Some(e), Some(t), true) = (&plan.exact, target, plan.obstacles.is_empty()) {
+            let mut after = scene.clone();
+            after.objects[t] = e.clone();
+            plan.cuts_off = plan.cut_off(scene, &after);
+        }
+        plan
+    }
+
+    /// The pieces `after` cuts off that the source let a person reach, with why.
+    fn cut_off(&self, source: &Scene, after: &Scene) -> Vec<String> {
+        if self.reached.is_empty() { Vec::new() } else { conflict::cut_off_from(source, &self.reached, after) }
     }
 
     /// A numeric op whose exact result is taken by something, or closes someone's way.
@@ -226,14 +233,16 @@ impl Plan {
         let mut others = out.clone();
         others.objects.remove(i);
         let skip = self.target.filter(|_| self.exact.is_some() || matches!(self.op, EditOp::Replace { .. }));
-        door_rejection(source, o, skip)
+        let doors = conflict::doors_in_the_way(source, o, skip);
+        (!doors.is_empty())
+            .then(|| format!("blocks {}", doors.join(", ")))
             .or_else(|| conflict::collision_rejection(&others, o, None))
             .or_else(|| {
                 // `o` itself is inside here (`rejection` said so), so these are the others.
                 let outside = newly_outside(source, out);
                 (outside > 0).then(|| format!("{outside} other object(s) outside the room"))
             })
-            .or_else(|| conflict::cut_off(source, out).first().map(|why| format!("cuts off {why}")))
+            .or_else(|| self.cut_off(source, out).first().map(|why| format!("cuts off {why}")))
     }
 
     /// The geometric alternatives of a numeric op in conflict, as candidates.
@@ -248,7 +257,7 @@ impl Plan {
                 let mut scene = source.clone();
                 let c = cost(&self.op, &source.objects[i], exact, &a.object);
                 scene.objects[i] = a.object;
-                let rejected = conflict::cut_off(source, &scene).first().map(|why| format!("cuts off {why}"));
+                let rejected = self.cut_off(source, &scene).first().map(|why| format!("cuts off {why}"));
                 Candidate { scene, changed: Some(source.objects[i].id.clone()), source: a.source, cost: c, rejected, settled: None }
             })
             .collect()
@@ -318,15 +327,6 @@ impl Plan {
             _ => "done".into(),
         }
     }
-}
-
-/// Why `o` (the edited object; `skip`: its index in `source` when it was there before) may not
-/// stand where it is: in a door's zone it did not already block.
-fn door_rejection(source: &Scene, o: &Object, skip: Option<usize>) -> Option<String> {
-    let floor = source.room.floor_polygon();
-    let already = |d: &crate::scene::Opening| skip.is_some_and(|j| crate::layout::in_door_zone(&floor, d, &source.objects[j]));
-    let doors: Vec<&str> = source.room.doors().filter(|d| crate::layout::in_door_zone(&floor, d, o) && !already(d)).map(|d| d.id.as_str()).collect();
-    (!doors.is_empty()).then(|| format!("blocks {}", doors.join(", ")))
 }
 
 /// Every object but `edited` that is outside the room or in the edited object's way, moved

@@ -33,7 +33,7 @@ pub fn obstacles(scene: &Scene, o: &Object, skip: Option<usize>) -> Vec<String> 
 }
 
 /// The doors whose zone `o` would newly stand in (see [`obstacles`]).
-fn doors_in_the_way(scene: &Scene, o: &Object, skip: Option<usize>) -> Vec<String> {
+pub fn doors_in_the_way(scene: &Scene, o: &Object, skip: Option<usize>) -> Vec<String> {
     if !scene.room.doors().any(|_| true) {
         return Vec::new();
     }
@@ -54,7 +54,15 @@ pub fn cut_off(before: &Scene, after: &Scene) -> Vec<String> {
     if after.room.doors().next().is_none() {
         return Vec::new();
     }
-    let was = layout::reachable(before);
+    cut_off_from(before, &layout::reachable(before), after)
+}
+
+/// [`cut_off`] with `before`'s reachable pieces already known (`layout::reachable`), for
+/// judging many candidates of one edit.
+pub fn cut_off_from(before: &Scene, was: &[bool], after: &Scene) -> Vec<String> {
+    if after.room.doors().next().is_none() {
+        return Vec::new();
+    }
     let reached_before = |id: &str| before.index_of(id).is_none_or(|i| was[i]);
     let w = layout::Walkways::compute(after);
     (0..after.objects.len())

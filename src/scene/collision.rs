@@ -107,13 +107,30 @@ pub fn point_in_polygon(p: [f32; 2], poly: &[[f32; 2]]) -> bool {
     inside
 }
 
-fn segment_distance(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
+/// Distance from `p` to the segment `a`–`b`.
+pub fn segment_distance(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
     let ab = sub(b, a);
     let len2 = dot(ab, ab);
     let t = if len2 > 0.0 { (dot(sub(p, a), ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
     let q = [a[0] + t * ab[0], a[1] + t * ab[1]];
     let d = sub(p, q);
     dot(d, d).sqrt()
+}
+
+/// The gap between two convex outlines (0 when they overlap); an outline of two points is a
+/// segment (a stretch of wall).
+pub fn polygon_distance(a: &[[f32; 2]], b: &[[f32; 2]]) -> f32 {
+    if a.len() > 2 && b.len() > 2 && polygon_overlap_depth(a, b) > 0.0 {
+        return 0.0;
+    }
+    let edges = |p: &[[f32; 2]]| -> Vec<([f32; 2], [f32; 2])> {
+        if p.len() == 2 { vec![(p[0], p[1])] } else { (0..p.len()).map(|i| (p[i], p[(i + 1) % p.len()])).collect() }
+    };
+    let one_way = |from: &[[f32; 2]], to: &[[f32; 2]]| {
+        let e = edges(to);
+        from.iter().flat_map(|&p| e.iter().map(move |&(s, t)| segment_distance(p, s, t))).fold(f32::INFINITY, f32::min)
+    };
+    one_way(a, b).min(one_way(b, a))
 }
 
 /// Whether segments `ab` and `cd` cross properly (each strictly separates the other's ends).

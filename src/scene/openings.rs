@@ -171,6 +171,24 @@ impl Opening {
     }
 }
 
+/// The stretches of a wall `len` metres long that `openings` (those on that wall) leave free:
+/// `(from, to)` in metres along it, in order.
+pub fn wall_stretches<'a>(openings: impl Iterator<Item = &'a Opening>, len: f32) -> Vec<(f32, f32)> {
+    let mut taken: Vec<(f32, f32)> = openings.map(|o| (o.offset - o.width / 2.0, o.offset + o.width / 2.0)).collect();
+    taken.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let (mut out, mut from) = (Vec::new(), 0.0f32);
+    for (lo, hi) in taken {
+        if lo > from {
+            out.push((from, lo));
+        }
+        from = from.max(hi);
+    }
+    if len > from {
+        out.push((from, len));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
