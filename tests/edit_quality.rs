@@ -57,7 +57,7 @@ fn adds_on_hand_made_rooms_hold_their_relation_at_a_real_size() {
     let (mut n, mut held) = (0, 0);
     for room in RoomType::ALL {
         for p in splits::handmade(&root().join("tests/data/rooms"), room, 11).unwrap().iter().filter(|p| p.op.kind() == OpKind::Add) {
-            let EditOp::Add { category, relation, reference, description } = &p.op else { unreachable!() };
+            let EditOp::Add { category, relation, reference, description, .. } = &p.op else { unreachable!() };
             let out = edit(&mut models, &p.source, &p.op);
             let new = changed_object(&p.source, &p.op, &out.scene).unwrap();
             assert_eq!(new.category, *category);
@@ -92,7 +92,7 @@ fn the_issue_examples() {
         (&living, editroom::scene::graph::Relation::InFrontOf, arm),
         (&bundled("dining_room"), editroom::scene::graph::Relation::CloselyLeftOf, "console_table-1".to_string()),
     ] {
-        let op = EditOp::Add { category: Category::Stool, description: "a small round wooden stool".into(), relation, reference: reference.clone() };
+        let op = EditOp::Add { frame: Default::default(), category: Category::Stool, description: "a small round wooden stool".into(), relation, reference: reference.clone() };
         let out = edit(&mut models, scene, &op);
         let stool = changed_object(scene, &op, &out.scene).unwrap();
         let s = editroom::data::sizes::sizes_of(Category::Stool).unwrap();

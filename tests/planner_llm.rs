@@ -345,6 +345,7 @@ fn doors_and_windows_are_listed_and_may_be_add_references_only() {
     assert_eq!(
         plan.ops,
         [EditOp::Add {
+            frame: Default::default(),
             category: editroom::scene::Category::Desk,
             description: "a desk".into(),
             relation: editroom::scene::graph::Relation::CloselyInFrontOf,

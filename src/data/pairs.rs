@@ -289,6 +289,7 @@ fn remove(scene: &Scene, i: usize) -> Option<(Step, Step)> {
         .filter_map(|p| relation(o, p).map(|r| (p, r)))
         .min_by(|a, b| (a.0.category.is_lamp(), dist2(a.0)).partial_cmp(&(b.0.category.is_lamp(), dist2(b.0))).expect("finite"))?;
     let add = EditOp::Add {
+            frame: Default::default(),
         category: o.category,
         description: o.description.clone(),
         relation: rel,

@@ -254,6 +254,7 @@ pub fn within_tolerance(got: &Object, want: &Object) -> bool {
 /// The designer's measures of `output` for `op` on `source` (see [`SceneScores`]); `exact` is
 /// the op's exact result for numeric ops (`ops::conflict::exact_numeric`).
 pub fn designer_scores(source: &Scene, op: &EditOp, output: &Scene, exact: Option<&Object>) -> (Option<bool>, Option<bool>, Option<bool>) {
+    let op = &op.in_room_frame(source);
     let got = changed_object(source, op, output);
     let relation_ok = match op {
         EditOp::Add { relation, reference, .. } => Some(match (got, output.get(reference)) {
@@ -585,6 +586,7 @@ mod tests {
         let mut tgt = src.clone();
         tgt.objects.push(ob("nightstand-2", Category::Nightstand, [-1.4, 0.3, -1.8], [0.5, 0.6, 0.4], 0.0));
         let op = EditOp::Add {
+            frame: Default::default(),
             category: Category::Nightstand,
             description: "a nightstand".into(),
             relation: crate::scene::graph::Relation::LeftOf,

@@ -258,13 +258,13 @@ mod tests {
         let s = op_vector(&EditOp::Scale { target: "a".into(), factor: 1.2 }, room);
         assert!((s[13] - 1.2f32.ln()).abs() < 1e-7);
         let a = op_vector(
-            &EditOp::Add { category: Category::Nightstand, description: String::new(), relation: Relation::LeftOf, reference: "b".into() },
+            &EditOp::Add { frame: Default::default(), category: Category::Nightstand, description: String::new(), relation: Relation::LeftOf, reference: "b".into() },
             room,
         );
         assert_eq!((a[4], a[14 + 1], a[24 + 12]), (1.0, 1.0, 1.0));
         assert_eq!(a.iter().filter(|&&v| v != 0.0).count(), 3);
         assert_eq!(node_flags(3, Some(2), Some(0)), vec![0.0, 1.0, 0.0, 0.0, 1.0, 0.0]);
-        let op = EditOp::Add { category: Category::Nightstand, description: String::new(), relation: Relation::LeftOf, reference: "bed".into() };
+        let op = EditOp::Add { frame: Default::default(), category: Category::Nightstand, description: String::new(), relation: Relation::LeftOf, reference: "bed".into() };
         assert_eq!(op_slots(&op, &[Some("lamp"), None, Some("bed")]), (None, Some(2)));
         let cfg = EditorConfig::tiny(room);
         let left = EditOp::Translate { target: "a".into(), direction: Direction::Left, distance: 0.7 };

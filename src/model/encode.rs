@@ -122,6 +122,7 @@ mod tests {
         let slots: Vec<usize> = (0..s.objects.len()).rev().collect();
         let place = Placement { position: [0.0, 0.3, 0.0], size: [0.5, 0.6, 0.5], yaw: 0.0, asset: None };
         let add = EditOp::Add {
+            frame: Default::default(),
             category: Category::Nightstand,
             description: String::new(),
             relation: crate::scene::graph::Relation::LeftOf,

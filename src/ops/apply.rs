@@ -27,14 +27,7 @@ pub struct ApplyResult {
     pub changed: Option<String>,
 }
 
-/// Wraps degrees into (−180, 180].
-pub fn wrap_degrees(a: f32) -> f32 {
-    let mut r = a.rem_euclid(360.0);
-    if r > 180.0 {
-        r -= 360.0;
-    }
-    r
-}
+pub use crate::scene::wrap_degrees;
 
 /// Applies one op. `placement` is required for add and replace and ignored otherwise.
 pub fn apply(scene: &Scene, op: &EditOp, placement: Option<&Placement>) -> Result<ApplyResult, OpError> {
@@ -194,6 +187,7 @@ mod tests {
         let s = scene();
         let p = Placement { position: [1.3, 0.25, -1.7], size: [0.5, 0.5, 0.4], yaw: 370.0, asset: Some("x".into()) };
         let add = EditOp::Add {
+            frame: Default::default(),
             category: Category::Nightstand,
             description: "a small white nightstand".into(),
             relation: crate::scene::graph::Relation::RightOf,

@@ -73,6 +73,47 @@ impl FromStr for Direction {
     }
 }
 
+/// The frame an add's relation is read in (docs/FORMATS.md, "The op JSON").
+///
+/// * `room` (the default, and the scene graph's): left = −x, in front of = +z.
+/// * `object`: the reference's own axes, the room's turned with it (its yaw snapped to a
+///   quarter turn): "in front of" is the side it faces, "behind" its back, "left of" the side
+///   that is the room's left when it stands unturned. A designer's "in front of the desk" is
+///   where the chair goes whichever way the desk is turned.
+///
+/// The models' graph is in the room frame; [`EditOp::room_relation`] converts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Frame {
+    #[default]
+    Room,
+    Object,
+}
+
+impl Frame {
+    pub fn is_room(&self) -> bool {
+        *self == Frame::Room
+    }
+}
+
+/// The room-frame relation of "subject REL reference" said in the reference's own frame: the
+/// horizontal relations turned by its yaw (snapped to a quarter turn); above/below unchanged.
+pub fn object_to_room(rel: Relation, reference_yaw: f32) -> Relation {
+    use Relation::*;
+    let quarter = (wrap_degrees(reference_yaw) / 90.0).round().rem_euclid(4.0) as usize;
+    // The four sides counter-clockwise seen from above (+yaw turns front (+z) toward right (+x)).
+    let ring = |r: Relation| match r.loose() {
+        InFrontOf => Some(0),
+        RightOf => Some(1),
+        Behind => Some(2),
+        LeftOf => Some(3),
+        _ => None,
+    };
+    let Some(k) = ring(rel) else { return rel };
+    let turned = [InFrontOf, RightOf, Behind, LeftOf][(k + quarter) % 4];
+    if rel.is_close() { turned.closely() } else { turned }
+}
+
 /// One atomic edit, grounded to object ids. Serialised as the op JSON of docs/FORMATS.md, "The op JSON".
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "op", rename_all = "snake_case", deny_unknown_fields)]
@@ -81,7 +122,15 @@ pub enum EditOp {
     Rotate { target: String, angle: f32 },
     Scale { target: String, factor: f32 },
     Replace { target: String, category: Category, description: String },
-    Add { category: Category, description: String, relation: Relation, reference: String },
+    Add {
+        category: Category,
+        description: String,
+        relation: Relation,
+        reference: String,
+        /// Which way the relation's words point: the room's axes, or the reference's own.
+        #[serde(default, skip_serializing_if = "Frame::is_room")]
+        frame: Frame,
+    },
     Remove { target: String },
 }
 
@@ -159,6 +208,33 @@ impl EditOp {
             | EditOp::Replace { target, .. }
             | EditOp::Remove { target } => Some(target),
             EditOp::Add { .. } => None,
+        }
+    }
+
+    /// An add's relation in the room frame (the models' and the scene graph's): as given when
+    /// its frame is the room's, else turned with the reference (`reference_yaw`).
+    pub fn room_relation(&self, reference_yaw: f32) -> Option<Relation> {
+        match self {
+            EditOp::Add { relation, frame: Frame::Room, .. } => Some(*relation),
+            EditOp::Add { relation, frame: Frame::Object, .. } => Some(object_to_room(*relation, reference_yaw)),
+            _ => None,
+        }
+    }
+
+    /// The op with an object-frame relation turned into the room frame (the form the models
+    /// and the graph read); every other op as it is.
+    pub fn in_room_frame(&self, scene: &Scene) -> EditOp {
+        match self {
+            EditOp::Add { reference, frame: Frame::Object, .. } => {
+                let yaw = scene.get(reference).map_or(0.0, |r| r.yaw);
+                let mut op = self.clone();
+                if let EditOp::Add { relation, frame, .. } = &mut op {
+                    *relation = object_to_room(*relation, yaw);
+                    *frame = Frame::Room;
+                }
+                op
+            }
+            _ => self.clone(),
         }
     }
 
@@ -296,6 +372,29 @@ mod tests {
         assert!(parse_ops(r#"[{"op":"rotate","target":"a"}]"#).is_err());
         assert!(parse_ops(r#"[{"op":"remove","target":"a","extra":1}]"#).is_err());
         assert!(parse_ops("7").is_err());
+    }
+
+    #[test]
+    fn object_frame_relations_turn_with_the_reference() {
+        use Relation::*;
+        // Unturned, the frames agree; a desk facing −z (yaw 180) has its front at room "behind".
+        assert_eq!(object_to_room(InFrontOf, 0.0), InFrontOf);
+        assert_eq!(object_to_room(InFrontOf, 180.0), Behind);
+        assert_eq!(object_to_room(CloselyInFrontOf, -180.0), CloselyBehind);
+        // Facing +x (yaw 90): front is right, back is left, its left is the room's front.
+        assert_eq!(object_to_room(InFrontOf, 90.0), RightOf);
+        assert_eq!(object_to_room(Behind, 90.0), LeftOf);
+        assert_eq!(object_to_room(CloselyLeftOf, 90.0), CloselyInFrontOf);
+        assert_eq!(object_to_room(RightOf, -90.0), InFrontOf);
+        assert_eq!(object_to_room(InFrontOf, 80.0), RightOf, "snapped to the nearest quarter turn");
+        assert_eq!(object_to_room(Above, 90.0), Above);
+        let op: EditOp = serde_json::from_str(r#"{"op":"add","category":"chair","description":"","relation":"in front of","reference":"desk-1","frame":"object"}"#).unwrap();
+        assert_eq!(op.room_relation(180.0), Some(Behind));
+        let json = serde_json::to_value(&op).unwrap();
+        assert_eq!(json["frame"], "object");
+        let room: EditOp = serde_json::from_str(r#"{"op":"add","category":"chair","description":"","relation":"in front of","reference":"desk-1"}"#).unwrap();
+        assert_eq!(room.room_relation(180.0), Some(InFrontOf));
+        assert!(serde_json::to_value(&room).unwrap().get("frame").is_none(), "the room frame is not written");
     }
 
     #[test]

@@ -109,6 +109,7 @@ mod tests {
         );
         assert_eq!(
             t(EditOp::Add {
+            frame: Default::default(),
                 category: Category::Wardrobe,
                 description: "a tall wardrobe".into(),
                 relation: Relation::RightOf,

@@ -171,7 +171,7 @@ impl Reader<'_> {
         };
         let (head, noun) = new_head(description)?;
         let category = new_category(self.scene, head, &noun)?;
-        Ok(EditOp::Add { category, description: description.to_string(), relation, reference })
+        Ok(EditOp::Add { frame: Default::default(), category, description: description.to_string(), relation, reference })
     }
 
     fn get(&self, id: &str) -> Result<&Object, PlanError> {
@@ -397,7 +397,7 @@ mod tests {
                 ops.push(EditOp::Replace { target: target(), category, description });
                 for relation in Relation::ALL {
                     let description = format!("a small white {}", category.label());
-                    ops.push(EditOp::Add { category, description, relation, reference: target() });
+                    ops.push(EditOp::Add { frame: Default::default(), category, description, relation, reference: target() });
                 }
             }
             ops.push(EditOp::Remove { target: target() });

@@ -96,6 +96,29 @@ impl Category {
         matches!(self, CeilingLamp | PendantLamp)
     }
 
+    /// Something one sits on (chairs, stools, armchairs, sofas).
+    pub fn is_seat(self) -> bool {
+        matches!(
+            self,
+            Chair | DiningChair | ChineseChair | DressingChair | Stool | Armchair | LoungeChair | Sofa | MultiSeatSofa | LoveseatSofa | LazySofa | ChaiseLongueSofa | LShapedSofa
+        )
+    }
+
+    /// A sofa of any kind.
+    pub fn is_sofa(self) -> bool {
+        matches!(self, Sofa | MultiSeatSofa | LoveseatSofa | LazySofa | ChaiseLongueSofa | LShapedSofa)
+    }
+
+    /// A bed of any kind.
+    pub fn is_bed(self) -> bool {
+        matches!(self, DoubleBed | SingleBed | KidsBed)
+    }
+
+    /// A table a seat is used at or before (dining, plain, desk, dressing, coffee table).
+    pub fn is_table(self) -> bool {
+        matches!(self, DiningTable | Table | Desk | DressingTable | CoffeeTable)
+    }
+
     /// A human label: `double_bed` → "double bed".
     pub fn label(self) -> String {
         self.name().replace('_', " ")

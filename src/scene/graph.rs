@@ -93,6 +93,11 @@ impl Relation {
     pub fn is_close(self) -> bool {
         self.loose() != self
     }
+
+    /// The same direction with "closely" (above/below as they are).
+    pub fn closely(self) -> Relation {
+        close(self)
+    }
 }
 
 impl fmt::Display for Relation {

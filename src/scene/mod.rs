@@ -126,6 +126,15 @@ pub struct Object {
     pub yaw: f32,
 }
 
+/// Wraps degrees into (−180, 180].
+pub fn wrap_degrees(a: f32) -> f32 {
+    let mut r = a.rem_euclid(360.0);
+    if r > 180.0 {
+        r -= 360.0;
+    }
+    r
+}
+
 impl Object {
     pub fn bottom(&self) -> f32 {
         self.position[1] - self.size[1] / 2.0
