@@ -84,9 +84,10 @@ fn volume(s: [f32; 3]) -> f32 {
 }
 
 /// The real piece of `category` that matches `description` best: the entry with exactly that
-/// description, else the one sharing the most words with it (a size word such as "small" or
-/// "large" prefers the smaller or larger half of the class), ties to the one nearest the class
-/// median. `None` when the class has no entries.
+/// description, else, among the pieces of a usual size (every extent within the class's
+/// 5th–95th percentiles), the one sharing the most words with it (a size word such as "small"
+/// or "large" prefers the smaller or larger half of the class), ties to the one nearest the
+/// class median. `None` when the class has no entries.
 pub fn best_piece(category: Category, description: &str) -> Option<&'static FurnitureItem> {
     let db = FurnitureDb::embedded().ok()?;
     let items = db.get(category);
@@ -94,7 +95,8 @@ pub fn best_piece(category: Category, description: &str) -> Option<&'static Furn
     if let Some(it) = items.iter().find(|it| it.description.to_lowercase() == want) {
         return Some(it);
     }
-    let median = sizes_of(category)?.median;
+    let sizes = sizes_of(category)?;
+    let median = sizes.median;
     let query = words(description);
     let small = query.iter().any(|w| SMALL_WORDS.contains(&w.as_str()));
     let large = query.iter().any(|w| LARGE_WORDS.contains(&w.as_str()));
@@ -102,10 +104,15 @@ pub fn best_piece(category: Category, description: &str) -> Option<&'static Furn
         let own = words(&it.description);
         let shared = query.iter().filter(|w| own.contains(w)).count() as f32;
         let ratio = (volume(it.size_m) / volume(median).max(1e-6)).ln();
-        let size_fit = if small { (-ratio).clamp(-1.0, 1.0) } else if large { ratio.clamp(-1.0, 1.0) } else { -ratio.abs() };
+        // With no size word, the piece nearest the median in every extent (a pendant of the
+        // median's volume may still be twice its drop).
+        let off_median = (0..3).map(|k| (it.size_m[k] / median[k].max(1e-6)).ln().abs()).sum::<f32>();
+        let size_fit = if small { (-ratio).clamp(-1.0, 1.0) } else if large { ratio.clamp(-1.0, 1.0) } else { -off_median };
         shared + 0.5 * size_fit
     };
-    items.iter().max_by(|a, b| score(a).total_cmp(&score(b)))
+    let usual = || items.iter().filter(|it| sizes.contains(it.size_m));
+    let pool: Vec<&FurnitureItem> = if usual().next().is_some() { usual().collect() } else { items.iter().collect() };
+    pool.into_iter().max_by(|a, b| score(a).total_cmp(&score(b)))
 }
 
 #[cfg(test)]
@@ -140,5 +147,22 @@ mod tests {
         let w = words(&small.description);
         assert!(w.iter().any(|x| x == "round" || x == "wooden" || x == "wood"), "{small:?}");
         assert!(best_piece(Category::Stool, "").is_some());
+    }
+
+    /// "a pendant lamp" or "a bigger bed" is a piece of a usual size for its class, never an
+    /// outlier that happens to share the words.
+    #[test]
+    fn best_piece_keeps_to_the_usual_sizes_of_its_class() {
+        for (c, d) in [(Category::PendantLamp, "a pendant lamp"), (Category::CeilingLamp, "a ceiling lamp"), (Category::DoubleBed, "a bigger bed"), (Category::DoubleBed, "a large king size bed")] {
+            let s = sizes_of(c).unwrap();
+            let it = best_piece(c, d).unwrap();
+            assert!(s.contains(it.size_m), "{d}: {:?} outside {:?}..{:?}", it.size_m, s.p5, s.p95);
+        }
+        // With no word that sets one apart, the piece is the class's median in size: a pendant
+        // lamp about as tall as the data's median (0.88 m), not the 1.33 m one.
+        for c in [Category::PendantLamp, Category::CeilingLamp] {
+            let (s, it) = (sizes_of(c).unwrap(), best_piece(c, &format!("a {}", c.label())).unwrap());
+            assert!((it.size_m[1] / s.median[1] - 1.0).abs() < 0.25, "{c:?}: {:?} against the median {:?}", it.size_m, s.median);
+        }
     }
 }

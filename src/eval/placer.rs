@@ -7,7 +7,7 @@
 use super::Editor;
 use crate::data::pairs::EditPair;
 use crate::data::sizes::sizes_of;
-use crate::ops::place::{place_in_relation, standing_y};
+use crate::ops::place::{place_for_add, standing_y};
 use crate::ops::{apply, EditOp, Placement};
 use crate::scene::{Category, Object, Scene};
 
@@ -30,10 +30,10 @@ fn median_object(scene: &Scene, category: Category, description: &str) -> Object
 /// The placer's result for `op` on `scene`.
 pub fn place(scene: &Scene, op: &EditOp) -> Result<Scene, String> {
     let placement = match op {
-        EditOp::Add { category, description, relation, reference } => {
-            let r = scene.get(reference).ok_or_else(|| format!("no object \"{reference}\""))?;
+        EditOp::Add { category, description, relation, reference, .. } => {
+            let r = scene.reference(reference).ok_or_else(|| format!("no object \"{reference}\""))?;
             let proto = median_object(scene, *category, description);
-            let spot = place_in_relation(scene, &proto, *relation, r, None, None).ok_or_else(|| format!("no free spot {} {reference}", relation.name()))?;
+            let spot = place_for_add(scene, &proto, op, &r).ok_or_else(|| format!("no free spot {} {reference}", relation.name()))?;
             Some(Placement::of(&spot))
         }
         EditOp::Replace { target, category, description } => {

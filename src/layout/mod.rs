@@ -6,6 +6,7 @@
 //! zone, and a walkway at least 0.6 m wide leads from a door to the side every floor piece is
 //! used from. Covered windows are a warning.
 
+pub mod arrange;
 pub mod fit;
 pub mod walkway;
 

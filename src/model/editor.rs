@@ -250,7 +250,8 @@ impl RoomEditor {
     /// model has slots; never changes `scene`. The outcome's report says what was asked, what
     /// was done and what stood in the way; `valid` is false when no candidate was free.
     pub fn edit(&self, scene: &Scene, op: &EditOp, opts: &EditOptions, progress: &mut dyn FnMut(EditProgress)) -> Result<EditOutcome> {
-        let inputs = self.inputs(scene, op)?;
+        // The models read the room frame; the plan keeps the op as asked for its rules and report.
+        let inputs = self.inputs(scene, &op.in_room_frame(scene))?;
         let plan = Plan::new(scene, op);
         let c = opts.candidates.max(1);
         let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
@@ -737,6 +738,7 @@ mod tests {
             EditOp::Scale { target: "nightstand-1".into(), factor: 1.2 },
             EditOp::Replace { target: "chair-1".into(), category: Category::Stool, description: String::new() },
             EditOp::Add {
+            frame: Default::default(),
                 category: Category::Nightstand,
                 description: "a small oak nightstand".into(),
                 relation: crate::scene::graph::Relation::LeftOf,

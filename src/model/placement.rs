@@ -15,7 +15,8 @@
 
 use crate::data::sizes::{best_piece, sizes_of};
 use crate::ops::conflict::{self, alternatives, cost, exact_numeric, is_free, obstacles, CandidateReport, OpReport};
-use crate::ops::place::{place_in_relation, relation_holds, replacement_spot, sensible_yaw, standing_y};
+use crate::layout::arrange::{self, Place, Rule};
+use crate::ops::place::{arrangement, place_arranged, place_in_relation, relation_holds, replacement_spot, sensible_yaw, standing_y};
 use crate::ops::{EditOp, OpKind};
 use crate::scene::collision;
 use crate::scene::{Category, Object, Scene};
@@ -52,7 +53,10 @@ pub struct Candidate {
 /// What one op asks for, worked out on the source scene before any sampling.
 #[derive(Debug, Clone)]
 pub struct Plan {
+    /// The op in the room frame (the models' and the scene graph's form).
     pub op: EditOp,
+    /// The op as asked: an add's relation in the frame it was said in.
+    pub requested: EditOp,
     /// Index of the op's target in the source scene.
     pub target: Option<usize>,
     /// A numeric op's exact result.
@@ -67,12 +71,13 @@ pub struct Plan {
 }
 
 impl Plan {
-    pub fn new(scene: &Scene, op: &EditOp) -> Plan {
+    pub fn new(scene: &Scene, requested: &EditOp) -> Plan {
+        let op = &requested.in_room_frame(scene);
         let target = op.target().and_then(|t| scene.index_of(t));
         let exact = exact_numeric(scene, op);
         let obstacles = exact.as_ref().map(|e| obstacles(scene, e, target)).unwrap_or_default();
         let reached = if scene.room.doors().next().is_some() { crate::layout::reachable(scene) } else { Vec::new() };
-        let mut plan = Plan { op: op.clone(), target, exact, obstacles, cuts_off: Vec::new(), reached };
+        let mut plan = Plan { op: op.clone(), requested: requested.clone(), target, exact, obstacles, cuts_off: Vec::new(), reached };
         if let (Some(e), Some(t), true) = (&plan.exact, target, plan.obstacles.is_empty()) {
             let mut after = scene.clone();
             after.objects[t] = e.clone();
@@ -165,7 +170,7 @@ impl Plan {
             (Some(want), Some(t)) if source_name == "model" => cost(&self.op, &source.objects[t], want, &out.objects[i]),
             _ => cost_pts,
         };
-        let rejected = self.rejection(source, &out, i, source_name == NEAREST_FREE);
+        let rejected = self.rejection(source, &out, i, source_name);
         Candidate { scene: out, changed, source: source_name, cost: cost_pts, rejected, settled }
     }
 
@@ -181,26 +186,10 @@ impl Plan {
                 let name = if self.exact.is_some() { "exact" } else { "old-spot" };
                 (o, name, if self.exact.is_some() { 0.0 } else { moved * 100.0 })
             }
-            (EditOp::Add { relation, reference, .. }, Pin::Size(n)) => {
-                let Some(reference) = source.reference(reference) else { return (n.clone(), "model", 0.0) };
-                let mut o = n.clone();
-                o.id = proposal.id.clone();
-                o.position = [proposal.position[0], n.position[1], proposal.position[2]];
-                o.yaw = sensible_yaw(source, o.category, [o.position[0], o.position[2]], Some(&reference));
-                if relation_holds(&o, &reference, *relation) && is_free(source, &o, None) {
-                    (o, "model", 0.0)
-                } else if let Some(p) = place_in_relation(source, &o, *relation, &reference, Some([o.position[0], o.position[2]]), None) {
-                    let d = xz_dist(&p, &o);
-                    (p, "relation", d * 100.0)
-                } else if let Some(p) = crate::ops::place::nearest_usable_spot(source, &o, &reference) {
-                    // No free spot meets the relation: where a designer would put it instead,
-                    // the free spot nearest the reference, against nothing it would block.
-                    let d = xz_dist(&p, &reference);
-                    (p, NEAREST_FREE, RELATION_MISSED + d * 100.0)
-                } else {
-                    (o, "model", 0.0)
-                }
-            }
+            (EditOp::Add { reference, .. }, Pin::Size(n)) => match source.reference(reference) {
+                Some(reference) => self.place_add(source, proposal, n, &reference),
+                None => (n.clone(), "model", 0.0),
+            },
             (EditOp::Replace { .. }, Pin::Size(n)) => {
                 let mut o = n.clone();
                 o.id = proposal.id.clone();
@@ -215,20 +204,106 @@ impl Plan {
         }
     }
 
-    /// Why the changed object `i` of `out` is not acceptable (`relation_missed`: an add placed
-    /// where its relation cannot hold, on purpose).
-    fn rejection(&self, source: &Scene, out: &Scene, i: usize, relation_missed: bool) -> Option<String> {
+    /// The rule the add keeps, if one applies to it (`layout::arrange`).
+    fn arrangement(&self, reference: &Object) -> Option<(Rule, Place)> {
+        arrangement(&self.requested, reference)
+    }
+
+    /// Where an add stands: the model's proposal when it keeps the add's rule (or, without one,
+    /// its relation) and is free; else the rule's best free spot; else the nearest spot where
+    /// the relation holds; else the free spot nearest the reference.
+    fn place_add(&self, source: &Scene, proposal: &Object, n: &Object, reference: &Object) -> (Object, &'static str, f32) {
+        let EditOp::Add { relation, .. } = &self.op else { unreachable!("place_add is called for adds") };
+        let mut o = n.clone();
+        o.id = proposal.id.clone();
+        o.position = [proposal.position[0], n.position[1], proposal.position[2]];
+        match self.arrangement(reference) {
+            Some((rule, place)) => {
+                if let Some(first) = arrange::spots(source, n, reference, rule, place).first() {
+                    (o.yaw, o.size, o.position[1]) = (first.yaw, first.size, first.position[1]);
+                }
+                if arrange::check(source, &o, reference, rule, place).is_none() && is_free(source, &o, None) {
+                    return (o, "model", 0.0);
+                }
+                if let Some(mut p) = place_arranged(source, n, reference, rule, place) {
+                    p.id = o.id.clone();
+                    let d = xz_dist(&p, &o);
+                    return (p, rule.name(), d * 100.0);
+                }
+            }
+            None => {
+                o.yaw = sensible_yaw(source, o.category, [o.position[0], o.position[2]], Some(reference));
+                if relation_holds(&o, reference, *relation) && is_free(source, &o, None) {
+                    return (o, "model", 0.0);
+                }
+            }
+        }
+        if let Some(p) = place_in_relation(source, &o, *relation, reference, Some([o.position[0], o.position[2]]), None) {
+            let d = xz_dist(&p, &o);
+            (p, "relation", d * 100.0)
+        } else if let Some(p) = crate::ops::place::nearest_usable_spot(source, &o, reference) {
+            // No free spot meets the relation: where a designer would put it instead,
+            // the free spot nearest the reference, against nothing it would block.
+            let d = xz_dist(&p, reference);
+            (p, NEAREST_FREE, RELATION_MISSED + d * 100.0)
+        } else {
+            (o, "model", 0.0)
+        }
+    }
+
+    /// Why an add placed from `placed_by` does not stand where it was asked to: its rule when
+    /// it was placed by (or kept for) the rule, else its relation; nothing for an add placed at
+    /// the nearest free spot on purpose.
+    fn add_miss(&self, source: &Scene, o: &Object, reference: &Object, placed_by: &str) -> Option<String> {
+        let EditOp::Add { relation, .. } = &self.op else { return None };
+        if placed_by == NEAREST_FREE {
+            return None;
+        }
+        match self.arrangement(reference).filter(|(rule, _)| placed_by == "model" || placed_by == rule.name()) {
+            Some((rule, place)) => arrange::check(source, o, reference, rule, place).map(|why| format!("the {} rule is not kept: {why}", rule.name())),
+            None if !relation_holds(o, reference, *relation) => {
+                let got = crate::scene::graph::relation(o, reference).map_or("no relation".to_string(), |g| g.name().to_string());
+                Some(format!("relation not met ({got} instead of {})", relation.name()))
+            }
+            None => None,
+        }
+    }
+
+    /// What an add did, in the words it was asked in ("in front of desk-1 (its front)").
+    fn add_message(&self, source: &Scene, a: &Object, kept: &Candidate) -> String {
+        let EditOp::Add { relation, reference, frame, .. } = &self.requested else { return format!("{} done", a.id) };
+        let said = match frame {
+            crate::ops::Frame::Object => format!("{} {reference} (its own {})", relation.name(), if relation.loose() == crate::scene::graph::Relation::InFrontOf { "front" } else { "sides" }),
+            crate::ops::Frame::Room => format!("{} {reference}", relation.name()),
+        };
+        let moved = kept.cost / 100.0;
+        let rule = source.reference(reference).and_then(|r| self.arrangement(&r));
+        let said = if a.category.is_lamp() { format!("{said}, hung from the ceiling {:.2} m tall, its bottom {:.2} m over the floor", a.size[1], a.bottom()) } else { said };
+        match (kept.source, rule) {
+            (NEAREST_FREE, _) => format!("added {} near {reference}: no free spot is {said}, so it stands at the free spot nearest to it", a.id),
+            ("relation", Some((rule, _))) => format!("added {} {said}: no free spot keeps the {} rule, so it stands where the relation holds", a.id, rule.name()),
+            ("relation", None) => format!("added {} {said} (moved {moved:.2} m from the model's proposal to make it hold)", a.id),
+            (_, Some((rule, _))) if kept.source == rule.name() => format!("added {} {said} by the {} rule (moved {moved:.2} m from the model's proposal)", a.id, rule.name()),
+            (_, Some((rule, _))) => format!("added {} {said}, keeping the {} rule", a.id, rule.name()),
+            _ => format!("added {} {said}", a.id),
+        }
+    }
+
+    /// Why the changed object `i` of `out` is not acceptable (`placed_by`: where it came from).
+    fn rejection(&self, source: &Scene, out: &Scene, i: usize, placed_by: &str) -> Option<String> {
         let o = &out.objects[i];
         if let (Some(t), Some(_)) = (self.target, &self.exact) {
             if !conflict::does_some_of(&self.op, &source.objects[t], o) {
                 return Some("does not do any of the op".into());
             }
-        }
-        if let EditOp::Add { relation, reference, .. } = &self.op {
-            if let Some(r) = out.reference(reference).filter(|r| !relation_missed && !relation_holds(o, r, *relation)) {
-                let got = crate::scene::graph::relation(o, &r).map_or("no relation".to_string(), |g| g.name().to_string());
-                return Some(format!("relation not met ({got} instead of {})", relation.name()));
+            // A sample that stops where a designer would not (legroom lost, mid-room) is no better
+            // than the geometric stop there.
+            if let Some(why) = conflict::unsensible_stop(source, t, &self.op, o) {
+                return Some(why);
             }
+        }
+        if let Some(why) = self.op.reference().and_then(|r| out.reference(r)).and_then(|r| self.add_miss(source, o, &r, placed_by)) {
+            return Some(why);
         }
         let mut others = out.clone();
         others.objects.remove(i);
@@ -257,7 +332,7 @@ impl Plan {
                 let mut scene = source.clone();
                 let c = cost(&self.op, &source.objects[i], exact, &a.object);
                 scene.objects[i] = a.object;
-                let rejected = self.cut_off(source, &scene).first().map(|why| format!("cuts off {why}"));
+                let rejected = a.rejected.or_else(|| self.cut_off(source, &scene).first().map(|why| format!("cuts off {why}")));
                 Candidate { scene, changed: Some(source.objects[i].id.clone()), source: a.source, cost: c, rejected, settled: None }
             })
             .collect()
@@ -286,7 +361,7 @@ impl Plan {
             .collect();
         let message = self.message(source, kept_c, achieved, feasible);
         OpReport {
-            requested: self.op.clone(),
+            requested: self.requested.clone(),
             achieved: achieved.map(conflict::BoxReport::of),
             shortfall,
             obstacles: self.obstacles.clone(),
@@ -309,14 +384,8 @@ impl Plan {
         }
         match (self.target.map(|t| &source.objects[t]), achieved, &self.exact) {
             (Some(s), Some(a), Some(e)) => conflict::numeric_message(&self.op, s, e, a, &self.obstacles, if self.in_conflict() { kept.source } else { "exact" }),
+            (_, Some(a), None) if self.op.kind() == OpKind::Add => self.add_message(source, a, kept),
             (_, Some(a), None) => match (&self.op, kept.source) {
-                (EditOp::Add { relation, reference, .. }, NEAREST_FREE) => {
-                    format!("added {} near {reference}: no free spot is {} {reference}, so it stands at the free spot nearest to it", a.id, relation.name())
-                }
-                (EditOp::Add { relation, reference, .. }, "relation") => {
-                    format!("added {} {} {reference} (moved {:.2} m from the model's proposal to make it hold)", a.id, relation.name(), kept.cost / 100.0)
-                }
-                (EditOp::Add { relation, reference, .. }, _) => format!("added {} {} {reference}", a.id, relation.name()),
                 (EditOp::Replace { target, .. }, "old-spot") if kept.cost > 0.0 => {
                     format!("replaced {target} with {}, moved {:.2} m to fit its real size", a.id, kept.cost / 100.0)
                 }

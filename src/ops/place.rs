@@ -5,6 +5,8 @@
 //! rules alone.
 
 use super::conflict::{is_free, nearest_free};
+use super::{EditOp, Frame};
+use crate::layout::arrange::{self, Place, Rule, Side};
 use crate::scene::graph::{relation, Relation, CLOSE_DISTANCE, MAX_EDGE_DISTANCE};
 use crate::scene::{Category, Object, Scene};
 
@@ -17,21 +19,26 @@ const FINE_SPOT_STEP: f32 = 0.02;
 /// An object whose centre is nearer a wall than this faces away from it.
 const WALL_FACING_DISTANCE: f32 = 0.8;
 
-fn is_seat(c: Category) -> bool {
-    use Category::*;
-    matches!(
-        c,
-        Chair | DiningChair | ChineseChair | DressingChair | Stool | Armchair | LoungeChair | Sofa | MultiSeatSofa | LoveseatSofa | LazySofa | ChaiseLongueSofa | LShapedSofa
-    )
+/// The functional rule an add keeps (`layout::arrange`) and where it goes: an object-frame
+/// relation names a side of the reference; a hung lamp above anything is centred over it.
+pub fn arrangement(op: &EditOp, reference: &Object) -> Option<(Rule, Place)> {
+    let EditOp::Add { category, relation, frame, .. } = op else { return None };
+    let place = match (frame, relation.loose()) {
+        (_, Relation::Above) => Place::Above,
+        (Frame::Object, Relation::InFrontOf) => Place::Side(Side::Front),
+        (Frame::Object, Relation::Behind) => Place::Side(Side::Back),
+        (Frame::Object, Relation::LeftOf) => Place::Side(Side::Left),
+        (Frame::Object, Relation::RightOf) => Place::Side(Side::Right),
+        _ => return None,
+    };
+    arrange::rule_for(*category, reference, place).map(|rule| (rule, place))
 }
 
-fn is_table(c: Category) -> bool {
-    use Category::*;
-    matches!(c, DiningTable | Table | Desk | DressingTable | CoffeeTable)
-}
-
-fn is_bed(c: Category) -> bool {
-    matches!(c, Category::DoubleBed | Category::SingleBed | Category::KidsBed)
+/// `proto` placed by `rule`: the rule's first spot that is inside the room, clear of
+/// everything and of the doors, covering no window when another spot serves.
+pub fn place_arranged(scene: &Scene, proto: &Object, reference: &Object, rule: Rule, place: Place) -> Option<Object> {
+    let spots = arrange::spots(scene, proto, reference, rule, place);
+    [true, false].into_iter().find_map(|spare| spots.iter().find(|o| is_free(scene, o, None) && !(spare && covers_a_window(scene, o))).cloned())
 }
 
 /// The yaw (degrees) that makes an object face the room-frame direction `[x, z]`.
@@ -73,10 +80,10 @@ fn away_from_nearest_wall(scene: &Scene, p: [f32; 2], max: f32) -> Option<[f32; 
 /// it, and anything else faces the middle of the room (snapped to a quarter turn).
 pub fn sensible_yaw(scene: &Scene, category: Category, at: [f32; 2], reference: Option<&Object>) -> f32 {
     if let Some(r) = reference {
-        if is_seat(category) && is_table(r.category) {
+        if category.is_seat() && r.category.is_table() {
             return snap_90(yaw_facing([r.position[0] - at[0], r.position[2] - at[1]]));
         }
-        if category == Category::Nightstand && is_bed(r.category) {
+        if category == Category::Nightstand && r.category.is_bed() {
             return r.yaw;
         }
     }
@@ -188,6 +195,14 @@ pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference
     [true, false].into_iter().find_map(|spare| sector(spare).or_else(|| floor(spare)))
 }
 
+/// Where the placer (rules alone, no model) puts an add's `proto`: by its rule when one
+/// applies and a spot is free, else on its relation's side (in the room frame).
+pub fn place_for_add(scene: &Scene, proto: &Object, op: &EditOp, reference: &Object) -> Option<Object> {
+    let by_rule = arrangement(op, reference).and_then(|(rule, place)| place_arranged(scene, proto, reference, rule, place));
+    let relation = op.room_relation(reference.yaw)?;
+    by_rule.or_else(|| place_in_relation(scene, proto, relation, reference, None, None))
+}
+
 /// Where `proto` goes when no free spot meets its relation to `reference`: the free floor spot
 /// nearest the reference (sensibly turned; covering no window when another spot serves).
 pub fn nearest_usable_spot(scene: &Scene, proto: &Object, reference: &Object) -> Option<Object> {
@@ -290,6 +305,24 @@ mod tests {
         // Nearest the model's proposal first.
         let near = place_in_relation(&s, &proto, Relation::InFrontOf, &bed, Some([1.0, 1.0]), None).unwrap();
         assert!((near.position[0] - 1.0).abs() < 0.06 && (near.position[2] - 1.0).abs() < 0.06, "{:?}", near.position);
+    }
+
+    /// "add a chair in front of the desk" said in the desk's own frame: the desk faces −z, so
+    /// the chair goes on the room's −z side, facing it, pulled in; in the room frame the same
+    /// words would put it behind the desk, against the wall, where nothing fits.
+    #[test]
+    fn an_object_frame_add_keeps_its_rule_where_the_reference_faces() {
+        let s = bedroom();
+        let desk = s.objects[1].clone();
+        let proto = ob("chair-1", Category::Chair, 0.0, 0.0, [0.5, 0.9, 0.55], 0.0);
+        let op = |frame| EditOp::Add { category: Category::Chair, description: String::new(), relation: Relation::CloselyInFrontOf, reference: "desk-1".into(), frame };
+        assert_eq!(arrangement(&op(Frame::Object), &desk), Some((Rule::ServeTable, Place::Side(Side::Front))));
+        assert_eq!(arrangement(&op(Frame::Room), &desk), None, "the room frame keeps the graph's relation alone");
+        let o = place_for_add(&s, &proto, &op(Frame::Object), &desk).expect("the desk's front is free");
+        assert!(o.position[2] < desk.position[2] - 0.3 && is_free(&s, &o, None), "{o:?}");
+        assert_eq!(arrange::check(&s, &o, &desk, Rule::ServeTable, Place::Side(Side::Front)), None);
+        assert_eq!(relation(&o, &desk), Some(Relation::CloselyBehind), "the graph's (room-frame) relation");
+        assert!(place_for_add(&s, &proto, &op(Frame::Room), &desk).is_none(), "nothing fits between the desk and the front wall");
     }
 
     #[test]
