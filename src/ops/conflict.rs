@@ -213,21 +213,48 @@ pub fn does_some_of(op: &EditOp, source: &Object, got: &Object) -> bool {
 pub struct Alternative {
     pub source: &'static str,
     pub object: Object,
+    /// Why it is free but no stop a designer would keep ([`unsensible_stop`]); `None` when fine.
+    pub rejected: Option<String>,
+}
+
+impl Alternative {
+    fn new(source: &'static str, object: Object) -> Alternative {
+        Alternative { source, object, rejected: None }
+    }
 }
 
 /// The largest part of a translate that is free: positions from the exact result back toward
 /// the source in 1 cm steps, the first free one (never the source itself).
 pub fn stop_short(scene: &Scene, i: usize, exact: &Object) -> Option<Object> {
+    stops_back(scene, i, exact).next()
+}
+
+/// The free positions from the exact result back toward the source, in 1 cm steps.
+fn stops_back<'a>(scene: &'a Scene, i: usize, exact: &'a Object) -> impl Iterator<Item = Object> + 'a {
     let src = &scene.objects[i];
     let d = xz_shift(src, exact);
     let steps = (d / 0.01).floor() as usize;
-    (1..steps).find_map(|k| {
+    (1..steps).filter_map(move |k| {
         let t = 1.0 - k as f32 * 0.01 / d;
         let mut o = exact.clone();
         o.position[0] = src.position[0] + (exact.position[0] - src.position[0]) * t;
         o.position[2] = src.position[2] + (exact.position[2] - src.position[2]) * t;
         is_free(scene, &o, Some(i)).then_some(o)
     })
+}
+
+/// The stop-short alternative: the farthest free stop a designer would keep (legroom kept, a
+/// long move not left against a piece mid-room); else the farthest free one, rejected with why.
+pub fn sensible_stop_short(scene: &Scene, i: usize, op: &EditOp, exact: &Object) -> Option<Alternative> {
+    let mut first: Option<Alternative> = None;
+    for o in stops_back(scene, i, exact) {
+        match unsensible_stop(scene, i, op, &o) {
+            None => return Some(Alternative::new("stop-short", o)),
+            Some(why) if first.is_none() => first = Some(Alternative { source: "stop-short", object: o, rejected: Some(why) }),
+            Some(_) => {}
+        }
+    }
+    first
 }
 
 /// The free position nearest to `o` within `max_shift` metres (2 cm rings, 16 directions),
@@ -262,7 +289,7 @@ fn partial(scene: &Scene, i: usize, op: &EditOp) -> Option<Alternative> {
                 let a = angle - angle.signum() * k as f32;
                 let mut o = src.clone();
                 o.yaw = wrap_degrees(src.yaw + a);
-                is_free(scene, &o, Some(i)).then_some(Alternative { source: "turn-less", object: o })
+                is_free(scene, &o, Some(i)).then_some(Alternative::new("turn-less", o))
             })
         }
         EditOp::Scale { factor, .. } => {
@@ -270,7 +297,7 @@ fn partial(scene: &Scene, i: usize, op: &EditOp) -> Option<Alternative> {
             (1..n).find_map(|k| {
                 let f = factor - (factor - 1.0).signum() * k as f32 * 0.01;
                 let o = exact_numeric(scene, &EditOp::Scale { target: src.id.clone(), factor: f })?;
-                is_free(scene, &o, Some(i)).then_some(Alternative { source: "scale-less", object: o })
+                is_free(scene, &o, Some(i)).then_some(Alternative::new("scale-less", o))
             })
         }
         _ => None,
@@ -286,19 +313,121 @@ pub const MAX_CONFLICT_SHIFT: f32 = 0.5;
 pub fn alternatives(scene: &Scene, i: usize, op: &EditOp, exact: &Object) -> Vec<Alternative> {
     let mut out = Vec::new();
     if matches!(op, EditOp::Translate { .. }) {
-        if let Some(o) = stop_short(scene, i, exact) {
-            out.push(Alternative { source: "stop-short", object: o });
-        }
+        out.extend(sensible_stop_short(scene, i, op, exact));
         if let Some(o) = nearest_free(scene, exact, Some(i), MAX_CONFLICT_SHIFT) {
-            out.push(Alternative { source: "slide", object: o });
+            let rejected = unsensible_stop(scene, i, op, &o);
+            out.push(Alternative { source: "slide", object: o, rejected });
         }
     } else {
         if let Some(o) = nearest_free(scene, exact, Some(i), MAX_CONFLICT_SHIFT) {
-            out.push(Alternative { source: "shift", object: o });
+            out.push(Alternative::new("shift", o));
         }
         out.extend(partial(scene, i, op));
     }
     out
+}
+
+/// The least legroom (m) a stop may leave between a seat's front and a table in front of it:
+/// a sofa pushed flush against the coffee table is no place to sit.
+pub const MIN_LEGROOM: f32 = 0.3;
+
+/// A translate at least this long (m) is going somewhere (a wall, a far spot): stopped short,
+/// it must not end mid-room up against a piece it ran into.
+pub const LONG_MOVE: f32 = 1.0;
+
+/// The clearance (m) a long move's stop keeps from what it approaches mid-room (a walkway's
+/// width, roughly); and the gap to a wall under which a piece stands against it.
+pub const CLEAR_GAP: f32 = 0.3;
+const AGAINST_WALL: f32 = 0.05;
+
+/// The convex outline `poly` (in a seat's local frame) cut to the strip `|x| <= half`.
+fn clip_to_strip(poly: &[[f32; 2]], half: f32) -> Vec<[f32; 2]> {
+    let clip = |pts: Vec<[f32; 2]>, sign: f32| -> Vec<[f32; 2]> {
+        let inside = |p: [f32; 2]| sign * p[0] <= half;
+        let mut out = Vec::new();
+        for k in 0..pts.len() {
+            let (a, b) = (pts[k], pts[(k + 1) % pts.len()]);
+            if inside(a) {
+                out.push(a);
+            }
+            if inside(a) != inside(b) {
+                let t = (sign * half - a[0]) / (b[0] - a[0]);
+                out.push([sign * half, a[1] + t * (b[1] - a[1])]);
+            }
+        }
+        out
+    };
+    clip(clip(poly.to_vec(), 1.0), -1.0)
+}
+
+/// The legroom between `seat`'s front (its local +z side) and `table` when the table stands
+/// before it (within its width, at most a metre ahead): the gap in metres, 0 when they touch.
+pub fn legroom(seat: &Object, table: &Object) -> Option<f32> {
+    let local: Vec<[f32; 2]> = table.footprint().iter().map(|&p| seat.world_to_local_xz(p)).collect();
+    let ahead = clip_to_strip(&local, seat.size[0] / 2.0);
+    let front = seat.size[2] / 2.0;
+    let (near, far) = ahead.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(n, f), p| (n.min(p[1]), f.max(p[1])));
+    (!ahead.is_empty() && far > front - 1e-4 && near < front + 1.0).then(|| (near - front).max(0.0))
+}
+
+/// Every seat–table pair with object `i` in it (a seat: the tables before it; a table: the
+/// seats facing it), as (the other's id, legroom).
+fn legrooms(scene: &Scene, i: usize) -> Vec<(String, f32)> {
+    let o = &scene.objects[i];
+    let pair = |other: &Object| match (o.category.is_seat(), o.category.is_table()) {
+        (true, _) if other.category.is_table() => legroom(o, other),
+        (_, true) if other.category.is_seat() => legroom(other, o),
+        _ => None,
+    };
+    scene.objects.iter().enumerate().filter(|&(j, _)| j != i).filter_map(|(_, other)| pair(other).map(|g| (other.id.clone(), g))).collect()
+}
+
+/// Legroom that moving object `i` to `got` takes away: the first pair left under
+/// [`MIN_LEGROOM`] with less than it had, as "would leave 0.02 m legroom to coffee_table-1".
+pub fn legroom_lost(scene: &Scene, i: usize, got: &Object) -> Option<String> {
+    let before = legrooms(scene, i);
+    let mut after = scene.clone();
+    after.objects[i] = got.clone();
+    legrooms(&after, i).into_iter().find_map(|(id, gap)| {
+        let had = before.iter().find(|(b, _)| *b == id).map_or(f32::INFINITY, |(_, g)| *g);
+        (gap < MIN_LEGROOM && gap < had - 0.005).then(|| format!("would leave {gap:.2} m legroom to {id}"))
+    })
+}
+
+/// The gap between `o`'s footprint and the room's walls.
+fn wall_gap(scene: &Scene, o: &Object) -> f32 {
+    let poly = scene.room.floor_polygon();
+    let fp = o.footprint();
+    (0..poly.len()).map(|k| crate::scene::collision::polygon_distance(&fp, &[poly[k], poly[(k + 1) % poly.len()]])).fold(f32::INFINITY, f32::min)
+}
+
+/// For a long move stopped at `got` away from every wall: the piece it came up to within
+/// [`CLEAR_GAP`] (closer than it was), as "would end mid-room touching tv_stand-1".
+pub fn stuck_mid_room(scene: &Scene, i: usize, got: &Object) -> Option<String> {
+    let src = &scene.objects[i];
+    if wall_gap(scene, got) < AGAINST_WALL {
+        return None;
+    }
+    let gap = |a: &Object, b: &Object| crate::scene::collision::polygon_distance(&a.footprint(), &b.footprint());
+    scene.objects.iter().enumerate().filter(|&(j, o)| j != i && crate::scene::collision::heights_overlap(got, o)).find_map(|(_, o)| {
+        let (now, was) = (gap(got, o), gap(src, o));
+        (now < CLEAR_GAP && now < was - 0.005).then(|| match now < 0.02 {
+            true => format!("would end mid-room touching {}", o.id),
+            false => format!("would end mid-room {now:.2} m from {}", o.id),
+        })
+    })
+}
+
+/// Why `got`, a translate of object `i` done partly (stopped short, slid), is not a stop a
+/// designer would keep: legroom taken away, or a long move left mid-room against a piece.
+/// `None` for anything else (rotations, scales, and what was asked are never second-guessed).
+pub fn unsensible_stop(scene: &Scene, i: usize, op: &EditOp, got: &Object) -> Option<String> {
+    let EditOp::Translate { distance, .. } = op else { return None };
+    let src = &scene.objects[i];
+    if shortfall(op, src, got) < 0.005 && xz_shift(src, got) <= distance + 0.005 {
+        return None;
+    }
+    legroom_lost(scene, i, got).or_else(|| (*distance >= LONG_MOVE).then(|| stuck_mid_room(scene, i, got)).flatten())
 }
 
 /// Why a candidate for object `i` (or a new object, `skip = None`) is not free, for the report.
@@ -415,5 +544,77 @@ mod tests {
         let f = less.object.size[0] / s.objects[0].size[0];
         assert!(f > 1.0 && f < 1.5 && is_free(&s, &less.object, Some(0)), "{f}");
         assert_eq!(less.object.bottom(), 0.0);
+    }
+
+    fn piece(id: &str, category: Category, x: f32, z: f32, size: [f32; 3], yaw: f32) -> Object {
+        Object { category, ..ob(id, x, z, size, yaw) }
+    }
+
+    /// A sofa 0.45 m behind a coffee table, pushed half a metre toward it.
+    fn sofa_and_table(gap: f32) -> (Scene, EditOp) {
+        let mut s = Scene::new(Room::rectangle(RoomType::LivingRoom, 4.0, 2.8, 4.0));
+        s.objects.push(piece("sofa-1", Category::Sofa, 0.0, -1.0, [2.0, 0.8, 0.9], 0.0));
+        // The sofa's front is at z = −0.55; the table's back edge at z = −0.55 + gap.
+        s.objects.push(piece("coffee_table-1", Category::CoffeeTable, 0.0, -0.55 + gap + 0.3, [1.2, 0.45, 0.6], 0.0));
+        (s, EditOp::Translate { target: "sofa-1".into(), direction: Direction::Front, distance: 0.5 })
+    }
+
+    #[test]
+    fn legroom_is_measured_before_a_seat_only() {
+        let (s, _) = sofa_and_table(0.45);
+        assert!((legroom(&s.objects[0], &s.objects[1]).unwrap() - 0.45).abs() < 1e-4);
+        // Turned away from the table, the sofa has nothing before it.
+        let turned = Object { yaw: 180.0, ..s.objects[0].clone() };
+        assert_eq!(legroom(&turned, &s.objects[1]), None);
+    }
+
+    #[test]
+    fn a_stop_short_keeps_legroom_or_says_it_cannot() {
+        let (s, op) = sofa_and_table(0.45);
+        let exact = exact_numeric(&s, &op).unwrap();
+        assert_eq!(obstacles(&s, &exact, Some(0)), vec!["coffee_table-1".to_string()]);
+        // The first free stop is flush against the table: no place to sit.
+        let flush = stop_short(&s, 0, &exact).unwrap();
+        assert_eq!(unsensible_stop(&s, 0, &op, &flush).as_deref(), Some("would leave 0.00 m legroom to coffee_table-1"));
+        let alts = alternatives(&s, 0, &op, &exact);
+        let stop = alts.iter().find(|a| a.source == "stop-short").unwrap();
+        assert_eq!(stop.rejected, None);
+        let kept = legroom(&stop.object, &s.objects[1]).unwrap();
+        assert!((MIN_LEGROOM..MIN_LEGROOM + 0.011).contains(&kept), "{kept}");
+        assert!((shortfall(&op, &s.objects[0], &stop.object) - 0.35).abs() < 0.011);
+        // With 0.25 m to start with, every step forward takes legroom away: all refused, with why.
+        let (s, op) = sofa_and_table(0.25);
+        let exact = exact_numeric(&s, &op).unwrap();
+        let alts = alternatives(&s, 0, &op, &exact);
+        assert!(!alts.is_empty());
+        for a in &alts {
+            assert!(a.rejected.as_deref().is_some_and(|r| r.contains("legroom to coffee_table-1")), "{}: {:?}", a.source, a.rejected);
+        }
+        // What was asked is never second-guessed.
+        let (s, _) = sofa_and_table(0.45);
+        let asked = EditOp::Translate { target: "sofa-1".into(), direction: Direction::Front, distance: 0.3 };
+        assert_eq!(unsensible_stop(&s, 0, &asked, &exact_numeric(&s, &asked).unwrap()), None);
+    }
+
+    #[test]
+    fn a_long_move_does_not_stop_mid_room_against_a_piece() {
+        let mut s = Scene::new(Room::rectangle(RoomType::LivingRoom, 6.0, 2.8, 6.0));
+        s.objects.push(piece("tv_stand-1", Category::TvStand, 0.0, 2.0, [1.5, 0.5, 0.4], 180.0));
+        s.objects.push(piece("coffee_table-1", Category::CoffeeTable, 0.0, 0.0, [1.2, 0.45, 0.6], 0.0));
+        let op = EditOp::Translate { target: "tv_stand-1".into(), direction: Direction::Back, distance: 2.0 };
+        let exact = exact_numeric(&s, &op).unwrap();
+        let touching = stop_short(&s, 0, &exact).unwrap();
+        assert!(unsensible_stop(&s, 0, &op, &touching).unwrap().contains("mid-room touching coffee_table-1"));
+        let stop = sensible_stop_short(&s, 0, &op, &exact).unwrap();
+        assert_eq!(stop.rejected, None);
+        // The table's far edge is at z = 0.3; the stand's near edge stops 0.3 m from it.
+        assert!((stop.object.position[2] - 0.8).abs() < 0.011, "{:?}", stop.object.position);
+        // A short move may stop right against it.
+        s.objects[1].position[2] = 0.9;
+        let short = EditOp::Translate { target: "tv_stand-1".into(), direction: Direction::Back, distance: 0.9 };
+        let exact = exact_numeric(&s, &short).unwrap();
+        let flush = sensible_stop_short(&s, 0, &short, &exact).unwrap();
+        assert_eq!(flush.rejected, None);
+        assert!((flush.object.position[2] - 1.4).abs() < 0.011, "{:?}", flush.object.position);
     }
 }
