@@ -145,13 +145,25 @@ impl Models {
         let editor = self.editor(scene.room.room_type)?;
         let mut current = scene.clone();
         let mut out = Vec::with_capacity(ops.len());
-        for (i, op) in ops.iter().enumerate() {
+        let mut i = 0;
+        while i < ops.len() {
+            // Several objects moved, turned or scaled together are judged as one group.
+            if let Some(run) = super::group::run_at(&current, ops, i)
+                && let Some(done) = super::group::edit(&current, &ops[run.clone()])
+            {
+                current = done.last().map_or(current, |r| r.scene.clone());
+                out.extend(done);
+                i = run.end;
+                continue;
+            }
+            let op = &ops[i];
             let o = super::editor::EditOptions { seed: opts.seed.wrapping_add(i as u64), ..opts.clone() };
             let r = editor
                 .edit(&current, op, &o, &mut |step| progress(OpProgress { op: i, ops: ops.len(), step }))
                 .map_err(|e| candle_core::Error::Msg(format!("op {} ({}): {e}", i + 1, op.kind().name())))?;
             current = r.scene.clone();
             out.push(r);
+            i += 1;
         }
         Ok(out)
     }

@@ -32,6 +32,7 @@ pub mod features;
 pub mod fused;
 pub mod graph_diffusion;
 pub mod graph_transformer;
+pub mod group;
 pub mod layers;
 pub mod layout_diffusion;
 pub mod object_codes;
