@@ -268,7 +268,7 @@ fn an_ambiguous_command_is_answered_by_clicking_a_candidate() {
     let mut h = harness();
     type_command(&mut h, "remove the nightstand");
     wait_for_job(&mut h);
-    assert!(chat_text(&h).contains("which the nightstand? nightstand-1 / nightstand-2"), "{}", chat_text(&h));
+    assert!(chat_text(&h).contains("Which nightstand do you mean? nightstand-1 / nightstand-2"), "{}", chat_text(&h));
     assert!(h.state().doc().scene().get("nightstand-2").is_some());
     h.get_by_label("nightstand-2").click();
     wait_for_job(&mut h);

@@ -219,7 +219,8 @@ fn doors_and_windows_as_places_print_the_ops_the_editor_runs() {
         ("move the chair away from the door", json!([translate("right", 0.5)])),
         ("move the chair toward the door", json!([translate("left", 0.3)])),
         ("move the chair between the door and the bed", json!([translate("back", 0.65)])),
-        ("move the chair under the window", json!([translate("right", 0.5), translate("back", 2.8)])),
+        // Right first would stop it halfway on a taken spot, so it goes back first.
+        ("move the chair under the window", json!([translate("back", 2.8), translate("right", 0.5)])),
         ("push the chair against the wall with the window", json!([translate("back", 2.85)])),
     ];
     for (command, want) in cases {

@@ -2,8 +2,10 @@
 //! rooms (`tests/data/planner_corpus.jsonl`): every op kind, many phrasings, units in digits and
 //! words, multi-op commands, and cases that must be reported as ambiguous or not found.
 //!
-//! Prints accuracy per op kind and per expected error kind, and asserts a high bar overall and
-//! that no ambiguous mention is ever resolved silently.
+//! Prints accuracy per op kind and per expected error kind, and asserts that every command is
+//! planned as written (100 %) except the known misses: lines with a `"known_miss"` reason,
+//! listed in the file itself, which must still miss (a fixed one fails the test until its mark
+//! is dropped). No ambiguous mention is ever resolved silently.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -37,6 +39,8 @@ struct Case {
     scene: String,
     command: String,
     expected: Result<Vec<EditOp>, String>,
+    /// Why the planner is known to get this one wrong, if it does.
+    known_miss: Option<String>,
 }
 
 fn cases() -> Vec<Case> {
@@ -58,6 +62,7 @@ fn cases() -> Vec<Case> {
                 scene: v["scene"].as_str().expect("scene").to_string(),
                 command: v["command"].as_str().expect("command").to_string(),
                 expected,
+                known_miss: v.get("known_miss").and_then(|k| k.as_str()).map(str::to_string),
             }
         })
         .collect()
@@ -94,6 +99,7 @@ fn corpus_accuracy() {
     let mut per_kind: BTreeMap<String, (usize, usize)> = BTreeMap::new();
     let mut correct = 0;
     let mut failures = Vec::new();
+    let (mut known, mut fixed) = (Vec::new(), Vec::new());
     let mut silent_guesses = Vec::new();
     for c in &cases {
         let scene = scenes.get(&c.scene).unwrap_or_else(|| panic!("line {}: unknown scene {}", c.line, c.scene));
@@ -135,6 +141,9 @@ fn corpus_accuracy() {
         }
         if ok {
             correct += 1;
+            if let Some(why) = &c.known_miss {
+                fixed.push(format!("line {} {:?} (was: {why})", c.line, c.command));
+            }
         } else {
             let got_s = match &got {
                 Ok(p) => serde_json::to_string(&p.ops).unwrap_or_default(),
@@ -144,8 +153,11 @@ fn corpus_accuracy() {
                 Ok(ops) => serde_json::to_string(ops).unwrap_or_default(),
                 Err(k) => format!("error {k}"),
             };
-            failures
-                .push(format!("line {} [{}] {:?}\n    want {want_s}\n    got  {got_s}", c.line, c.scene, c.command));
+            let line = format!("line {} [{}] {:?}\n    want {want_s}\n    got  {got_s}", c.line, c.scene, c.command);
+            match &c.known_miss {
+                Some(why) => known.push(format!("{line}\n    known miss: {why}")),
+                None => failures.push(line),
+            }
         }
     }
     println!("planner corpus: {} commands over {} rooms", cases.len(), scenes.len());
@@ -154,11 +166,12 @@ fn corpus_accuracy() {
     }
     let overall = correct as f64 / cases.len() as f64;
     println!("  {:<22} {correct:>4}/{:<4} {:6.1}%", "overall", cases.len(), 100.0 * overall);
-    for f in &failures {
-        println!("FAIL {f}");
+    for k in &known {
+        println!("KNOWN MISS {k}");
     }
     assert!(silent_guesses.is_empty(), "ambiguous mentions resolved silently:\n{}", silent_guesses.join("\n"));
-    assert!(overall >= 0.95, "accuracy {:.1}% is below 95%", 100.0 * overall);
+    assert!(failures.is_empty(), "{} of {} commands planned wrong:\n{}", failures.len(), cases.len(), failures.join("\n"));
+    assert!(fixed.is_empty(), "known misses now planned right; drop their known_miss mark:\n{}", fixed.join("\n"));
 }
 
 /// Defaults are announced in the notes, never applied silently.

@@ -67,7 +67,8 @@ pub enum Entry {
     Working(String, Option<f32>),
     /// `cards`: several variants to pick from (nothing applied until one is picked).
     Result { lines: Vec<String>, footer: String, choices: Vec<(Choice, String)>, cards: Vec<Card>, decided: bool },
-    Question { command: String, mention: String, candidates: Vec<String> },
+    /// `prompt`: the question as asked ("Which nightstand do you mean?", "Did you mean the wardrobe?").
+    Question { command: String, mention: String, candidates: Vec<String>, prompt: String },
     /// A plan that removes or replaces more than the command names, waiting for a yes.
     Unconfirmed { command: String, chips: Vec<Chip>, ops: Vec<crate::ops::EditOp>, reason: String, decided: bool },
     Error(String),
@@ -87,7 +88,7 @@ impl Entry {
                 format!("{} ({footer}): {}", lines.join("; "), each.join(" | "))
             }
             Entry::Result { lines, footer, .. } => format!("{} ({footer})", lines.join("; ")),
-            Entry::Question { mention, candidates, .. } => format!("which {mention}? {}", candidates.join(" / ")),
+            Entry::Question { prompt, candidates, .. } => format!("{prompt} {}", candidates.join(" / ")),
             Entry::Unconfirmed { reason, chips, .. } => format!("the LLM's plan {reason}: {} (waits for a yes)", chips.iter().map(|c| c.label.as_str()).collect::<Vec<_>>().join("; ")),
             Entry::Error(t) => format!("error: {t}"),
             Entry::Note(t) => t.clone(),
@@ -256,10 +257,8 @@ impl ChatPanel {
                     });
                 }
             }
-            Entry::Question { command, mention, candidates } => {
-                // "the nightstand" → "Which nightstand do you mean?"
-                let noun = ["the ", "a ", "an "].iter().find_map(|a| mention.strip_prefix(a)).unwrap_or(mention.as_str());
-                ui.label(format!("Which {noun} do you mean?"));
+            Entry::Question { command, mention, candidates, prompt } => {
+                ui.label(prompt.as_str());
                 ui.horizontal_wrapped(|ui| {
                     for id in candidates {
                         let r = ui.button(&id);

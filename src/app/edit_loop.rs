@@ -338,11 +338,11 @@ impl EditLoop {
                     self.timeline.abandon();
                     self.chat.push(Entry::Unconfirmed { command: r.command, chips: ops.iter().map(chip).collect(), ops, reason, decided: false });
                 }
-                Event::Ambiguous { mention, candidates, .. } => {
+                Event::Ambiguous { mention, candidates, message, .. } => {
                     let r = self.running.take().expect("matched above");
                     self.chat.end_working();
                     self.timeline.abandon();
-                    self.chat.push(Entry::Question { command: r.command, mention, candidates });
+                    self.chat.push(Entry::Question { command: r.command, mention, candidates, prompt: message });
                 }
                 Event::Failed { error, .. } => {
                     self.running = None;

@@ -172,8 +172,15 @@ impl ModelRunner {
             }
             Err(PlanError::Unconfirmed { ops, reason }) => Ok(Err(Event::Confirm { job: job.id, ops, reason })),
             Err(PlanError::Ambiguous { mention, candidates, .. }) if !candidates.is_empty() => {
-                let message = format!("which {mention}?");
+                // "the nightstand" → "Which nightstand do you mean?"
+                let noun = ["the ", "a ", "an "].iter().find_map(|a| mention.strip_prefix(a)).unwrap_or(mention.as_str());
+                let message = format!("Which {noun} do you mean?");
                 Ok(Err(Event::Ambiguous { job: job.id, mention, candidates, message }))
+            }
+            // "move the wardobe …": the chip puts the id in the misspelt word's place.
+            Err(PlanError::Misspelt { word, suggestion, candidates }) if !candidates.is_empty() => {
+                let message = format!("Nothing is called “{word}”. Did you mean the {suggestion}?");
+                Ok(Err(Event::Ambiguous { job: job.id, mention: word, candidates, message }))
             }
             Err(e) => Err(e.to_string()),
         }

@@ -38,7 +38,7 @@ pub fn plan_file(scene_path: &Path, command: &str, planner: &str, yes: bool) -> 
         },
         Err(e) => {
             let mut lines = vec![format!("error: {e}")];
-            if let PlanError::Ambiguous { candidates, .. } | PlanError::NotFound { candidates, .. } = &e {
+            if let PlanError::Ambiguous { candidates, .. } | PlanError::NotFound { candidates, .. } | PlanError::Misspelt { candidates, .. } = &e {
                 for id in candidates {
                     if let Some(o) = scene.get(id) {
                         let p = o.position;

@@ -225,7 +225,7 @@ fn by_relations_position_size<'a>(
                 let want = match kind {
                     RelKind::Left => Relation::LeftOf,
                     RelKind::Right => Relation::RightOf,
-                    RelKind::Front => Relation::InFrontOf,
+                    RelKind::Front | RelKind::Head => Relation::InFrontOf,
                     RelKind::Behind => Relation::Behind,
                     RelKind::Above => Relation::Above,
                     _ => Relation::Below,

@@ -527,6 +527,46 @@ pub fn noun_at(words: &[&str], i: usize) -> Option<(Head, usize, bool)> {
     best
 }
 
+/// The one-word furniture noun `word` is most likely a misspelling of ("wardobe" → "wardrobe"):
+/// within one edit (a letter added, dropped, changed, or two swapped) for words of up to five
+/// letters, two for longer ones; `None` for short words and for nothing close.
+pub fn misspelt_noun(word: &str) -> Option<(&'static str, Head)> {
+    if word.len() < 4 || !word.chars().all(|c| c.is_ascii_alphabetic()) {
+        return None;
+    }
+    let limit = if word.len() <= 5 { 1 } else { 2 };
+    NOUNS
+        .iter()
+        .filter(|(phrase, _)| !phrase.contains(' '))
+        .map(|(phrase, head)| (edit_distance(word, phrase), *phrase, *head))
+        .filter(|&(d, phrase, _)| d > 0 && d <= limit && phrase.len() >= 4)
+        .min_by_key(|&(d, _, _)| d)
+        .map(|(_, phrase, head)| (phrase, head))
+}
+
+/// The optimal-string-alignment distance: insertions, deletions, substitutions and swaps of
+/// two neighbouring letters, each one edit.
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for j in 0..=b.len() {
+        d[0][j] = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            d[i][j] = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
+            }
+        }
+    }
+    d[a.len()][b.len()]
+}
+
 /// A noun phrase from `NOT_FURNITURE` at `words[i]`, with its length.
 pub fn non_furniture_at(words: &[&str], i: usize) -> Option<(&'static str, usize)> {
     let mut best: Option<(&'static str, usize)> = None;
@@ -638,6 +678,8 @@ pub enum RelKind {
     Nearest,
     /// between A and B: a place on the way from one to the other (two references).
     Between,
+    /// at the head of, at the end of: a table's end on its long axis; elsewhere its front.
+    Head,
 }
 
 /// Words that make a relation "closely …".
@@ -670,7 +712,11 @@ pub fn relation_at(words: &[&str], i: usize) -> Option<RelMatch> {
             return Some(m);
         }
     }
-    relation_core(words, i)
+    relation_core(words, i).or_else(|| {
+        // "a stool at the desk", "a chair at the table": in use at it (its front, a table's end).
+        let det = matches!(words.get(i + 1).copied(), Some("the" | "this" | "that" | "my"));
+        (w0 == "at" && det && noun_at(words, i + 2).is_some()).then_some(RelMatch { kind: RelKind::Head, closely: false, len: 1, pronoun: false })
+    })
 }
 
 /// A matched relation phrase.
@@ -697,7 +743,10 @@ const SIMPLE_RELATIONS: &[(&str, RelKind)] = &[
     ("to the side of", RelKind::Side),
     ("on the side of", RelKind::Side),
     ("at the foot of", RelKind::Front),
-    ("at the end of", RelKind::Front),
+    ("at the end of", RelKind::Head),
+    ("at the head of", RelKind::Head),
+    ("at one end of", RelKind::Head),
+    ("at the far end of", RelKind::Head),
     ("nearest to", RelKind::Nearest),
     ("nearest", RelKind::Nearest),
     ("closest to", RelKind::Nearest),
@@ -1215,5 +1264,18 @@ mod tests {
         assert_eq!(ordinal_word("second"), Some(1));
         assert_eq!(ordinal_word("last"), Some(usize::MAX));
         assert_eq!(ordinal_word("left"), None);
+    }
+
+    #[test]
+    fn misspelt_nouns_find_the_word_meant() {
+        assert_eq!(edit_distance("wardobe", "wardrobe"), 1);
+        assert_eq!(edit_distance("chiar", "chair"), 1);
+        assert_eq!(misspelt_noun("wardobe").map(|m| m.0), Some("wardrobe"));
+        assert_eq!(misspelt_noun("nighstand").map(|m| m.0), Some("nightstand"));
+        assert_eq!(misspelt_noun("chiar").map(|m| m.0), Some("chair"));
+        // A real noun is no misspelling; short and far-off words suggest nothing.
+        assert_eq!(misspelt_noun("wardrobe"), None);
+        assert_eq!(misspelt_noun("bde"), None);
+        assert_eq!(misspelt_noun("quickly"), None);
     }
 }

@@ -43,6 +43,10 @@ pub enum PlanError {
     /// A mention fits no object; `candidates` are the ids it might have meant (possibly all).
     #[error("nothing in the room matches “{mention}”{}", candidates_suffix(candidates))]
     NotFound { mention: String, candidates: Vec<String> },
+    /// A word that is no object but close to a furniture noun ("wardobe"): `candidates` are
+    /// the room's objects of the noun it suggests, for the designer to pick (a chat chip).
+    #[error("nothing in the room is called “{word}”: did you mean the {suggestion}?{}", suggestion_ids(candidates))]
+    Misspelt { word: String, suggestion: String, candidates: Vec<String> },
     /// The command could not be read as edits.
     #[error("{0}")]
     NotUnderstood(String),
@@ -67,6 +71,10 @@ fn list_ids(ids: &[String]) -> String {
     }
 }
 
+fn suggestion_ids(ids: &[String]) -> String {
+    if ids.is_empty() { String::new() } else { format!(" ({})", list_ids(ids)) }
+}
+
 fn candidates_suffix(ids: &[String]) -> String {
     if ids.is_empty() { String::from(" (the room is empty)") } else { format!("; the room has {}", ids.join(", ")) }
 }
@@ -78,6 +86,7 @@ impl PlanError {
         match self {
             PlanError::Ambiguous { .. } => "ambiguous",
             PlanError::NotFound { .. } => "not_found",
+            PlanError::Misspelt { .. } => "misspelt",
             PlanError::NotUnderstood(_) => "not_understood",
             PlanError::Invalid(_) => "invalid",
             PlanError::Config(_) => "config",
@@ -85,11 +94,11 @@ impl PlanError {
         }
     }
 
-    /// The CLI's exit status: 2 for an ambiguous mention or a plan that waits for a yes, 1 for
-    /// every other failure.
+    /// The CLI's exit status: 2 for an ambiguous or misspelt mention or a plan that waits for
+    /// a yes (the designer has a choice to make), 1 for every other failure.
     pub fn exit_code(&self) -> i32 {
         match self {
-            PlanError::Ambiguous { .. } | PlanError::Unconfirmed { .. } => 2,
+            PlanError::Ambiguous { .. } | PlanError::Misspelt { .. } | PlanError::Unconfirmed { .. } => 2,
             _ => 1,
         }
     }
@@ -164,13 +173,14 @@ pub fn approx_placement(scene: &Scene, op: &EditOp) -> Placement {
             }
             None => Placement { position: [0.0, 0.5, 0.0], size: [1.0; 3], yaw: 0.0, asset: None },
         },
-        EditOp::Add { category, relation, reference, .. } => {
+        EditOp::Add { category, reference, .. } => {
             let size = lexicon::typical_size(*category);
             let mut position = [0.0, size[1] / 2.0, 0.0];
             // The reference may be a door or window: its stand-in box on the wall.
             if let Some(r) = scene.reference(reference) {
                 let r = &r;
                 let (hx, hz) = aabb_half(r);
+                let relation = &op.room_relation(r.yaw).unwrap_or(Relation::Above);
                 let v = relation_vector(*relation);
                 position[0] = r.position[0] + v[0] * (hx + size[0] / 2.0 + 0.05);
                 position[2] = r.position[2] + v[1] * (hz + size[2] / 2.0 + 0.05);

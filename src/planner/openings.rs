@@ -151,7 +151,7 @@ pub fn side_of(
                 "“{said}”: nothing stands under a door; say “in front of the door” or “next to the door”"
             )));
         }
-        RelKind::Front | RelKind::Below | RelKind::Facing => Side::Into,
+        RelKind::Front | RelKind::Head | RelKind::Below | RelKind::Facing => Side::Into,
         RelKind::Side | RelKind::Nearest => {
             let order = beside_order(scene, o, span);
             match near {

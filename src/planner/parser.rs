@@ -556,6 +556,11 @@ impl<'a> Parser<'a> {
         if lexicon::vertical_word(w) && !(w == "up" && self.at(i + 1) == "against") {
             return (Some(Item::Vertical(w.to_string())), 1);
         }
+        if w == "so"
+            && let Some((item, n)) = self.toward_at(i)
+        {
+            return (Some(item), n);
+        }
         if let Some(r) = lexicon::relation_at(self.w, i) {
             let text = self.w[i..(i + r.len).min(self.w.len())].join(" ");
             // "next to the wall", "in front of the window": relation words before a wall phrase.
@@ -748,6 +753,19 @@ impl<'a> Parser<'a> {
             "to" if matches!(next, "face" | "look" | "point") => {
                 let (item, n) = self.toward_at(i + 1)?;
                 (item, n + 1)
+            }
+            // "so it faces", "so that it faces", "so that they are facing", "so it's facing".
+            "so" => {
+                let mut n = 1 + usize::from(next == "that");
+                if !matches!(self.at(i + n), "it" | "they") {
+                    return None;
+                }
+                n += 1;
+                n += usize::from(matches!(self.at(i + n), "is" | "are" | "s"));
+                match self.toward_at(i + n)? {
+                    (item @ Item::Face { .. }, m) => (item, n + m),
+                    _ => return None,
+                }
             }
             _ => return None,
         })

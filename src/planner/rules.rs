@@ -40,7 +40,8 @@ use super::lexicon::{self, Degree, Det, Head, RelKind, ScaleSense, VerbKind};
 use super::numbers::Quantity;
 use super::parser::{self, Clause, Item, Np, NpHead, Prep, WallMode};
 use super::{Plan, PlanError, Planner, aabb_half, approx_placement, check_ops, order_ops, templates};
-use crate::ops::{self, Direction, EditOp};
+use crate::layout::arrange;
+use crate::ops::{self, Direction, EditOp, Frame};
 use crate::scene::graph::{CLOSE_DISTANCE, Relation};
 use crate::scene::{Category, Object, Scene};
 
@@ -614,7 +615,10 @@ impl State<'_> {
         }
         let before = self.ops.len();
         let items: Vec<Item> = c.items.clone();
+        let swap_word = c.verb.as_ref().is_some_and(|v| matches!(v.word.as_str(), "swap" | "switch" | "exchange" | "trade"));
+        let swapped = if swap_word && matches!(action, Action::Replace) { self.swap(&items)? } else { None };
         let (targets_used, head) = match action {
+            _ if swapped.is_some() => swapped.expect("checked"),
             Action::Add => self.add(&items)?,
             Action::Replace => self.replace(&items)?,
             _ => self.edit(action, &items)?,
@@ -724,6 +728,17 @@ impl State<'_> {
         }
     }
 
+    /// "move the wardobe …": a word the parser did not know that is close to a furniture noun,
+    /// as a did-you-mean with the room's objects of that noun.
+    fn misspelt(&self, items: &[Item]) -> Option<PlanError> {
+        items.iter().find_map(|i| {
+            let Item::Unknown(w) = i else { return None };
+            let (noun, head) = lexicon::misspelt_noun(w)?;
+            let candidates = self.scene.objects.iter().filter(|o| head.matches(o.category)).map(|o| o.id.clone()).collect();
+            Some(PlanError::Misspelt { word: w.clone(), suggestion: noun.to_string(), candidates })
+        })
+    }
+
     /// The previous clause's targets, for clauses that name none ("… then rotate 90°").
     fn previous_targets(&self) -> Result<Vec<String>, PlanError> {
         let ids: Vec<String> = self.ctx.last.iter().filter(|id| self.scene.get(id).is_some()).cloned().collect();
@@ -756,6 +771,9 @@ impl State<'_> {
         let mut head = None;
         for g in groups {
             let ids = if g.targets.is_empty() {
+                if let Some(e) = self.misspelt(items) {
+                    return Err(e);
+                }
                 self.previous_targets()?
             } else {
                 let mut ids = Vec::new();
@@ -909,19 +927,27 @@ impl State<'_> {
         Ok(())
     }
 
-    /// Moves `id` by `dx`, `dz` as up to two translate ops (x first).
+    /// Moves `id` by `dx`, `dz` as up to two translate ops: x first, unless the halfway point
+    /// that leaves is taken and the other one is free (each op is judged where it ends).
     fn move_by(&mut self, id: &str, dx: f32, dz: f32) -> Result<bool, PlanError> {
         let (dx, dz) = (round(dx, 2), round(dz, 2));
-        let mut moved = false;
-        if dx.abs() >= 0.01 {
-            self.step(id, if dx < 0.0 { Direction::Left } else { Direction::Right }, dx.abs())?;
-            moved = true;
+        let x = (dx.abs() >= 0.01).then(|| (if dx < 0.0 { Direction::Left } else { Direction::Right }, dx.abs()));
+        let z = (dz.abs() >= 0.01).then(|| (if dz < 0.0 { Direction::Back } else { Direction::Front }, dz.abs()));
+        let z_first = x.is_some() && z.is_some() && !self.free_after(id, dx, 0.0) && self.free_after(id, 0.0, dz);
+        let steps = if z_first { [z, x] } else { [x, z] };
+        for (d, dist) in steps.into_iter().flatten() {
+            self.step(id, d, dist)?;
         }
-        if dz.abs() >= 0.01 {
-            self.step(id, if dz < 0.0 { Direction::Back } else { Direction::Front }, dz.abs())?;
-            moved = true;
-        }
-        Ok(moved)
+        Ok(x.is_some() || z.is_some())
+    }
+
+    /// Whether `id` moved by `dx`, `dz` stands free of the rest of the room.
+    fn free_after(&self, id: &str, dx: f32, dz: f32) -> bool {
+        let Some(i) = self.scene.objects.iter().position(|o| o.id == id) else { return true };
+        let mut o = self.scene.objects[i].clone();
+        o.position[0] += dx;
+        o.position[2] += dz;
+        ops::conflict::is_free(&self.scene, &o, Some(i))
     }
 
     fn obj(&self, id: &str) -> Result<Object, PlanError> {
@@ -950,6 +976,9 @@ impl State<'_> {
             return self.move_to_opening(&o, &opening, kind, text, said);
         }
         let r = self.obj(reference)?;
+        if self.move_arranged(&o, &r, kind, text)? {
+            return Ok(());
+        }
         let (ohx, ohz) = aabb_half(&o);
         let (rhx, rhz) = aabb_half(&r);
         let gap = 0.05;
@@ -971,6 +1000,7 @@ impl State<'_> {
                 Relation::Behind => RelKind::Behind,
                 _ => RelKind::Front,
             },
+            RelKind::Head => RelKind::Front,
             k => k,
         };
         let (tx, tz) = match kind {
@@ -991,6 +1021,39 @@ impl State<'_> {
             self.note(format!("moved {id} {} {reference}", rel_kind_name(kind)));
         }
         Ok(())
+    }
+
+    /// "move the chair in front of the desk", "put the stool next to the wardrobe": where the
+    /// reference has a front and a placement rule applies (`layout::arrange`), the rule's first
+    /// free spot, with the rule's turn. `false` when none applies (then room directions).
+    fn move_arranged(&mut self, o: &Object, r: &Object, kind: RelKind, text: &str) -> Result<bool, PlanError> {
+        use arrange::{Place, Side};
+        if !arrange::has_front(r.category) {
+            return Ok(false);
+        }
+        let local = r.world_to_local_xz([o.position[0], o.position[2]]);
+        let (near, far) = if local[0] < 0.0 { (Side::Left, Side::Right) } else { (Side::Right, Side::Left) };
+        // "next to": the nearer side, else the other one.
+        let sides = match kind {
+            RelKind::Front | RelKind::Facing => vec![Side::Front],
+            RelKind::Behind => vec![Side::Back],
+            RelKind::Side | RelKind::Nearest | RelKind::Head => vec![near, far],
+            _ => return Ok(false),
+        };
+        let mut rest = self.scene.clone();
+        rest.objects.retain(|x| x.id != o.id);
+        let found = sides.into_iter().find_map(|side| {
+            let place = Place::Side(side);
+            let rule = arrange::rule_for(o.category, r, place)?;
+            ops::place::place_arranged(&rest, o, r, rule, place).map(|spot| (side, rule, spot))
+        });
+        let Some((side, rule, spot)) = found else { return Ok(false) };
+        self.move_by(&o.id, spot.position[0] - o.position[0], spot.position[2] - o.position[2])?;
+        if wrap_degrees(spot.yaw - o.yaw).abs() >= 0.5 {
+            self.rotate_one(&o.id, spot.yaw, true)?;
+        }
+        self.note(format!("moved {} {text} {} (its {} side), placed by the {} rule", o.id, r.id, side.name(), rule.name()));
+        Ok(true)
     }
 
     /// "move the desk under the window", "put the chair next to the door": centred in front of
@@ -1094,45 +1157,44 @@ impl State<'_> {
         if away {
             d = d.opposite();
         }
-        let mut want = match dist {
-            Some(v) => v,
-            None => {
-                self.note(format!("no distance given: moved {} m {} (the default step)", fmt(default), d.name()));
-                default
-            }
-        };
+        let Some(want) = dist else { return self.default_step_toward(id, &o, &to, gap_fn.as_ref(), d, away, [dx, dz], default) };
+        // A distance the designer gave is never rewritten: where it cannot be done, the editor
+        // stops short and reports the shortfall.
+        self.step(id, d, want)
+    }
+
+    /// "move the chair toward the bed" with no distance: the default step, cut to the free gap
+    /// (5 cm short of touching, or of a door's zone) or to the wall, said in a note.
+    #[allow(clippy::too_many_arguments)]
+    fn default_step_toward(&mut self, id: &str, o: &Object, to: &Target, gap_to: Option<&Object>, d: Direction, away: bool, delta: [f32; 2], default: f32) -> Result<(), PlanError> {
+        let mut want = default;
         if !away {
-            // Stop short of touching: the free gap between the two boxes along that axis.
-            let free = match &gap_fn {
-                Some(r) => axis_gap(&o, r, d) - 0.05,
-                None => {
-                    if d.vector()[0] != 0.0 {
-                        dx.abs()
-                    } else {
-                        dz.abs()
-                    }
-                }
+            let free = match gap_to {
+                Some(r) => axis_gap(o, r, d) - 0.05,
+                None => if d.vector()[0] != 0.0 { delta[0].abs() } else { delta[1].abs() },
             };
             if free <= 0.01 {
                 self.note(format!("{id} is already as close as it can get; nothing to move"));
                 return Ok(());
             }
             if want > free {
-                let free = round(free, 2);
-                let before = match &to {
+                let before = match to {
                     Target::Object(r) if self.opening(r).is_some_and(|o| o.is_door()) => format!("{r}'s zone"),
                     _ => "touching".to_string(),
                 };
-                self.note(format!("moved {} m instead of {} m so {id} stops before {before}", fmt(free), fmt(want)));
-                want = free;
+                want = round(free, 2);
+                self.note(format!("no distance given: moved {} m {} so {id} stops before {before}", fmt(want), d.name()));
+                return self.step(id, d, want);
             }
         } else {
-            let wall = wall_gap(&self.scene, &o, d);
+            let wall = wall_gap(&self.scene, o, d);
             if want > wall && wall > 0.01 {
-                self.note(format!("moved {} m instead of {} m so {id} stays in the room", fmt(wall), fmt(want)));
                 want = wall;
+                self.note(format!("no distance given: moved {} m {} so {id} stays in the room", fmt(want), d.name()));
+                return self.step(id, d, want);
             }
         }
+        self.note(format!("no distance given: moved {} m {} (the default step)", fmt(want), d.name()));
         self.step(id, d, want)
     }
 
@@ -1173,29 +1235,80 @@ impl State<'_> {
                 best
             }
         };
+        if mode == WallMode::Against {
+            return self.move_flush(id, side);
+        }
         let gap = wall_gap(&self.scene, &o, side);
         let dist = match mode {
             WallMode::Against => gap,
-            WallMode::Toward => {
-                let want = match dist {
-                    Some(v) => v,
-                    None => {
-                        self.note(format!(
-                            "no distance given: moved {} m {} (the default step)",
-                            fmt(default),
-                            side.name()
-                        ));
-                        default
-                    }
-                };
-                want.min(gap)
-            }
+            // A distance given is kept (the editor stops short at the wall and says so); the
+            // default step stops at the wall.
+            WallMode::Toward => match dist {
+                Some(v) => v,
+                None => {
+                    self.note(format!("no distance given: moved {} m {} (the default step)", fmt(default.min(gap)), side.name()));
+                    default.min(gap)
+                }
+            },
         };
         if dist < 0.01 {
             self.note(format!("{id} is already against the {} wall; nothing to move", side.name()));
             return Ok(());
         }
         self.step(id, side, round(dist, 2))
+    }
+
+    /// "put the stool against the left wall": its back to that wall and flush with it (under
+    /// 1 cm), at the free spot along the wall nearest its way straight there; straight there
+    /// when no spot is free (the editor then says what is in the way). Turned first, in place,
+    /// so the move is judged with the footprint it ends with.
+    fn move_flush(&mut self, id: &str, side: Direction) -> Result<(), PlanError> {
+        let yaw = dir_yaw(side.opposite());
+        let o = self.obj(id)?;
+        if wrap_degrees(yaw - o.yaw).abs() >= 0.5 {
+            self.rotate_one(id, yaw, true)?;
+        }
+        let o = self.obj(id)?;
+        let n = side.vector();
+        let gap = (wall_gap(&self.scene, &o, side) * 100.0).floor() / 100.0;
+        let along = [n[1].abs(), n[0].abs()];
+        let mut rest = self.scene.clone();
+        rest.objects.retain(|x| x.id != id);
+        let (x0, x1, z0, z1) = floor_bounds(&self.scene);
+        let reach = (x1 - x0).max(z1 - z0);
+        let at = |off: f32| {
+            let mut c = o.clone();
+            c.position[0] += n[0] * gap + along[0] * off;
+            c.position[2] += n[1] * gap + along[1] * off;
+            c
+        };
+        let offsets = (0..=(reach / 0.05) as i32).flat_map(|k| [k as f32 * 0.05, -(k as f32) * 0.05]).skip(1);
+        let off = std::iter::once(0.0).chain(offsets).find(|&off| ops::conflict::is_free(&rest, &at(off), None));
+        if gap < 0.01 && off.is_none_or(|f| f == 0.0) {
+            self.note(format!("{id} is already against the {} wall; nothing to move", side.name()));
+            return Ok(());
+        }
+        let off = off.unwrap_or_else(|| {
+            self.notes.push(format!("no free spot along the {} wall for {id}; moved straight to it", side.name()));
+            0.0
+        });
+        if off != 0.0 {
+            self.note(format!("{id} goes to the free stretch of the {} wall, {} m along it from straight ahead", side.name(), fmt(off)));
+        }
+        let (da, dn) = (round(off, 2), gap);
+        let along_dir = if along[0] > 0.0 { if da < 0.0 { Direction::Left } else { Direction::Right } } else if da < 0.0 { Direction::Back } else { Direction::Front };
+        // Two moves, in the order whose halfway point is free (each is judged where it ends).
+        let mut halfway = o.clone();
+        halfway.position[0] += along[0] * da;
+        halfway.position[2] += along[1] * da;
+        let along_first = ops::conflict::is_free(&rest, &halfway, None);
+        let steps = [(along_dir, da.abs()), (side, dn)];
+        for (d, dist) in if along_first { steps } else { [steps[1], steps[0]] } {
+            if dist >= 0.01 {
+                self.step(id, d, dist)?;
+            }
+        }
+        Ok(())
     }
 
     fn move_center(&mut self, id: &str) -> Result<(), PlanError> {
@@ -1595,7 +1708,23 @@ impl State<'_> {
                 NpHead::Noun(_, n) => n.clone(),
                 _ => "object".into(),
             };
+            // "add a chair at the head of the table": "the table" is one the room has, never a
+            // second one to add.
+            if np.det == Some(Det::Definite)
+                && let Ok(id) = self.ground_one(&spec.phrase)
+            {
+                return Err(PlanError::NotUnderstood(format!(
+                    "“{}” is already in the room ({id}); to add one more say “add another {noun}”, or say where the new piece goes relative to it",
+                    np.text
+                )));
+            }
             let category = head.new_category(room).ok_or_else(|| not_in_room(&noun, room))?;
+            if category.is_lamp() && !noun.contains("pendant") && !noun.contains("ceiling") {
+                self.note(format!(
+                    "EditRoom has no floor or table lamps: “{noun}” is a {} hung from the ceiling, its bottom at 2.0 m or higher over the floor",
+                    category.label()
+                ));
+            }
             let count = np.count.unwrap_or(1).max(1);
             if count > MAX_ADD_COUNT {
                 return Err(PlanError::Invalid(format!(
@@ -1606,7 +1735,7 @@ impl State<'_> {
             let count = count as usize;
             let description = new_description(np, category);
             // Where: a reference (an object, door or window) and relation(s).
-            let (reference, relations) = match &spec.loc {
+            let (reference, relations, frame) = match &spec.loc {
                 Some(Elem::Rel { kind, closely, reference, text }) => {
                     let r = match reference {
                         RefTo::Phrase(p) => self.ground_one(p)?,
@@ -1620,7 +1749,7 @@ impl State<'_> {
                             return Err(PlanError::NotUnderstood(format!("“{}” what? Name the object", text.trim())));
                         }
                     };
-                    let relations = match self.opening(&r) {
+                    let (relations, frame) = match self.opening(&r) {
                         Some(opening) => {
                             let said = match reference {
                                 RefTo::Phrase(p) => format!("{text} {}", p.np.text),
@@ -1629,18 +1758,18 @@ impl State<'_> {
                             let (rels, note) =
                                 super::openings::add_relations(&self.scene, &opening, *kind, *closely, count, &said)?;
                             self.note(note);
-                            rels
+                            (rels, Frame::Room)
                         }
                         None => {
                             let o = self.obj(&r)?;
                             self.add_relations(&o, category, *kind, *closely, count)?
                         }
                     };
-                    (r, relations)
+                    (r, relations, frame)
                 }
                 Some(Elem::Between { text, closely, a, b }) => {
                     let (r, rel) = self.add_between(text, a, b.as_deref(), *closely)?;
-                    (r, vec![rel; count])
+                    (r, vec![rel; count], Frame::Room)
                 }
                 Some(Elem::WallOf { of, .. }) => {
                     let r = self.ground_one(of)?;
@@ -1652,7 +1781,7 @@ impl State<'_> {
                     };
                     let (rel, note) = super::openings::against_wall_of(&self.scene, &opening, category)?;
                     self.note(note);
-                    (r, vec![rel; count])
+                    (r, vec![rel; count], Frame::Room)
                 }
                 Some(Elem::Pos(v)) => {
                     let anchor = self.anchor(category)?;
@@ -1667,8 +1796,8 @@ impl State<'_> {
                         "placed relative to {anchor}, the largest object (say “next to the …” to choose)"
                     ));
                     let o = self.obj(&anchor)?;
-                    let relations = self.add_relations(&o, category, kind, false, count)?;
-                    (anchor, relations)
+                    let relations = self.room_relations(&o, category, kind, false, count)?;
+                    (anchor, relations, Frame::Room)
                 }
                 _ => {
                     let anchor = self.anchor(category)?;
@@ -1679,14 +1808,13 @@ impl State<'_> {
                         if category.is_lamp() { "above" } else { "next to" }
                     ));
                     let o = self.obj(&anchor)?;
-                    let relations = self.add_relations(&o, category, kind, false, count)?;
-                    (anchor, relations)
+                    let (relations, frame) = self.add_relations(&o, category, kind, false, count)?;
+                    (anchor, relations, frame)
                 }
             };
             let mut added = Vec::new();
             for relation in relations {
-                let op =
-                    EditOp::Add { category, description: description.clone(), relation, reference: reference.clone() };
+                let op = EditOp::Add { frame, category, description: description.clone(), relation, reference: reference.clone() };
                 if let Some(id) = self.push(op)? {
                     added.push(id);
                 }
@@ -1698,6 +1826,42 @@ impl State<'_> {
             head_out = Some(head);
         }
         Ok((used, head_out))
+    }
+
+    /// "swap the two armchairs", "switch the armchair with the sofa": each takes the other's
+    /// place and turn (so a pair turned to a table between them still faces it). `None` when
+    /// the clause names something new ("swap the bed for a sofa" is a replace).
+    fn swap(&mut self, items: &[Item]) -> Result<Option<(Vec<String>, Option<Head>)>, PlanError> {
+        let mut phrases = Vec::new();
+        for e in build_elems(items) {
+            match e {
+                Elem::Np(p) | Elem::PrepNp(Prep::With, p) => phrases.push(p),
+                Elem::PrepNp(..) => return Ok(None),
+                _ => {}
+            }
+        }
+        if phrases.is_empty() || phrases.iter().any(|p| !matches!(p.np.det, Some(Det::Definite | Det::Both | Det::All) | None)) {
+            return Ok(None);
+        }
+        let mut ids: Vec<String> = Vec::new();
+        let mut head = None;
+        for p in &phrases {
+            let g = self.ground_phrase(p)?;
+            head = g.head.or(head);
+            ids.extend(g.ids.into_iter().filter(|id| !ids.contains(id)).collect::<Vec<_>>());
+        }
+        let [a, b] = ids.as_slice() else {
+            return Err(PlanError::NotUnderstood(format!("a swap exchanges the places of two objects; that names {}: name two", ids.len())));
+        };
+        let (oa, ob) = (self.obj(a)?, self.obj(b)?);
+        for (id, from, to) in [(a, &oa, &ob), (b, &ob, &oa)] {
+            self.move_by(id, to.position[0] - from.position[0], to.position[2] - from.position[2])?;
+            if wrap_degrees(to.yaw - from.yaw).abs() >= 0.5 {
+                self.rotate_one(id, to.yaw, true)?;
+            }
+        }
+        self.note(format!("swapped {a} and {b}: each takes the other's place and turn"));
+        Ok(Some((vec![a.clone(), b.clone()], head)))
     }
 
     /// "add a chair between the door and the bed": next to the end that is furniture (the first
@@ -1753,7 +1917,67 @@ impl State<'_> {
             })
     }
 
+    /// The relations of `count` new pieces said to stand `kind` of `r`, and their frame: the
+    /// reference's own front, sides and back where it has a front a designer speaks of
+    /// ("in front of the desk", "beside the wardrobe"); room directions otherwise, and always
+    /// for "left of" and "right of".
     fn add_relations(
+        &mut self,
+        r: &Object,
+        category: Category,
+        kind: RelKind,
+        closely: bool,
+        count: usize,
+    ) -> Result<(Vec<Relation>, Frame), PlanError> {
+        if arrange::has_front(r.category)
+            && let Some(rels) = self.object_relations(r, category, kind, closely, count)
+        {
+            return Ok((rels, Frame::Object));
+        }
+        Ok((self.room_relations(r, category, kind, closely, count)?, Frame::Room))
+    }
+
+    /// Object-frame relations (see [`Self::add_relations`]); `None` for the kinds that stay in
+    /// room directions.
+    fn object_relations(&mut self, r: &Object, category: Category, kind: RelKind, closely: bool, count: usize) -> Option<Vec<Relation>> {
+        let near = closely || beside_is_close(r, category);
+        let pick = |rel: Relation| if near { closely_of(rel) } else { rel };
+        let close = |rel: Relation| if closely { closely_of(rel) } else { rel };
+        let (left, right) = local_side_gaps(&self.scene, r);
+        let freer = if right > left + 0.01 { Relation::RightOf } else { Relation::LeftOf };
+        let spread = |first: Relation| -> Vec<Relation> { (0..count).map(|k| pick(if k % 2 == 0 { first } else { reverse_side(first) })).collect() };
+        let rels = match kind {
+            RelKind::Front => vec![close(Relation::InFrontOf); count],
+            RelKind::Behind => vec![close(Relation::Behind); count],
+            RelKind::Facing => {
+                self.note(format!("“facing” {}: in front of its own front, turned to it", r.id));
+                vec![Relation::InFrontOf; count]
+            }
+            RelKind::Head => {
+                let table = arrange::is_served_table(r.category) && !matches!(r.category, Category::Desk | Category::DressingTable);
+                if table && r.size[2] > r.size[0] {
+                    self.note(format!("“at the head of” {}: at its front end, on its long axis", r.id));
+                    vec![Relation::InFrontOf; count]
+                } else if table || r.category.is_bed() {
+                    self.note(format!("“at the head of” {}: at its {} end, the end with more free space", r.id, freer.name()));
+                    spread(freer)
+                } else {
+                    vec![Relation::InFrontOf; count]
+                }
+            }
+            RelKind::Side | RelKind::Nearest => {
+                let rels = spread(freer);
+                self.note(format!("“next to” {}: {} it (its own side), the side with more free space", r.id, freer.name()));
+                rels
+            }
+            RelKind::BothSides => (0..count.max(2)).map(|k| pick(if k % 2 == 0 { Relation::LeftOf } else { Relation::RightOf })).collect(),
+            _ => return None,
+        };
+        Some(rels)
+    }
+
+    /// Room-frame relations (see [`Self::add_relations`]).
+    fn room_relations(
         &mut self,
         r: &Object,
         category: Category,
@@ -1765,7 +1989,7 @@ impl State<'_> {
         Ok(match kind {
             RelKind::Left => vec![close(Relation::LeftOf); count],
             RelKind::Right => vec![close(Relation::RightOf); count],
-            RelKind::Front => vec![close(Relation::InFrontOf); count],
+            RelKind::Front | RelKind::Head => vec![close(Relation::InFrontOf); count],
             RelKind::Behind => vec![close(Relation::Behind); count],
             RelKind::Above => vec![Relation::Above; count],
             RelKind::Below => vec![Relation::Below; count],
@@ -2275,6 +2499,43 @@ fn side_gaps(scene: &Scene, r: &Object) -> (f32, f32) {
     (left.max(0.0), right.max(0.0))
 }
 
+/// Free floor beside `r`'s own left and right sides (its local −x and +x): to the nearest
+/// object beside it or the wall, in the room direction each side faces.
+fn local_side_gaps(scene: &Scene, r: &Object) -> (f32, f32) {
+    let toward = |rel: Relation| relation_direction(ops::object_to_room(rel, r.yaw));
+    (free_toward(scene, r, toward(Relation::LeftOf)), free_toward(scene, r, toward(Relation::RightOf)))
+}
+
+/// The room direction of a horizontal room-frame relation.
+fn relation_direction(rel: Relation) -> Direction {
+    match rel.loose() {
+        Relation::LeftOf => Direction::Left,
+        Relation::RightOf => Direction::Right,
+        Relation::Behind => Direction::Back,
+        _ => Direction::Front,
+    }
+}
+
+/// Free floor from `r`'s box in room direction `d`: to the wall or the nearest object in the
+/// way (one whose box overlaps `r`'s across `d`).
+fn free_toward(scene: &Scene, r: &Object, d: Direction) -> f32 {
+    let (hx, hz) = aabb_half(r);
+    let across_x = matches!(d, Direction::Left | Direction::Right);
+    let beyond = |o: &Object| {
+        let (ohx, ohz) = aabb_half(o);
+        let overlaps = if across_x { (o.position[2] - r.position[2]).abs() < ohz + hz } else { (o.position[0] - r.position[0]).abs() < ohx + hx };
+        let v = d.vector();
+        let ahead = (o.position[0] - r.position[0]) * v[0] + (o.position[2] - r.position[2]) * v[1] > 0.0;
+        overlaps && ahead
+    };
+    scene
+        .objects
+        .iter()
+        .filter(|o| o.id != r.id && !o.category.is_lamp() && beyond(o))
+        .map(|o| axis_gap(r, o, d))
+        .fold(wall_gap(scene, r, d), f32::min)
+}
+
 /// The yaw (degrees) at which `o` faces the point `p`, or `None` when it is at `p`.
 fn yaw_to(o: &Object, p: [f32; 2]) -> Option<f32> {
     let (dx, dz) = (p[0] - o.position[0], p[1] - o.position[2]);
@@ -2444,7 +2705,7 @@ mod tests {
     }
 
     fn add(category: Category, relation: Relation, reference: &str) -> EditOp {
-        EditOp::Add { category, description: format!("a {}", category.label()), relation, reference: reference.into() }
+        EditOp::Add { frame: Default::default(), category, description: format!("a {}", category.label()), relation, reference: reference.into() }
     }
 
     fn translate(target: &str, direction: Direction, distance: f32) -> EditOp {
@@ -2515,19 +2776,21 @@ mod tests {
         // The chair (x −0.5, z 1.3) is away from the door (x −2, z 1.0) to its right.
         assert_eq!(ops("move the chair away from the door"), [translate("chair-1", Direction::Right, 0.5)]);
         assert_eq!(ops("move the wardrobe toward the door"), [translate("wardrobe-1", Direction::Front, 0.5)]);
-        // 3 m would reach into the door's zone (z 0.55 to 1.45): stop before it.
+        // 3 m would reach into the door's zone (z 0.55 to 1.45): the number asked is kept (the
+        // editor stops short before the zone and reports the shortfall); with no number, the
+        // default step stops before it.
         let p = plan_in(&s, "move the wardrobe 3 m toward the door").unwrap();
-        assert_eq!(p.ops, [translate("wardrobe-1", Direction::Front, 1.7)]);
-        assert!(p.notes.iter().any(|n| n.contains("before door-1's zone")), "{:?}", p.notes);
+        assert_eq!(p.ops, [translate("wardrobe-1", Direction::Front, 3.0)]);
         // Centred under the window, against the back wall (z −1.8 + 0.05 gap + 0.25).
         assert_eq!(
             ops("move the chair under the window"),
-            [translate("chair-1", Direction::Right, 0.5), translate("chair-1", Direction::Back, 2.8)]
+            [translate("chair-1", Direction::Back, 2.8), translate("chair-1", Direction::Right, 0.5)]
         );
-        // Beside the door: its front side has 0.35 m of wall, too little for the chair, so behind it.
+        // Beside the door: its front side has 0.35 m of wall, too little for the chair, so behind
+        // it; back first, as left first would stop halfway in the door's zone.
         assert_eq!(
             ops("move the chair next to the door"),
-            [translate("chair-1", Direction::Left, 1.24), translate("chair-1", Direction::Back, 1.05)]
+            [translate("chair-1", Direction::Back, 1.05), translate("chair-1", Direction::Left, 1.24)]
         );
         assert_eq!(ops("move the chair between the door and the bed"), [translate("chair-1", Direction::Back, 0.65)]);
         assert_eq!(

@@ -66,14 +66,14 @@ pub fn system(scene: &Scene) -> String {
     format!(
         r#"You turn a room designer's command into atomic edit operations on a 3D room layout.
 
-Conventions: metres and degrees; y is up; +x is the room's right, -x its left, +z its front, -z its back. Yaw is a rotation about +y, positive = counter-clockwise seen from above (turning left). "left"/"right"/"front"/"back" always mean room directions.
+Conventions: metres and degrees; y is up; +x is the room's right, -x its left, +z its front, -z its back. Yaw is a rotation about +y, positive = counter-clockwise seen from above (turning left); yaw 0 faces +z, yaw 90 faces +x. "left"/"right"/"front"/"back" in moves always mean room directions.
 
 Operations (JSON objects; use object ids exactly as listed):
 {{"op":"translate","target":ID,"direction":"left"|"right"|"front"|"back","distance":METRES}}   (distance > 0, at most 20)
 {{"op":"rotate","target":ID,"angle":DEGREES}}   (non-zero, within ±360, counter-clockwise positive)
 {{"op":"scale","target":ID,"factor":F}}   (uniform; between 0.05 and 20, not 1; bigger > 1, smaller < 1)
 {{"op":"replace","target":ID,"category":CATEGORY,"description":TEXT}}
-{{"op":"add","category":CATEGORY,"description":TEXT,"relation":RELATION,"reference":ID}}   (the new object is RELATION the reference)
+{{"op":"add","category":CATEGORY,"description":TEXT,"relation":RELATION,"reference":ID,"frame":"room"|"object"}}   (the new object is RELATION the reference; "frame":"object" reads the relation in the reference's own frame: "in front of" is the side it faces, "behind" its back, "left of"/"right of" its sides. Use "object" for in front of / behind / facing / opposite / beside / next to / on each side of a piece with a front (desk, bed, sofa, tv stand, wardrobe, table); leave frame out for room directions)
 {{"op":"remove","target":ID}}
 
 CATEGORY is one of: {cats}
