@@ -1959,7 +1959,9 @@ impl State<'_> {
                     self.note(format!("“at the head of” {}: at its front end, on its long axis", r.id));
                     vec![Relation::InFrontOf; count]
                 } else if table || r.category.is_bed() {
-                    self.note(format!("“at the head of” {}: at its {} end, the end with more free space", r.id, freer.name()));
+                    let side = if freer == Relation::RightOf { "right" } else { "left" };
+                    let at = if table { format!("at its own {side} end") } else { format!("beside its head end, on its own {side}") };
+                    self.note(format!("“at the head of” {}: {at}, the side with more free space", r.id));
                     spread(freer)
                 } else {
                     vec![Relation::InFrontOf; count]
