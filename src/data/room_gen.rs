@@ -106,7 +106,7 @@ pub fn generate_room(room_type: RoomType, db: &FurnitureDb, rng: &mut ChaCha8Rng
             RoomType::DiningRoom => g.dining_room(),
         };
         if ok && check_room(&g.l.scene).is_ok() {
-            if let Some(scene) = with_openings(g.l.scene) {
+            if let Some(scene) = with_openings(g.l.scene, rng) {
                 return Ok(scene);
             }
         }
@@ -114,15 +114,42 @@ pub fn generate_room(room_type: RoomType, db: &FurnitureDb, rng: &mut ChaCha8Rng
     Err(DataError::Other(format!("could not complete a {room_type} in {MAX_ROOM_ATTEMPTS} attempts")))
 }
 
-/// The room with a door where its zone is free and every piece stays reachable, and a window
-/// no tall piece covers (`crate::layout::fit`; no randomness, so the stream is unchanged for
-/// rooms that take them); `None` when no door keeps the room usable (the room is drawn again).
-fn with_openings(mut scene: Scene) -> Option<Scene> {
-    let width = if scene.room.room_type == RoomType::Bedroom { 0.8 } else { 0.9 };
-    let door = crate::layout::fit::best_door(&scene, "door-1", width)?;
-    scene.room.openings.push(door);
-    if let Some(w) = crate::layout::fit::best_window(&scene, "window-1", 1.2, 1.3, 0.9) {
-        scene.room.openings.push(w);
+/// Real opening sizes (m): doors 0.8–0.9 wide and 2.0–2.1 high; windows 0.6–2.4 wide with
+/// sills at 0.4–1.0 m.
+pub const DOOR_WIDTH: (f32, f32) = (0.8, 0.9);
+pub const DOOR_HEIGHT: (f32, f32) = (2.0, 2.1);
+pub const WINDOW_WIDTH: (f32, f32) = (0.6, 2.4);
+pub const WINDOW_SILL: (f32, f32) = (0.4, 1.0);
+
+/// The furnished room with 1–2 doors (30 % have a second) where their zones are free and every
+/// piece stays reachable, and 0–3 windows (weights 15, 45, 30, 10 %) that no tall piece covers,
+/// at real sizes (`crate::layout::fit` finds the spots); `None` when no first door keeps the
+/// room usable (the room is drawn again). A second door or a window with no spot is left out.
+fn with_openings(mut scene: Scene, rng: &mut ChaCha8Rng) -> Option<Scene> {
+    let cm = |v: f32| (v * 100.0).round() / 100.0;
+    let doors = 1 + usize::from(rng.random_bool(0.3));
+    let windows = [0.15, 0.45, 0.30, 0.10];
+    let roll: f64 = rng.random();
+    let windows = windows.iter().scan(0.0, |acc, p| { *acc += p; Some(*acc) }).position(|c| roll < c).unwrap_or(3);
+    for k in 1..=doors {
+        let width = cm(rng.random_range(DOOR_WIDTH.0..=DOOR_WIDTH.1));
+        let height = cm(rng.random_range(DOOR_HEIGHT.0..=DOOR_HEIGHT.1)).min(scene.room.height());
+        match crate::layout::fit::best_door(&scene, &format!("door-{k}"), width) {
+            Some(mut d) => {
+                d.height = height;
+                scene.room.openings.push(d);
+            }
+            None if k == 1 => return None,
+            None => {}
+        }
+    }
+    for k in 1..=windows {
+        let width = cm(rng.random_range(WINDOW_WIDTH.0..=WINDOW_WIDTH.1));
+        let sill = cm(rng.random_range(WINDOW_SILL.0..=WINDOW_SILL.1));
+        let height = cm(rng.random_range(1.0..=1.6_f32));
+        if let Some(w) = crate::layout::fit::best_window(&scene, &format!("window-{k}"), width, height, sill) {
+            scene.room.openings.push(w);
+        }
     }
     Some(scene)
 }
@@ -1216,14 +1243,30 @@ mod tests {
 
     #[test]
     fn every_generated_room_has_a_free_door_and_reachable_pieces() {
+        let within = |v: f32, (lo, hi): (f32, f32)| v >= lo - 1e-4 && v <= hi + 1e-4;
+        let (mut two_doors, mut windows) = (0, [0usize; 4]);
         for rt in RoomType::ALL {
-            for (k, s) in generate_rooms(rt, 6, 31).unwrap().iter().enumerate() {
-                assert!(s.room.doors().count() >= 1, "{rt} {k}: no door");
+            for (k, s) in generate_rooms(rt, 12, 31).unwrap().iter().enumerate() {
+                let doors: Vec<_> = s.room.doors().collect();
+                assert!((1..=2).contains(&doors.len()), "{rt} {k}: {} doors", doors.len());
+                two_doors += usize::from(doors.len() == 2);
+                for d in doors {
+                    assert!(within(d.width, DOOR_WIDTH) && within(d.height, DOOR_HEIGHT), "{rt} {k}: {d:?}");
+                }
+                let ws: Vec<_> = s.room.openings.iter().filter(|o| !o.is_door()).collect();
+                windows[ws.len()] += 1;
+                for w in ws {
+                    assert!(within(w.width, WINDOW_WIDTH) && within(w.sill, WINDOW_SILL), "{rt} {k}: {w:?}");
+                }
+                // The judge: no collision, nothing outside, no door blocked, every piece reachable,
+                // no window covered by a tall piece.
                 let v = crate::layout::judge(s);
-                assert!(v.is_usable(), "{rt} {k}: {v:?}");
+                assert!(v.is_usable() && v.covered.is_empty(), "{rt} {k}: {v:?}");
                 crate::scene::io::validate(s).unwrap();
             }
         }
+        // Over 36 rooms, some have a second door and the window counts vary.
+        assert!(two_doors > 0 && windows.iter().filter(|&&n| n > 0).count() >= 3, "{two_doors} two-door rooms, windows {windows:?}");
     }
 
 }
