@@ -104,11 +104,18 @@ pub struct EditorConfig {
     /// Layout training: loss weight of the op's target slot (the others weigh 1).
     #[serde(default = "one")]
     pub layout_target_weight: f32,
+    /// Doors and windows the models see as fixed context nodes (`model::openings`), at most this
+    /// many per room; 0 in files saved before the models saw openings (they ignore them).
+    #[serde(default)]
+    pub opening_nodes: usize,
 }
 
 fn one() -> f32 {
     1.0
 }
+
+/// Openings a model sees: the generated rooms have at most 2 doors and 3 windows.
+pub const MAX_OPENING_NODES: usize = 5;
 
 impl EditorConfig {
     fn base(room_type: RoomType) -> EditorConfig {
@@ -151,6 +158,7 @@ impl EditorConfig {
             layout_offset_scale: 3.0,
             layout_predict_x0: true,
             layout_target_weight: 4.0,
+            opening_nodes: MAX_OPENING_NODES,
         }
     }
 
@@ -281,6 +289,7 @@ impl EditorConfig {
             ("max_text_len", self.max_text_len, 1024),
             ("graph_steps", self.graph_steps, 100_000),
             ("layout_train_steps", self.layout_train_steps, 100_000),
+            ("opening_nodes", self.opening_nodes, 64),
         ];
         if let Some((name, v, max)) = bounds.into_iter().find(|(_, v, max)| v > max) {
             return Err(format!("{name} = {v} is beyond what this build loads (at most {max})"));

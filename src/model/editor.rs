@@ -175,6 +175,8 @@ struct Inputs {
     /// Slots the op leaves as they are.
     keep: Vec<bool>,
     src_graph: SlotGraph,
+    /// The room's doors and windows, for models that see them (`model::openings`).
+    openings: Vec<[f32; super::openings::OPENING_DIM]>,
     src_rows: Vec<Option<[f32; BOX_DIM]>>,
     anchor_rows: Vec<Option<[f32; BOX_DIM]>>,
     tslot: Option<usize>,
@@ -324,6 +326,8 @@ impl RoomEditor {
             flags: node_flags(n, tslot, rslot),
             keep: untouched_slots(n, scene, &slots, op),
             src_graph,
+            // Both models are trained on one dataset, so the layout's normaliser serves both.
+            openings: super::openings::opening_rows(scene, &self.layout_meta.normalizer, gcfg.opening_nodes.max(lcfg.opening_nodes)),
             src_rows,
             anchor_rows,
             tslot,
@@ -395,7 +399,7 @@ impl RoomEditor {
     ) -> Result<(Vec<SlotGraph>, Vec<StepReport>)> {
         let gcfg = self.graph.config();
         let dev = Device::Cpu;
-        let source = GraphTensors::from_slots(&vec![inputs.src_graph.clone(); rc], &dev)?;
+        let source = GraphTensors::from_slots(&vec![inputs.src_graph.clone(); rc], &dev)?.with_openings(&vec![inputs.openings.clone(); rc], inputs.openings.len())?;
         let mut gopts = GraphSampleOptions { steps: opts.graph_steps.unwrap_or(gcfg.graph_sample_steps).clamp(1, gcfg.graph_steps), ..GraphSampleOptions::from_config(gcfg) };
         if let Some(g) = opts.guidance {
             (gopts.text_guidance, gopts.source_guidance) = (g.text, g.source);
@@ -443,7 +447,7 @@ impl RoomEditor {
         if opts.mode == EditMode::Preserve && inputs.op.kind() == OpKind::Remove {
             return Ok((source_boxes.flatten_all()?.to_vec1::<f32>()?, Vec::new()));
         }
-        let source = GraphTensors::from_slots(&vec![inputs.src_graph.clone(); rc], &dev)?;
+        let source = GraphTensors::from_slots(&vec![inputs.src_graph.clone(); rc], &dev)?.with_openings(&vec![inputs.openings.clone(); rc], inputs.openings.len())?;
         let anchors = boxes_tensor(&vec![inputs.anchor_rows.clone(); rc], &dev)?;
         let target = GraphTensors::from_slots(graphs, &dev)?;
         let (dims, values): (Vec<_>, Vec<_>) = graphs.iter().zip(pins).map(|(g, p)| self.layout_hold(inputs, opts.mode, g, p)).unzip();

@@ -16,6 +16,7 @@ use super::condition::{Condition, ConditionEncoder, EncodedCondition};
 use super::config::EditorConfig;
 use super::graph_transformer::{BlockInputs, GraphTransformer};
 use super::layers::{layer_norm, log_softmax, masked_cross_entropy, softmax, Embed, Lin, TimestepEmbedding};
+use super::openings::{openings_tensor, OpeningNodes, OPENING_DIM};
 use super::schedule::AbsorbingSchedule;
 use super::{StepReport, StepState};
 use crate::scene::graph::{Relation, SceneGraph};
@@ -153,6 +154,9 @@ pub struct GraphTensors {
     pub classes: Tensor,
     pub codes: Tensor,
     pub edges: Tensor,
+    /// A source graph's doors and windows `[B, K, OPENING_DIM]` f32 (`model::openings`), read
+    /// by models with opening nodes; `None` for target graphs and rooms read without them.
+    pub openings: Option<Tensor>,
 }
 
 impl GraphTensors {
@@ -164,7 +168,16 @@ impl GraphTensors {
             classes: Tensor::from_vec(cat(&|g| &g.classes), (b, n), dev)?,
             codes: Tensor::from_vec(cat(&|g| &g.codes), (b, n, k), dev)?,
             edges: Tensor::from_vec(cat(&|g| &g.edges), (b, n, n), dev)?,
+            openings: None,
         })
+    }
+
+    /// With the rooms' doors and windows (one row list per example; see `model::openings`).
+    pub fn with_openings(mut self, rows: &[Vec<[f32; OPENING_DIM]>], k: usize) -> Result<GraphTensors> {
+        if k > 0 {
+            self.openings = Some(openings_tensor(rows, k, self.classes.device())?);
+        }
+        Ok(self)
     }
 
     pub fn batch(&self) -> usize {
@@ -177,7 +190,7 @@ impl GraphTensors {
 
     pub fn repeat(&self, times: usize) -> Result<GraphTensors> {
         let r = |t: &Tensor| Tensor::cat(&vec![t; times], 0);
-        Ok(GraphTensors { classes: r(&self.classes)?, codes: r(&self.codes)?, edges: r(&self.edges)? })
+        Ok(GraphTensors { classes: r(&self.classes)?, codes: r(&self.codes)?, edges: r(&self.edges)?, openings: self.openings.as_ref().map(r).transpose()? })
     }
 }
 
@@ -256,6 +269,7 @@ impl GraphNoise {
             classes: put(&target.classes, &self.node_masked, cfg.node_mask())?,
             codes: put(&target.codes, &self.code_masked, cfg.code_mask())?,
             edges: put(&target.edges, &self.edge_masked, cfg.edge_mask())?,
+            openings: target.openings.clone(),
         })
     }
 }
@@ -337,6 +351,8 @@ pub struct GraphDiffusion {
     head_code1: Lin,
     head_code2: Lin,
     head_edge: Lin,
+    /// Doors and windows as context nodes (configs with `opening_nodes`).
+    openings: Option<OpeningNodes>,
     schedule: AbsorbingSchedule,
 }
 
@@ -395,6 +411,7 @@ impl GraphDiffusion {
             head_code1: Lin::new(w, w, true, vb.pp("head_code1"))?,
             head_code2: Lin::new(w, k * (cfg.codebook_size + 1), true, vb.pp("head_code2"))?,
             head_edge: Lin::new(e, cfg.num_relations + 1, true, vb.pp("head_edge"))?,
+            openings: if cfg.opening_nodes > 0 { Some(OpeningNodes::new(w, vb.pp("openings"))?) } else { None },
             schedule: AbsorbingSchedule::new(cfg.graph_steps),
         })
     }
@@ -441,10 +458,15 @@ impl GraphDiffusion {
         if let (Some(ft), Some(fs)) = (&enc.flags_target, &enc.flags_source) {
             x = (x + Tensor::cat(&[ft, fs], 1)?)?;
         }
-        let edges = block_edges(&noisy.edges, &src_edges, cfg.edge_empty())?;
-        let e = self.edge_emb.forward(&edges)?.broadcast_mul(&off_diagonal(2 * n, &dev)?)?;
+        let mut edges = block_edges(&noisy.edges, &src_edges, cfg.edge_empty())?;
         let src_mask = source.classes.ne(cfg.node_empty())?.to_dtype(DType::F32)?;
-        let node_mask = Tensor::cat(&[&Tensor::ones((b, n), DType::F32, &dev)?, &src_mask], 1)?;
+        let mut node_mask = Tensor::cat(&[&Tensor::ones((b, n), DType::F32, &dev)?, &src_mask], 1)?;
+        if let (Some(on), Some(o)) = (&self.openings, &source.openings) {
+            let w = on.append(&x, &edges, &node_mask, o, cfg.edge_empty())?;
+            (x, edges, node_mask) = (w.x, w.edges, w.node_mask);
+        }
+        let m = x.dim(1)?;
+        let e = self.edge_emb.forward(&edges)?.broadcast_mul(&off_diagonal(m, &dev)?)?;
         let tf: Vec<f32> = t.iter().map(|&t| t as f32).collect();
         let mut t_emb = self.time.forward(&tf, &dev)?;
         if let Some(op) = &enc.op_t {
@@ -692,9 +714,27 @@ pub(crate) mod tests {
             .collect();
         GraphBatch {
             target: GraphTensors::from_slots(&tgt, dev).unwrap(),
-            source: GraphTensors::from_slots(&src, dev).unwrap(),
+            source: GraphTensors::from_slots(&src, dev).unwrap().with_openings(&toy_openings(&mut rng, b), 2.min(cfg.opening_nodes)).unwrap(),
             cond: toy_condition(cfg, b, n, dev),
         }
+    }
+
+    /// A door and a window per example (random boxes), and for the first example only a door.
+    pub(crate) fn toy_openings(rng: &mut ChaCha8Rng, b: usize) -> Vec<Vec<[f32; OPENING_DIM]>> {
+        (0..b)
+            .map(|k| {
+                (0..if k == 0 { 1 } else { 2 })
+                    .map(|j| {
+                        let mut row = [0.0; OPENING_DIM];
+                        for v in row.iter_mut().take(OPENING_DIM - 2) {
+                            *v = rng.random_range(-0.9..0.9);
+                        }
+                        row[OPENING_DIM - 2 + j] = 1.0;
+                        row
+                    })
+                    .collect()
+            })
+            .collect()
     }
 
     fn ones(b: usize, dev: &Device) -> Tensor {
@@ -759,7 +799,7 @@ pub(crate) mod tests {
             g.set_edge(3, 0, 2, &cfg);
             src_slots.push(g);
         }
-        let src2 = GraphTensors::from_slots(&src_slots, &dev).unwrap();
+        let src2 = GraphTensors { openings: batch.source.openings.clone(), ..GraphTensors::from_slots(&src_slots, &dev).unwrap() };
         let lg2 = m.forward(&noisy, &[5, 7], &src2, &enc, &ones(2, &dev), &ones(2, &dev)).unwrap();
         assert_eq!(lg.classes.to_vec3::<f32>().unwrap(), lg2.classes.to_vec3::<f32>().unwrap());
         assert_eq!(

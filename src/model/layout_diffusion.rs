@@ -234,6 +234,8 @@ pub struct LayoutDiffusion {
     time: TimestepEmbedding,
     trunk: GraphTransformer,
     head: Lin,
+    /// Doors and windows as context nodes (configs with `opening_nodes`).
+    openings: Option<super::openings::OpeningNodes>,
     schedule: GaussianSchedule,
 }
 
@@ -254,6 +256,7 @@ impl LayoutDiffusion {
             time: TimestepEmbedding::new(cfg.t_dim, vb.pp("time"))?,
             trunk: GraphTransformer::new(&dims, vb.pp("trunk"))?,
             head: Lin::new(w, BOX_DIM, true, vb.pp("head"))?,
+            openings: if cfg.opening_nodes > 0 { Some(super::openings::OpeningNodes::new(w, vb.pp("openings"))?) } else { None },
             schedule: GaussianSchedule::linear(cfg.layout_train_steps, 1e-4, 0.02),
         })
     }
@@ -364,11 +367,15 @@ impl LayoutDiffusion {
             let a = a.forward(anchors)?;
             x = (x + Tensor::cat(&[&a, &a.zeros_like()?], 1)?)?;
         }
-        let edges = block_edges(&target.edges, &source.edges, cfg.edge_empty())?;
-        let e = self.edge_emb.forward(&edges)?.broadcast_mul(&off_diagonal(2 * n, &dev)?)?;
+        let mut edges = block_edges(&target.edges, &source.edges, cfg.edge_empty())?;
         let tgt_mask = target.classes.ne(cfg.node_empty())?.to_dtype(DType::F32)?;
         let src_mask = source.classes.ne(cfg.node_empty())?.to_dtype(DType::F32)?;
-        let node_mask = Tensor::cat(&[&tgt_mask, &src_mask], 1)?;
+        let mut node_mask = Tensor::cat(&[&tgt_mask, &src_mask], 1)?;
+        if let (Some(on), Some(o)) = (&self.openings, &source.openings) {
+            let w = on.append(&x, &edges, &node_mask, o, cfg.edge_empty())?;
+            (x, edges, node_mask) = (w.x, w.edges, w.node_mask);
+        }
+        let e = self.edge_emb.forward(&edges)?.broadcast_mul(&off_diagonal(x.dim(1)?, &dev)?)?;
         let tf: Vec<f32> = t.iter().map(|&t| t as f32).collect();
         let mut t_emb = self.time.forward(&tf, &dev)?;
         if let Some(op) = &enc.op_t {
@@ -574,7 +581,10 @@ mod tests {
         LayoutBatch {
             target: GraphTensors::from_slots(&src, dev).unwrap(),
             target_boxes: boxes_tensor(&tb, dev).unwrap(),
-            source: GraphTensors::from_slots(&src, dev).unwrap(),
+            source: GraphTensors::from_slots(&src, dev)
+                .unwrap()
+                .with_openings(&crate::model::graph_diffusion::tests::toy_openings(&mut rng, b), 2.min(cfg.opening_nodes))
+                .unwrap(),
             source_boxes: boxes_tensor(&sb, dev).unwrap(),
             anchors: boxes_tensor(&sb, dev).unwrap(),
             weights: Tensor::ones((b, n), DType::F32, dev).unwrap(),
@@ -629,6 +639,16 @@ mod tests {
         assert_eq!(av, b2.to_vec3::<f32>().unwrap());
         let c = m.forward(&x, &[11, 500], &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, &one, &one).unwrap();
         assert_ne!(av, c.to_vec3::<f32>().unwrap());
+        // The doors and windows are context the prediction reads: without them it differs, and
+        // a padding row (all zeros) is no opening.
+        let bare = GraphTensors { openings: None, ..batch.source.clone() };
+        let d = m.forward(&x, &[10, 500], &batch.target, &bare, &batch.source_boxes, &batch.anchors, &enc, &one, &one).unwrap().to_vec3::<f32>().unwrap();
+        assert_ne!(av, d);
+        let o = batch.source.openings.clone().unwrap();
+        let padded = GraphTensors { openings: Some(Tensor::cat(&[&o, &o.zeros_like().unwrap()], 1).unwrap()), ..batch.source.clone() };
+        let e = m.forward(&x, &[10, 500], &batch.target, &padded, &batch.source_boxes, &batch.anchors, &enc, &one, &one).unwrap().to_vec3::<f32>().unwrap();
+        let close = av.iter().flatten().flatten().zip(e.iter().flatten().flatten()).all(|(p, q)| (p - q).abs() < 1e-4);
+        assert!(close, "zero rows are padding");
     }
 
     #[test]

@@ -36,6 +36,7 @@ pub mod group;
 pub mod layers;
 pub mod layout_diffusion;
 pub mod object_codes;
+pub mod openings;
 pub mod placement;
 pub mod minilm;
 pub mod schedule;

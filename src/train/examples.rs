@@ -11,6 +11,7 @@ use crate::model::config::EditorConfig;
 use crate::model::encode::{op_target_slots, slot_anchors, slot_boxes, slot_graph, target_slots, CodeFn};
 use crate::model::graph_diffusion::{GraphBatch, GraphTensors, SlotGraph};
 use crate::model::layout_diffusion::{boxes_tensor, BoxNormalizer, LayoutBatch, BOX_DIM};
+use crate::model::openings::{opening_rows, OPENING_DIM};
 
 /// One pair in slot form.
 #[derive(Debug, Clone)]
@@ -26,6 +27,8 @@ pub struct Example {
     pub command: String,
     pub op_vector: Vec<f32>,
     pub flags: Vec<f32>,
+    /// The source room's doors and windows (models with opening nodes; else empty).
+    pub openings: Vec<[f32; OPENING_DIM]>,
 }
 
 /// Encodes a pair; with `rng`, the source objects' slot order is shuffled (augmentation; empty
@@ -49,6 +52,7 @@ pub fn example(pair: &EditPair, cfg: &EditorConfig, norm: &BoxNormalizer, codes:
         command: pair.command.clone(),
         op_vector: op_vector_for(cfg, &pair.op),
         flags: node_flags(n, t, r),
+        openings: opening_rows(&pair.source, norm, cfg.opening_nodes),
     })
 }
 
@@ -71,6 +75,7 @@ impl Example {
             command: self.command.clone(),
             op_vector: self.op_vector.clone(),
             flags: self.flags[..m * 2].to_vec(),
+            openings: self.openings.clone(),
         }
     }
 }
@@ -96,12 +101,19 @@ fn graphs(examples: &[Example], pick: fn(&Example) -> &SlotGraph, dev: &Device) 
     GraphTensors::from_slots(&examples.iter().map(|e| pick(e).clone()).collect::<Vec<_>>(), dev)
 }
 
+/// The source graphs with their rooms' doors and windows (as many rows as the batch's most).
+fn sources(examples: &[Example], dev: &Device) -> Result<GraphTensors> {
+    let rows: Vec<Vec<[f32; OPENING_DIM]>> = examples.iter().map(|e| e.openings.clone()).collect();
+    let k = rows.iter().map(Vec::len).max().unwrap_or(0);
+    graphs(examples, |e| &e.source, dev)?.with_openings(&rows, k)
+}
+
 /// The graph batch of `examples`, cut to the slots they use (see `trimmed`).
 pub fn graph_batch(examples: &[&Example], cfg: &EditorConfig, tok: &CommandTokenizer, dev: &Device) -> Result<GraphBatch> {
     let examples = &trimmed(examples, cfg)[..];
     Ok(GraphBatch {
         target: graphs(examples, |e| &e.target, dev)?,
-        source: graphs(examples, |e| &e.source, dev)?,
+        source: sources(examples, dev)?,
         cond: condition(examples, cfg, tok, dev)?,
     })
 }
@@ -115,7 +127,7 @@ pub fn layout_batch(examples: &[&Example], cfg: &EditorConfig, tok: &CommandToke
     Ok(LayoutBatch {
         target: graphs(examples, |e| &e.target, dev)?,
         target_boxes: boxes(|e| &e.target_boxes)?,
-        source: graphs(examples, |e| &e.source, dev)?,
+        source: sources(examples, dev)?,
         source_boxes: boxes(|e| &e.source_boxes)?,
         anchors: boxes(|e| &e.anchors)?,
         weights: slot_weights(examples, cfg, dev)?,
