@@ -572,6 +572,8 @@ mod tests {
             obstacles: vec!["stool-1".into()],
             candidates: Vec::new(),
             settled: None,
+            proposal: None,
+            moved_from_proposal: None,
             feasible: true,
             message: String::new(),
         };

@@ -198,6 +198,21 @@ pub struct SceneScores {
     /// not (the usability judge, `crate::layout`).
     #[serde(default)]
     pub unusable: bool,
+    /// The three parts of usability apart: a door newly blocked, a window newly covered by a
+    /// tall piece, a piece newly cut off from every door (each against the target).
+    #[serde(default)]
+    pub door_blocked: bool,
+    #[serde(default)]
+    pub window_covered: bool,
+    #[serde(default)]
+    pub unreachable: bool,
+    /// Add: the relation holds for the model's own sample, before any geometric fix (`None`
+    /// for editors without one: the placer, the references).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub proposal_relation_ok: Option<bool>,
+    /// Add, replace: how far (m) the written object stands from the model's sample.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moved_from_proposal: Option<f64>,
     /// Add: the op's relation holds between the new object and its reference in the output's
     /// scene graph. Translate: the object moved the stated way (within 45° of the direction,
     /// at least half the distance). `None` for other ops.
@@ -369,6 +384,40 @@ pub fn new_unusable(output: &Scene, target: &Scene) -> bool {
     problems(output).iter().any(|p| !had.contains(p))
 }
 
+/// The usability problems `output` has that `target` does not: (a door blocked, a window
+/// covered, a piece cut off), each by ids.
+pub fn new_problems(output: &Scene, target: &Scene) -> (bool, bool, bool) {
+    let problems = |s: &Scene| {
+        let v = crate::layout::judge(s);
+        let pairs = |list: &[(usize, Vec<usize>)]| -> HashSet<String> { list.iter().flat_map(|(d, by)| by.iter().map(move |&i| format!("{}|{}", s.room.openings[*d].id, s.objects[i].id))).collect() };
+        (pairs(&v.blocked), pairs(&v.covered), v.unreachable.iter().map(|u| s.objects[u.object].id.clone()).collect::<HashSet<String>>())
+    };
+    let (had, got) = (problems(target), problems(output));
+    let new = |a: &HashSet<String>, b: &HashSet<String>| a.iter().any(|p| !b.contains(p));
+    (new(&got.0, &had.0), new(&got.1, &had.1), output.room.doors().next().is_some() && new(&got.2, &had.2))
+}
+
+/// An editor's own sample of an add or replace before any fix, and how far the written object
+/// stands from it (`ops::conflict::OpReport::proposal`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProposalScore {
+    pub proposal: Object,
+    pub moved: f32,
+}
+
+/// The proposal measures of `pair` (see `SceneScores`): whether an add's relation holds for the
+/// sample itself, and the distance moved from it.
+pub fn proposal_scores(pair: &EditPair, p: &ProposalScore) -> (Option<bool>, Option<f64>) {
+    let holds = match &pair.op {
+        EditOp::Add { reference, .. } => pair.source.reference(reference).and_then(|r| {
+            let want = pair.op.room_relation(r.yaw)?;
+            Some(crate::ops::place::relation_holds(&p.proposal, &r, want))
+        }),
+        _ => None,
+    };
+    (holds, Some(p.moved as f64))
+}
+
 /// All measures of `output` for `pair`.
 pub fn score_pair(pair: &EditPair, output: &Scene, similarity: Option<Similarity<'_>>) -> SceneScores {
     let (gen_objs, tgt_objs) = (&output.objects, &pair.target.objects);
@@ -383,6 +432,7 @@ pub fn score_pair(pair: &EditPair, output: &Scene, similarity: Option<Similarity
         }
         Some(ratio(s, tgt_objs.len(), gen_objs.is_empty()))
     });
+    let (door_blocked, window_covered, unreachable) = new_problems(output, &pair.target);
     let exact = crate::ops::conflict::exact_numeric(&pair.source, &pair.op);
     let (relation_ok, size_ok, within_tolerance) = designer_scores(&pair.source, &pair.op, output, exact.as_ref());
     let shortfall = match (&pair.op, pair.op.target().and_then(|t| pair.source.get(t))) {
@@ -404,6 +454,11 @@ pub fn score_pair(pair: &EditPair, output: &Scene, similarity: Option<Similarity
         collision: new_collision(output, &pair.target),
         out_of_room: new_out_of_room(output, &pair.target),
         unusable: new_unusable(output, &pair.target),
+        door_blocked,
+        window_covered,
+        unreachable,
+        proposal_relation_ok: None,
+        moved_from_proposal: None,
     }
 }
 

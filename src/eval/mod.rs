@@ -40,6 +40,11 @@ pub const EDITOR_NAMES: &[&str] = &["identity", "exact", "placer", "model"];
 pub trait Editor {
     fn name(&self) -> String;
     fn edit(&mut self, pair: &EditPair) -> Result<Scene, String>;
+    /// The last edit's own sample of an add or replace, before any geometric fix (editors that
+    /// sample; `None` for the rest).
+    fn last_proposal(&self) -> Option<metrics::ProposalScore> {
+        None
+    }
 }
 
 /// The `identity` reference: returns the source unchanged (what "do nothing" scores).
@@ -109,6 +114,7 @@ pub struct ModelEditor {
     models: crate::model::bundle::Models,
     opts: crate::model::editor::EditOptions,
     count: u64,
+    proposal: Option<metrics::ProposalScore>,
 }
 
 impl ModelEditor {
@@ -116,7 +122,7 @@ impl ModelEditor {
         let mut models = crate::model::bundle::Models::load(&opts.models).map_err(|e| e.to_string())?;
         models.editor(opts.room).map_err(|e| e.to_string())?;
         let e = crate::model::editor::EditOptions { mode: opts.mode, seed: opts.seed, candidates: opts.candidates, settle: opts.settle, ..Default::default() };
-        Ok(ModelEditor { models, opts: e, count: 0 })
+        Ok(ModelEditor { models, opts: e, count: 0, proposal: None })
     }
 }
 
@@ -130,11 +136,24 @@ impl Editor for ModelEditor {
         self.count += 1;
         let out = self.models.edit_all(&pair.source, std::slice::from_ref(&pair.op), &opts, &mut |_| {}).map_err(|e| e.to_string())?;
         let last = out.into_iter().last().ok_or_else(|| "no outcome".to_string())?;
+        let r = &last.report;
+        let category = match &pair.op {
+            crate::ops::EditOp::Add { category, .. } | crate::ops::EditOp::Replace { category, .. } => Some(*category),
+            _ => None,
+        };
+        self.proposal = r.proposal.as_ref().zip(r.moved_from_proposal).zip(category).map(|((p, moved), category)| {
+            let proposal = crate::scene::Object { id: "proposal".into(), category, description: String::new(), asset: None, position: p.position, size: p.size, yaw: p.yaw };
+            metrics::ProposalScore { proposal, moved }
+        });
         // As `editroom edit` does: no free result is no result (exit 3).
         if !last.valid {
             return Err(format!("no feasible result: {}", last.report.message));
         }
         Ok(last.scene)
+    }
+
+    fn last_proposal(&self) -> Option<metrics::ProposalScore> {
+        self.proposal.clone()
     }
 }
 
@@ -199,10 +218,13 @@ pub fn evaluate(
             let result = editor.edit(pair);
             let ms = start.elapsed().as_secs_f64() * 1e3;
             let (failed, error) = (result.is_err(), result.as_ref().err().cloned());
-            let scored = match &result {
+            let mut scored = match &result {
                 Ok(s) => score_pair(pair, s, similarity),
                 Err(_) => score_pair(pair, &pair.source, similarity),
             };
+            if let Some(p) = editor.last_proposal() {
+                (scored.proposal_relation_ok, scored.moved_from_proposal) = metrics::proposal_scores(pair, &p);
+            }
             scores.push(PairScore { pair: pair.id.clone(), kind: pair.kind, failed, error, ms, scores: scored });
             done += 1;
             progress(done, total);

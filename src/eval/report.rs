@@ -55,6 +55,20 @@ pub struct Row {
     /// Mean of the pairs' shortfall (translate m, rotate °, scale factor).
     #[serde(default)]
     pub mean_shortfall: Option<f64>,
+    /// Shares of the pairs with a door newly blocked, a window newly covered, a piece newly cut
+    /// off (`unusable_rate` is the first or the last).
+    #[serde(default)]
+    pub door_blocked_rate: Option<f64>,
+    #[serde(default)]
+    pub window_covered_rate: Option<f64>,
+    #[serde(default)]
+    pub unreachable_rate: Option<f64>,
+    /// Adds whose relation holds for the model's own sample, before any fix; and the median
+    /// distance (m) from that sample to the written object over adds and replaces.
+    #[serde(default)]
+    pub proposal_relation_accuracy: Option<f64>,
+    #[serde(default)]
+    pub median_moved_from_proposal: Option<f64>,
 }
 
 fn mean(v: impl Iterator<Item = f64>) -> Option<f64> {
@@ -105,6 +119,11 @@ impl Row {
             size_plausibility: share(scores.iter().filter_map(|p| p.scores.size_ok)),
             feasible_accuracy: share(scores.iter().filter_map(|p| p.scores.within_tolerance)),
             mean_shortfall: mean(scores.iter().filter_map(|p| p.scores.shortfall)),
+            door_blocked_rate: rate(|s| s.door_blocked),
+            window_covered_rate: rate(|s| s.window_covered),
+            unreachable_rate: rate(|s| s.unreachable),
+            proposal_relation_accuracy: share(scores.iter().filter_map(|p| p.scores.proposal_relation_ok)),
+            median_moved_from_proposal: median(scores.iter().filter_map(|p| p.scores.moved_from_proposal).collect()),
         }
     }
 }
@@ -193,8 +212,8 @@ impl EvalReport {
         if !self.notes.is_empty() {
             s += "\n";
         }
-        s += "| op | editor | n | failed | IOU | S-IOU | sym. IOU | edited IOU | untouched IOU | relation | size ok | within tol. | shortfall | collisions | out of room | doors & ways | ms/edit |\n";
-        s += "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        s += "| op | editor | n | failed | IOU | S-IOU | sym. IOU | edited IOU | untouched IOU | relation | proposal relation | moved from proposal | size ok | within tol. | shortfall | collisions | out of room | doors & ways | doors blocked | windows covered | unreachable | ms/edit |\n";
+        s += "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
         let mut kinds: Vec<&str> = OpKind::ALL.iter().map(|k| k.name()).collect();
         kinds.push("overall");
         for kind in kinds {
@@ -202,7 +221,7 @@ impl EvalReport {
                 let Some(r) = e.row(kind) else { continue };
                 let k = if kind == "overall" { "**overall**".to_string() } else { kind.to_string() };
                 s += &format!(
-                    "| {k} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                    "| {k} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                     e.editor,
                     r.count,
                     r.failed,
@@ -212,12 +231,17 @@ impl EvalReport {
                     f3(r.edited_iou),
                     f3(r.untouched_iou),
                     pct(r.relation_accuracy),
+                    pct(r.proposal_relation_accuracy),
+                    f3(r.median_moved_from_proposal),
                     pct(r.size_plausibility),
                     pct(r.feasible_accuracy),
                     f3(r.mean_shortfall),
                     pct(r.collision_rate),
                     pct(r.out_of_room_rate),
                     pct(r.unusable_rate),
+                    pct(r.door_blocked_rate),
+                    pct(r.window_covered_rate),
+                    pct(r.unreachable_rate),
                     ms(r.median_ms),
                 );
             }
@@ -229,7 +253,11 @@ impl EvalReport {
               appeared). untouched IOU: the objects the op does not name, by id. collisions / out of \
               room: pairs whose output has a collision or an object outside the room that the target \
               does not. doors & ways: pairs whose output blocks a door or leaves a piece no 0.6 m \
-              walkway from a door reaches, where the target does not. relation: adds whose relation to the reference holds in the output's scene \
+              walkway from a door reaches, where the target does not; doors blocked, windows covered, \
+              unreachable: the three apart (a window covered by a tall piece). proposal relation: adds whose \
+              relation holds for the model's own sample, before any geometric fix; moved from \
+              proposal: the median distance (m) from that sample to the written object over adds and \
+              replaces (the model only). relation: adds whose relation to the reference holds in the output's scene \
               graph, translates that moved the stated way (within 45°, at least half the distance). \
               size ok: added or replaced objects at a real piece's size or within their class's \
               5th–95th size percentiles. within tol.: translate, rotate and scale pairs whose exact \

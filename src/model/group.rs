@@ -18,17 +18,20 @@ use crate::scene::Scene;
 /// How two members' places may differ and still count as exchanged (metres).
 const EXCHANGE_TOLERANCE: f32 = 0.02;
 
-/// The joint ops starting at `i`: the run of translates, turns and scales from there, when it
-/// is a rigid group or an exchange of places. `None` for anything else (one op at a time).
+/// The joint ops starting at `i`: the longest run from there that gives two or more objects
+/// the same move, turn or scale (a rigid group), else the run of translates, turns and scales
+/// of two objects that exchanges their places. `None` for anything else (one op at a time).
 pub fn run_at(scene: &Scene, ops: &[EditOp], i: usize) -> Option<Range<usize>> {
-    let numeric = |op: &EditOp| matches!(op, EditOp::Translate { .. } | EditOp::Rotate { .. } | EditOp::Scale { .. });
-    let end = i + ops[i..].iter().take_while(|op| numeric(op)).count();
-    let run = &ops[i..end];
-    let targets: BTreeSet<&str> = run.iter().filter_map(EditOp::target).collect();
-    if targets.len() < 2 {
-        return None;
+    let mut seen = BTreeSet::new();
+    let rigid = ops[i..].iter().take_while(|op| same_amount(&ops[i], op) && op.target().is_some_and(|t| seen.insert(t))).count();
+    if rigid >= 2 {
+        return Some(i..i + rigid);
     }
-    (is_rigid(run) || is_exchange(scene, run)).then_some(i..end)
+    let numeric = |op: &EditOp| matches!(op, EditOp::Translate { .. } | EditOp::Rotate { .. } | EditOp::Scale { .. });
+    let mut pair = BTreeSet::new();
+    let len = ops[i..].iter().take_while(|op| numeric(op) && op.target().is_some_and(|t| pair.contains(t) || (pair.len() < 2 && pair.insert(t)))).count();
+    let run = &ops[i..i + len];
+    (pair.len() == 2 && is_exchange(scene, run)).then_some(i..i + len)
 }
 
 /// The same move, turn or scale for each of two or more distinct objects.
@@ -180,6 +183,8 @@ fn outcomes(scene: &Scene, run: &[EditOp], result: &Scene, names: &[String], ver
             obstacles,
             candidates: vec![CandidateReport { source: "group".into(), accepted: true, rejected: None, cost: None }],
             settled: None,
+            proposal: None,
+            moved_from_proposal: None,
             feasible,
             message: message.clone(),
         };
@@ -270,5 +275,8 @@ mod tests {
         // Different moves of two objects that do not exchange places run one at a time.
         let apart = vec![right("dining_chair-1", 0.2), right("dining_chair-2", 0.3)];
         assert_eq!(run_at(&s, &apart, 0), None);
+        // A group is the run of the same move; what follows it runs after, on its own.
+        let then_turn = [group(0.3), vec![EditOp::Rotate { target: "dining_table-1".into(), angle: 90.0 }]].concat();
+        assert_eq!(run_at(&s, &then_turn, 0), Some(0..3));
     }
 }

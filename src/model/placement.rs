@@ -48,6 +48,8 @@ pub struct Candidate {
     pub rejected: Option<String>,
     /// The shift settling applied, if any.
     pub settled: Option<[f32; 2]>,
+    /// An add's or replace's model sample before any fix (`OpReport::proposal`).
+    pub proposal: Option<Object>,
 }
 
 /// What one op asks for, worked out on the source scene before any sampling.
@@ -151,7 +153,7 @@ impl Plan {
             }
             let outside = newly_outside(source, &out);
             let rejected = (outside > 0).then(|| format!("{outside} object(s) outside the room"));
-            return Candidate { scene: out, changed, source: "model", cost: 0.0, rejected, settled: None };
+            return Candidate { scene: out, changed, source: "model", cost: 0.0, rejected, settled: None, proposal: None };
         };
         let proposal = out.objects[i].clone();
         let (object, source_name, cost_pts) = self.placed(source, &proposal, pin);
@@ -171,7 +173,8 @@ impl Plan {
             _ => cost_pts,
         };
         let rejected = self.rejection(source, &out, i, source_name);
-        Candidate { scene: out, changed, source: source_name, cost: cost_pts, rejected, settled }
+        let proposal = matches!(self.op, EditOp::Add { .. } | EditOp::Replace { .. }).then_some(proposal);
+        Candidate { scene: out, changed, source: source_name, cost: cost_pts, rejected, settled, proposal }
     }
 
     /// Where the changed object goes for one sample: the pin's box, an add's proposal (or the
@@ -333,7 +336,7 @@ impl Plan {
                 let c = cost(&self.op, &source.objects[i], exact, &a.object);
                 scene.objects[i] = a.object;
                 let rejected = a.rejected.or_else(|| self.cut_off(source, &scene).first().map(|why| format!("cuts off {why}")));
-                Candidate { scene, changed: Some(source.objects[i].id.clone()), source: a.source, cost: c, rejected, settled: None }
+                Candidate { scene, changed: Some(source.objects[i].id.clone()), source: a.source, cost: c, rejected, settled: None, proposal: None }
             })
             .collect()
     }
@@ -367,6 +370,8 @@ impl Plan {
             obstacles: self.obstacles.clone(),
             candidates,
             settled: kept_c.settled,
+            proposal: kept_c.proposal.as_ref().map(conflict::Proposal::of),
+            moved_from_proposal: kept_c.proposal.as_ref().zip(achieved).map(|(p, a)| xz_dist(p, a)),
             feasible,
             message,
         }

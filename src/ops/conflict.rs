@@ -117,10 +117,31 @@ pub struct OpReport {
     /// The horizontal shift `[dx, dz]` that moved the kept candidate clear, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settled: Option<[f32; 2]>,
+    /// An add's or replace's model sample before any fix (its box as the layout model chose it),
+    /// and how far (m, on the floor) the written object stands from it: 0 when it was kept. How
+    /// much of the placement is the model's own work.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub proposal: Option<Proposal>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moved_from_proposal: Option<f32>,
     /// The result is inside the room and collides with nothing.
     pub feasible: bool,
     /// One line for a person: "stopped 0.32 m short: nightstand-1 is in the way".
     pub message: String,
+}
+
+/// A model's proposed box: centre, full extents, yaw (degrees).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Proposal {
+    pub position: [f32; 3],
+    pub size: [f32; 3],
+    pub yaw: f32,
+}
+
+impl Proposal {
+    pub fn of(o: &Object) -> Proposal {
+        Proposal { position: o.position, size: o.size, yaw: o.yaw }
+    }
 }
 
 /// The file `editroom edit --report` writes: every op's report, and whether all were feasible.
