@@ -97,7 +97,9 @@ pub fn load_room_editor(dir: &Path, room: RoomType, codes: Arc<ObjectCodes>) -> 
 /// The shipped models of a folder: the object codes at once, each room's editor on first use.
 pub struct Models {
     dir: PathBuf,
-    codes: Arc<ObjectCodes>,
+    /// The known descriptions' codes, made on first need (a third of a second: a free move,
+    /// turn or scale never needs them).
+    codes: Option<Arc<ObjectCodes>>,
     editors: std::collections::HashMap<RoomType, RoomEditor>,
 }
 
@@ -111,19 +113,30 @@ pub struct OpProgress {
 }
 
 impl Models {
+    /// The models of folder `dir`; nothing is read until an op needs them, but a folder
+    /// without the VQ-VAE is refused at once.
     pub fn load(dir: &Path) -> Result<Models> {
-        let codes = object_codes_from(dir, DescriptionFeatures::embedded()).map_err(|e| candle_core::Error::Msg(format!("loading the VQ-VAE from {}: {e}{}", dir.display(), assets_hint())))?;
-        Ok(Models { dir: dir.to_path_buf(), codes: Arc::new(codes), editors: Default::default() })
+        let vq = dir.join("vqvae.safetensors");
+        if !vq.is_file() {
+            candle_core::bail!("loading the VQ-VAE from {}: {} is missing{}", dir.display(), vq.display(), assets_hint());
+        }
+        Ok(Models { dir: dir.to_path_buf(), codes: None, editors: Default::default() })
     }
 
-    pub fn codes(&self) -> &ObjectCodes {
-        &self.codes
+    /// The known descriptions' codes (made on first use).
+    pub fn object_codes(&mut self) -> Result<Arc<ObjectCodes>> {
+        if self.codes.is_none() {
+            let codes = object_codes_from(&self.dir, DescriptionFeatures::embedded()).map_err(|e| candle_core::Error::Msg(format!("loading the VQ-VAE from {}: {e}{}", self.dir.display(), assets_hint())))?;
+            self.codes = Some(Arc::new(codes));
+        }
+        Ok(self.codes.clone().expect("made above"))
     }
 
     /// The editor of a room type, loaded on first use.
     pub fn editor(&mut self, room: RoomType) -> Result<&RoomEditor> {
         if !self.editors.contains_key(&room) {
-            let e = load_room_editor(&self.dir, room, self.codes.clone())
+            let codes = self.object_codes()?;
+            let e = load_room_editor(&self.dir, room, codes)
                 .map_err(|e| candle_core::Error::Msg(format!("loading the {} models from {}: {e}{}", room.name(), self.dir.display(), assets_hint())))?;
             self.editors.insert(room, e);
         }
@@ -142,7 +155,6 @@ impl Models {
         if ops.len() > crate::ops::MAX_OPS {
             candle_core::bail!("{} ops, more than the limit of {} per command", ops.len(), crate::ops::MAX_OPS);
         }
-        let editor = self.editor(scene.room.room_type)?;
         let mut current = scene.clone();
         let mut out = Vec::with_capacity(ops.len());
         let mut i = 0;
@@ -157,8 +169,16 @@ impl Models {
                 continue;
             }
             let op = &ops[i];
+            // Free exact results need no sampling, and no models (loaded on first need).
+            if let Some(r) = super::group::exact(&current, op).filter(|_| opts.mode == super::editor::EditMode::Preserve) {
+                current = r.scene.clone();
+                out.push(r);
+                i += 1;
+                continue;
+            }
             let o = super::editor::EditOptions { seed: opts.seed.wrapping_add(i as u64), ..opts.clone() };
-            let r = editor
+            let r = self
+                .editor(scene.room.room_type)?
                 .edit(&current, op, &o, &mut |step| progress(OpProgress { op: i, ops: ops.len(), step }))
                 .map_err(|e| candle_core::Error::Msg(format!("op {} ({}): {e}", i + 1, op.kind().name())))?;
             current = r.scene.clone();

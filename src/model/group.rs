@@ -114,6 +114,27 @@ pub fn edit(scene: &Scene, run: &[EditOp]) -> Option<Vec<EditOutcome>> {
     Some(outcomes(scene, run, scene, &names, Verdict::Refused { in_way }))
 }
 
+/// A single move, turn or scale whose exact result is free (nothing in the way, nobody cut
+/// off): the exact result, as the editor would pin it, without sampling. `None` for anything
+/// else (the editor decides).
+pub fn exact(scene: &Scene, op: &EditOp) -> Option<EditOutcome> {
+    if !matches!(op, EditOp::Translate { .. } | EditOp::Rotate { .. } | EditOp::Scale { .. }) {
+        return None;
+    }
+    let plan = super::placement::Plan::new(scene, op);
+    let (Some(exact), Some(i)) = (plan.exact.clone(), plan.target) else { return None };
+    if plan.in_conflict() {
+        return None;
+    }
+    let mut out = scene.clone();
+    out.objects[i] = exact;
+    let id = out.objects[i].id.clone();
+    let c = super::placement::Candidate { scene: out.clone(), changed: Some(id.clone()), source: "exact", cost: 0.0, rejected: None, settled: None, proposal: None };
+    let report = plan.report(scene, std::slice::from_ref(&c), 0);
+    let trace = vec![TraceStep { stage: "exact", step: 0, total: 1, noise: 0.0, scene: out.clone(), predicted: None, masked: Vec::new() }];
+    Some(EditOutcome { scene: out, changed: Some(id), notes: Vec::new(), trace, candidate: 0, valid: true, report })
+}
+
 /// The longest part of a rigid group move, in 1 cm steps back from `distance`, at which no
 /// member meets anything: the scene there, and the distance moved.
 fn stop_together(scene: &Scene, members: &[usize], direction: Direction, distance: f32) -> Option<(Scene, f32)> {
