@@ -254,8 +254,9 @@ fn a_chat_command_edits_the_room_and_undo_brings_it_back() {
     for o in before.objects.iter().filter(|o| o.id != "desk-1") {
         assert_eq!(h.state().doc().scene().get(&o.id), Some(o));
     }
-    // The timeline holds the edit's steps; the view is back on the real room.
-    assert!(h.state().edits().timeline.len() >= 20, "{} steps", h.state().edits().timeline.len());
+    // A free move needs no model: the timeline holds one exact step, no replayed denoising;
+    // the view is back on the real room.
+    assert_eq!(h.state().edits().timeline.len(), 1, "an exact move is one step");
     assert!(h.state().view().overlay().is_none());
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
@@ -491,7 +492,7 @@ fn three_commands_two_undos_a_branch_a_checkout_and_a_compare() {
     h.run_steps(2);
     assert_eq!(h.state().doc().history().current_id(), 3);
     assert_eq!(h.state().doc().scene(), &scenes[3]);
-    assert!(h.state().edits().timeline.len() >= 20, "node 3's denoising trace is kept: {} steps", h.state().edits().timeline.len());
+    assert_eq!(h.state().edits().timeline.len(), 1, "node 3's trace (one exact step: a free scale) is kept");
     // Compare node 3 (A) with node 4 (B): listed, and drawn as ghosts over B.
     let a_buttons: Vec<_> = h.get_all_by_label("A").collect();
     assert_eq!(a_buttons.len(), 5, "one A per node");
@@ -550,8 +551,9 @@ fn settings_are_applied_stored_and_shown_in_their_window() {
     assert_eq!(h.state().view().snap_steps()[0], 0.25);
     let stored = settings_file().expect("a config folder");
     assert_eq!(Settings::load_from(&stored), (s.clone(), None), "written to the settings file");
-    // A fixed seed: the command's result says seed 42; six layout steps are recorded.
-    type_command(&mut h, "move the desk 20 cm back");
+    // A fixed seed: the command's result says seed 42; six layout steps are recorded (an add,
+    // which the models carry out).
+    type_command(&mut h, "add a pendant lamp above the desk");
     wait_for_job(&mut h);
     assert!(chat_text(&h).contains("seed 42"), "{}", chat_text(&h));
     let layout = h.state().edits().timeline.len();

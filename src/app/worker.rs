@@ -395,7 +395,8 @@ mod tests {
     #[test]
     fn progress_arrives_in_order_and_ends_with_one_result_on_the_real_models() {
         let mut w = worker(Box::new(ModelRunner::new(crate::model::bundle::models_dir())));
-        let id = w.submit(job(JobInput::Command { text: "move the desk 20 cm back".into(), selection: None })).unwrap();
+        // An add runs both diffusions: their steps arrive in order.
+        let id = w.submit(job(JobInput::Command { text: "add a pendant lamp above the desk".into(), selection: None })).unwrap();
         let ev = events_of(&mut w, id);
         assert!(matches!(ev.first(), Some(Event::Planned { planner, ops, .. }) if planner == "rules" && ops.len() == 1), "{:?}", ev.first());
         let progress: Vec<(&str, usize)> = ev.iter().filter_map(|e| if let Event::Progress { stage, step, .. } = e { Some((*stage, *step)) } else { None }).collect();
@@ -407,10 +408,16 @@ mod tests {
         assert_eq!(ev.iter().filter(|e| e.is_final()).count(), 1);
         let Some(Event::Done { revision, variants, .. }) = ev.last() else { panic!("{:?}", ev.last()) };
         assert_eq!(*revision, 7, "the result carries the revision it started from");
+        assert!(variants[0].feasible() && variants[0].trace.len() >= 20 && variants[0].scene.get("pendant_lamp-2").is_some());
+        // A free move is exact: no denoising steps, one exact step in its trace.
+        let id = w.submit(job(JobInput::Command { text: "move the desk 20 cm back".into(), selection: None })).unwrap();
+        let ev = events_of(&mut w, id);
+        assert!(!ev.iter().any(|e| matches!(e, Event::Progress { .. })), "no denoising for an exact move");
+        let Some(Event::Done { variants, .. }) = ev.last() else { panic!("{:?}", ev.last()) };
         let v = &variants[0];
         let desk = v.scene.get("desk-1").unwrap();
         assert!((desk.position[2] - (bedroom().get("desk-1").unwrap().position[2] - 0.2)).abs() < 1e-4, "{desk:?}");
-        assert!(v.feasible() && !v.trace.is_empty());
+        assert!(v.feasible() && v.trace.len() == 1 && v.trace[0].1.stage == "exact", "{:?}", v.trace.iter().map(|t| t.1.stage).collect::<Vec<_>>());
     }
 
     #[test]
