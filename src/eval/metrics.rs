@@ -370,20 +370,6 @@ pub fn new_out_of_room(output: &Scene, target: &Scene) -> bool {
     out_of_room(output).into_iter().any(|i| !had.contains(output.objects[i].id.as_str()))
 }
 
-/// Whether `output` has a door blocked or a piece cut off that `target` does not have (by ids).
-pub fn new_unusable(output: &Scene, target: &Scene) -> bool {
-    if output.room.doors().next().is_none() {
-        return false;
-    }
-    let problems = |s: &Scene| -> HashSet<String> {
-        let v = crate::layout::judge(s);
-        let blocked = v.blocked.iter().flat_map(|(d, by)| by.iter().map(move |&i| format!("{}|{}", s.room.openings[*d].id, s.objects[i].id)));
-        blocked.chain(v.unreachable.iter().map(|u| s.objects[u.object].id.clone())).collect()
-    };
-    let had = problems(target);
-    problems(output).iter().any(|p| !had.contains(p))
-}
-
 /// The usability problems `output` has that `target` does not: (a door blocked, a window
 /// covered, a piece cut off), each by ids.
 pub fn new_problems(output: &Scene, target: &Scene) -> (bool, bool, bool) {
@@ -453,7 +439,7 @@ pub fn score_pair(pair: &EditPair, output: &Scene, similarity: Option<Similarity
         untouched_iou: untouched_iou(pair, output),
         collision: new_collision(output, &pair.target),
         out_of_room: new_out_of_room(output, &pair.target),
-        unusable: new_unusable(output, &pair.target),
+        unusable: door_blocked || unreachable,
         door_blocked,
         window_covered,
         unreachable,
@@ -661,5 +647,30 @@ mod tests {
         let s = score_pair(&p, &bad, None);
         assert!(s.collision && s.out_of_room);
         assert!(s.untouched_iou.unwrap() < 0.34, "{:?}", s.untouched_iou);
+    }
+
+    /// Doors blocked, windows covered and pieces cut off are told apart, each only when new.
+    #[test]
+    fn usability_problems_are_told_apart_and_counted_only_when_new() {
+        use crate::scene::{Opening, OpeningKind};
+        let mut room = Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 4.0);
+        let opening = |id: &str, kind, wall, sill, height| Opening { id: id.into(), kind, wall, offset: 2.0, width: 1.0, height, sill, swing: None, hinge: None };
+        room.openings.push(opening("door-1", OpeningKind::Door, 2, 0.0, 2.05));
+        room.openings.push(opening("window-1", OpeningKind::Window, 0, 0.9, 1.3));
+        let mut target = Scene::new(room);
+        target.objects.push(ob("stool-1", Category::Stool, [0.0, 0.225, 0.0], [0.4, 0.45, 0.4], 0.0));
+        assert_eq!(new_problems(&target, &target), (false, false, false));
+        // A wardrobe against each wall with an opening: in the door's zone, then before the window.
+        let floor = target.room.floor_polygon();
+        for (k, want) in [(0, (true, false)), (1, (false, true))] {
+            let c = target.room.openings[k].span(&floor).unwrap().centre();
+            let inward = target.room.openings[k].span(&floor).unwrap().inward;
+            let mut out = target.clone();
+            out.objects.push(ob("wardrobe-1", Category::Wardrobe, [c[0] + inward[0] * 0.35, 1.0, c[1] + inward[1] * 0.35], [1.2, 2.0, 0.6], 0.0));
+            let (blocked, covered, _) = new_problems(&out, &target);
+            assert_eq!((blocked, covered), want, "opening {k}");
+            // What the target already has is not new.
+            assert_eq!(new_problems(&out, &out), (false, false, false));
+        }
     }
 }
