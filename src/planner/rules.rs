@@ -1439,7 +1439,10 @@ impl State<'_> {
         if let Some(f) = s.fixed {
             return Ok(f);
         }
-        let Some((q, to)) = s.qty else { return self.default_factor(s) };
+        let Some((q, to)) = s.qty else {
+            let f = self.default_factor(s)?;
+            return self.within_real_sizes(id, f);
+        };
         Ok(match q {
             Quantity::Factor(f) => {
                 if s.as_big && s.sign >= 0 {
@@ -1510,6 +1513,29 @@ impl State<'_> {
                 ));
             }
         })
+    }
+
+    /// A default growth ("make the bed bigger") kept within the real sizes of the piece's class
+    /// (every extent at most its 95th percentile, `data::sizes`): cut to the largest real size,
+    /// said in a note; refused when the piece is already that big. A number the designer gave
+    /// is never cut, and a default shrink is not (a smaller piece is what was asked).
+    fn within_real_sizes(&mut self, id: &str, f: f32) -> Result<f32, PlanError> {
+        let o = self.obj(id)?;
+        let Some(real) = crate::data::sizes::sizes_of(o.category).filter(|_| f > 1.0) else { return Ok(f) };
+        let cap = (0..3).map(|k| real.p95[k] / o.size[k].max(1e-4)).fold(f32::INFINITY, f32::min);
+        if f <= cap {
+            return Ok(f);
+        }
+        let cut = (cap * 100.0).floor() / 100.0;
+        if cut < 1.02 {
+            return Err(PlanError::Invalid(format!(
+                "{id} is already about as big as a real {} comes ({} m); give a factor to scale it anyway, e.g. “make it 10% bigger”",
+                o.category.label(),
+                o.size.map(fmt).join(" × ")
+            )));
+        }
+        self.note(format!("×{} instead of ×{}: that is the largest real {} (its class's 95th percentile)", fmt(cut), fmt(f), o.category.label()));
+        Ok(cut)
     }
 
     fn default_scale(&mut self, f: f32, what: &str) -> f32 {
