@@ -20,7 +20,8 @@ const EXCHANGE_TOLERANCE: f32 = 0.02;
 
 /// The joint ops starting at `i`: the longest run from there that gives two or more objects
 /// the same move, turn or scale (a rigid group), else the run of translates, turns and scales
-/// of two objects that exchanges their places. `None` for anything else (one op at a time).
+/// of two objects that exchanges their places, else one object's run of them. `None` for
+/// anything else (one op at a time).
 pub fn run_at(scene: &Scene, ops: &[EditOp], i: usize) -> Option<Range<usize>> {
     let mut seen = BTreeSet::new();
     let rigid = ops[i..].iter().take_while(|op| same_amount(&ops[i], op) && op.target().is_some_and(|t| seen.insert(t))).count();
@@ -31,7 +32,13 @@ pub fn run_at(scene: &Scene, ops: &[EditOp], i: usize) -> Option<Range<usize>> {
     let mut pair = BTreeSet::new();
     let len = ops[i..].iter().take_while(|op| numeric(op) && op.target().is_some_and(|t| pair.contains(t) || (pair.len() < 2 && pair.insert(t)))).count();
     let run = &ops[i..i + len];
-    (pair.len() == 2 && is_exchange(scene, run)).then_some(i..i + len)
+    if pair.len() == 2 && is_exchange(scene, run) {
+        return Some(i..i + len);
+    }
+    // One object's turn and moves in a row ("against the wall": turned, then moved there):
+    // judged where it ends, not at each step on the way.
+    let own = ops[i..].iter().take_while(|op| numeric(op) && op.target().is_some() && op.target() == ops[i].target()).count();
+    (own >= 2).then_some(i..i + own)
 }
 
 /// The same move, turn or scale for each of two or more distinct objects.
@@ -101,7 +108,8 @@ pub fn edit(scene: &Scene, run: &[EditOp]) -> Option<Vec<EditOutcome>> {
     let names: Vec<String> = members.iter().map(|&m| scene.objects[m].id.clone()).collect();
     let in_way = blocked(scene, &exact, &members);
     if in_way.is_empty() {
-        return Some(outcomes(scene, run, &exact, &names, Verdict::Exact));
+        // Free, but closing a walkway is the editor's to weigh (one op at a time).
+        return conflict::cut_off(scene, &exact).is_empty().then(|| outcomes(scene, run, &exact, &names, Verdict::Exact));
     }
     if !is_rigid(run) {
         return None;
@@ -147,7 +155,7 @@ fn stop_together(scene: &Scene, members: &[usize], direction: Direction, distanc
             s.objects[m].position[0] += v[0] * d;
             s.objects[m].position[2] += v[1] * d;
         }
-        blocked(scene, &s, members).is_empty().then_some((s, d))
+        (blocked(scene, &s, members).is_empty() && conflict::cut_off(scene, &s).is_empty()).then_some((s, d))
     })
 }
 
@@ -184,16 +192,16 @@ fn outcomes(scene: &Scene, run: &[EditOp], result: &Scene, names: &[String], ver
         let source = scene.get(&id).expect("a member of the scene");
         let achieved = current.get(&id).expect("a member of the scene");
         let others: Vec<&str> = names.iter().map(String::as_str).filter(|n| *n != id).collect();
-        let with = format!("with {}", others.join(", "));
+        let with = if others.is_empty() { String::new() } else { format!(", together with {}", others.join(", ")) };
         let (shortfall, obstacles, message) = match &verdict {
-            Verdict::Exact => (0.0, Vec::new(), format!("done exactly, together {with}")),
+            Verdict::Exact => (0.0, Vec::new(), format!("done exactly{with}")),
             Verdict::Stopped { moved, in_way } => {
                 let short = conflict::shortfall(op, source, achieved);
-                let msg = format!("the group stopped {short:.2} m short after {moved:.2} m, together {with}: {}", describe(in_way));
+                let msg = format!("the group stopped {short:.2} m short after {moved:.2} m{with}: {}", describe(in_way));
                 (short, in_way.iter().flat_map(|(_, h)| h.clone()).collect(), msg)
             }
             Verdict::Refused { in_way } => {
-                let msg = format!("not done: moved as one group {with}, it meets something ({}), and no part of it is free", describe(in_way));
+                let msg = format!("not done: moved as one group{with}, it meets something ({}), and no part of it is free", describe(in_way));
                 (conflict::shortfall(op, source, source), in_way.iter().flat_map(|(_, h)| h.clone()).collect(), msg)
             }
         };
@@ -210,7 +218,7 @@ fn outcomes(scene: &Scene, run: &[EditOp], result: &Scene, names: &[String], ver
             message: message.clone(),
         };
         let trace = vec![TraceStep { stage: "exact", step: 0, total: 1, noise: 0.0, scene: current.clone(), predicted: None, masked: Vec::new() }];
-        out.push(EditOutcome { scene: current.clone(), changed: Some(id), notes: vec![message], trace, candidate: 0, valid: feasible, report });
+        out.push(EditOutcome { scene: current.clone(), changed: Some(id), notes: Vec::new(), trace, candidate: 0, valid: feasible, report });
     }
     out
 }
@@ -296,6 +304,18 @@ mod tests {
         // Different moves of two objects that do not exchange places run one at a time.
         let apart = vec![right("dining_chair-1", 0.2), right("dining_chair-2", 0.3)];
         assert_eq!(run_at(&s, &apart, 0), None);
+        // One object turned, then moved: judged where it ends. Turned where it stands, this long
+        // cabinet would poke through the right wall; moved 1 m left as well, it stands free.
+        let mut s2 = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.7, 4.0));
+        s2.objects.push(piece("cabinet-1", Category::Cabinet, 1.7, 0.0, [0.4, 0.8, 2.0], 0.0));
+        let turn_and_move = vec![
+            EditOp::Rotate { target: "cabinet-1".into(), angle: 90.0 },
+            EditOp::Translate { target: "cabinet-1".into(), direction: Direction::Left, distance: 1.0 },
+        ];
+        assert!(!conflict::is_free(&s2, &conflict::exact_numeric(&s2, &turn_and_move[0]).unwrap(), Some(0)));
+        assert_eq!(run_at(&s2, &turn_and_move, 0), Some(0..2));
+        let out = edit(&s2, &turn_and_move).unwrap();
+        assert!(out.iter().all(|o| o.valid) && (out[1].scene.objects[0].position[0] - 0.7).abs() < 1e-5);
         // A group is the run of the same move; what follows it runs after, on its own.
         let then_turn = [group(0.3), vec![EditOp::Rotate { target: "dining_table-1".into(), angle: 90.0 }]].concat();
         assert_eq!(run_at(&s, &then_turn, 0), Some(0..3));
