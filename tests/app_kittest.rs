@@ -39,6 +39,8 @@ fn build_harness(planner: PlannerSetting) -> Harness<'static, EditRoomApp> {
         let cfg = std::env::temp_dir().join(format!("editroom-kittest-{}", std::process::id()));
         unsafe { std::env::set_var("EDITROOM_CONFIG_DIR", cfg.join("config")) };
         unsafe { std::env::set_var("EDITROOM_DATA_DIR", cfg.join("data")) };
+        // Keeps the Vulkan driver loaded while harnesses come and go (see `shared_instance`).
+        let _ = editroom::render::offscreen::shared_instance();
     });
     let catalog = Arc::new(Catalog::bundled());
     let mut h = Harness::builder().with_size([1280.0, 800.0]).wgpu().build_eframe(move |cc| EditRoomApp::with_planner(cc, Startup::Demo, catalog, planner, None));

@@ -427,6 +427,13 @@ mod tests {
         let ev = events_of(&mut w, id);
         let Some(Event::Ambiguous { candidates, .. }) = ev.last() else { panic!("{ev:?}") };
         assert_eq!(candidates, &["nightstand-1".to_string(), "nightstand-2".to_string()]);
+        // A misspelt object is a question too: the suggestion, with its objects as the answers.
+        let id = w.submit(job(JobInput::Command { text: "move the wardobe 20 cm forward".into(), selection: None })).unwrap();
+        let ev = events_of(&mut w, id);
+        let Some(Event::Ambiguous { mention, candidates, message, .. }) = ev.last() else { panic!("{ev:?}") };
+        assert_eq!((mention.as_str(), candidates.as_slice()), ("wardobe", &["wardrobe-1".to_string()][..]));
+        assert!(message.contains("Did you mean the wardrobe?"), "{message}");
+        assert_eq!(crate::app::edit_loop::answer("move the wardobe 20 cm forward", mention, &candidates[0]), "move the wardrobe-1 20 cm forward");
         // "it" with nothing selected is a clear failure, not a guess.
         let id = w.submit(job(JobInput::Command { text: "move it 30 cm left".into(), selection: None })).unwrap();
         assert!(matches!(events_of(&mut w, id).last(), Some(Event::Failed { error, .. }) if error.contains("nothing is selected")));

@@ -1033,21 +1033,35 @@ impl State<'_> {
         }
         let local = r.world_to_local_xz([o.position[0], o.position[2]]);
         let (near, far) = if local[0] < 0.0 { (Side::Left, Side::Right) } else { (Side::Right, Side::Left) };
-        // "next to": the nearer side, else the other one.
+        // "next to": the nearer side, else the other one; "at the head of" / "at": a desk's
+        // front, a table's ends (on its long axis), beside a bed's head.
+        let desk_like = matches!(r.category, Category::Desk | Category::DressingTable);
         let sides = match kind {
             RelKind::Front | RelKind::Facing => vec![Side::Front],
             RelKind::Behind => vec![Side::Back],
+            RelKind::Head if arrange::is_served_table(r.category) && !desk_like && r.size[2] > r.size[0] => vec![Side::Front, Side::Back],
+            RelKind::Head if desk_like || !(arrange::is_served_table(r.category) || r.category.is_bed()) => vec![Side::Front],
             RelKind::Side | RelKind::Nearest | RelKind::Head => vec![near, far],
             _ => return Ok(false),
         };
         let mut rest = self.scene.clone();
         rest.objects.retain(|x| x.id != o.id);
-        let found = sides.into_iter().find_map(|side| {
+        let found = sides.iter().copied().find_map(|side| {
             let place = Place::Side(side);
             let rule = arrange::rule_for(o.category, r, place)?;
             ops::place::place_arranged(&rest, o, r, rule, place).map(|spot| (side, rule, spot))
         });
-        let Some((side, rule, spot)) = found else { return Ok(false) };
+        let Some((side, rule, spot)) = found else {
+            // No rule, or no free spot keeps it: still the reference's own side, straight out
+            // from its middle (the editor stops short of what is in the way and says so).
+            let side = sides[0];
+            let n = side.normal();
+            let reach = if matches!(side, Side::Left | Side::Right) { r.size[0] } else { r.size[2] } / 2.0 + 0.05 + o.size[0].max(o.size[2]) / 2.0;
+            let p = r.local_to_world_xz([n[0] * reach, n[1] * reach]);
+            self.move_by(&o.id, p[0] - o.position[0], p[1] - o.position[2])?;
+            self.note(format!("moved {} {text} {} (its {} side); no free spot there keeps a placement rule", o.id, r.id, side.name()));
+            return Ok(true);
+        };
         self.move_by(&o.id, spot.position[0] - o.position[0], spot.position[2] - o.position[2])?;
         if wrap_degrees(spot.yaw - o.yaw).abs() >= 0.5 {
             self.rotate_one(&o.id, spot.yaw, true)?;
@@ -1550,11 +1564,14 @@ impl State<'_> {
         let mut target: Option<Phrase> = None;
         let mut new: Option<Phrase> = None;
         let mut last_target_idx = None;
+        // "replace the stool with a chair in front of the desk": where the new piece goes.
+        let (mut last_new_idx, mut place) = (None, None);
         for (k, e) in elems.iter().enumerate() {
             match e {
                 Elem::Np(p) => {
                     if p.np.is_indefinite() && new.is_none() {
                         new = Some(p.clone());
+                        last_new_idx = Some(k);
                     } else if target.is_none() {
                         target = Some(p.clone());
                         last_target_idx = Some(k);
@@ -1578,7 +1595,11 @@ impl State<'_> {
                         )));
                     } else if into && new.is_none() {
                         new = Some(p.clone());
+                        last_new_idx = Some(k);
                     }
+                }
+                Elem::Rel { kind, text, reference, .. } if last_new_idx.is_some_and(|t| t + 1 == k) => {
+                    place = Some((*kind, text.clone(), reference.clone()));
                 }
                 Elem::Rel { kind, text, reference, .. } if last_target_idx.is_some_and(|t| t + 1 == k) => {
                     if let Some(t) = target.as_mut() {
@@ -1613,7 +1634,21 @@ impl State<'_> {
             )));
         };
         let g = self.ground_phrase(&target)?;
-        self.replace_ids(&g.ids, &new, g.head)
+        // The place may come parsed onto the new piece's phrase ("a chair in front of the desk").
+        let place = place.or_else(|| {
+            new.posts.iter().find_map(|p| match p {
+                Post::Rel { kind, text, reference } => Some((*kind, text.clone(), reference.clone())),
+                Post::Pos(_) => None,
+            })
+        });
+        let (used, head) = self.replace_ids(&g.ids, &new, g.head)?;
+        if let Some((kind, text, reference)) = place {
+            let r = self.reference_of(&reference, &text)?;
+            for id in &used {
+                self.move_to(id, kind, &r, &text, &text)?;
+            }
+        }
+        Ok((used, head))
     }
 
     fn replace_ids(

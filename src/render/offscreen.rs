@@ -28,14 +28,25 @@ pub enum OffscreenError {
     Readback(String),
 }
 
-impl Offscreen {
-    /// Opens a device; `msaa` is 1 or 4 (falls back to 1 when the adapter cannot).
-    pub fn new(msaa: u32) -> Result<Offscreen, OffscreenError> {
+/// The process's one instance for offscreen work, made on first use and never dropped: opening
+/// the drivers once is cheaper, and a Vulkan driver that is never unloaded cannot leave an exit
+/// handler behind in unmapped code (lavapipe registers one; unloaded and loaded again as the last
+/// instance goes and a new one comes, the process crashes on exit).
+pub fn shared_instance() -> &'static wgpu::Instance {
+    static INSTANCE: std::sync::OnceLock<wgpu::Instance> = std::sync::OnceLock::new();
+    INSTANCE.get_or_init(|| {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         if std::env::var_os("WGPU_BACKEND").is_none() {
             desc.backends = wgpu::Backends::VULKAN | wgpu::Backends::GL | wgpu::Backends::METAL | wgpu::Backends::DX12;
         }
-        let instance = wgpu::Instance::new(desc);
+        wgpu::Instance::new(desc)
+    })
+}
+
+impl Offscreen {
+    /// Opens a device; `msaa` is 1 or 4 (falls back to 1 when the adapter cannot).
+    pub fn new(msaa: u32) -> Result<Offscreen, OffscreenError> {
+        let instance = shared_instance();
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::from_env().unwrap_or(wgpu::PowerPreference::HighPerformance),
             force_fallback_adapter: false,
