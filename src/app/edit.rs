@@ -122,11 +122,7 @@ pub fn apply(scene: &Scene, edit: &Edit) -> Result<Outcome, String> {
     Ok(outcome)
 }
 
-/// Degrees into (−180, 180].
-pub fn wrap_degrees(a: f32) -> f32 {
-    let r = a.rem_euclid(360.0);
-    if r > 180.0 { r - 360.0 } else { r }
-}
+pub use crate::scene::wrap_degrees;
 
 fn check_room_for_one_more(scene: &Scene) -> Result<(), String> {
     let max = scene.room.room_type.max_objects();

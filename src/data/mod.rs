@@ -53,12 +53,6 @@ impl DataError {
     }
 }
 
-/// Wraps degrees into (−180, 180] with the same arithmetic as `ops::apply`, so yaws the data
-/// side writes are fixed points of the op code's wrapping (replace-back reproduces them bit for bit).
-pub(crate) fn wrap_degrees(a: f32) -> f32 {
-    let mut r = a.rem_euclid(360.0);
-    if r > 180.0 {
-        r -= 360.0;
-    }
-    r
-}
+/// The op code's own wrapping into (−180, 180], so yaws the data side writes are fixed points of
+/// it (replace-back reproduces them bit for bit).
+pub(crate) use crate::scene::wrap_degrees;

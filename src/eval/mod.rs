@@ -134,6 +134,8 @@ impl Editor for ModelEditor {
     fn edit(&mut self, pair: &EditPair) -> Result<Scene, String> {
         let opts = crate::model::editor::EditOptions { seed: self.opts.seed.wrapping_add(self.count), ..self.opts.clone() };
         self.count += 1;
+        // A failed edit has no proposal: never the previous pair's.
+        self.proposal = None;
         let out = self.models.edit_all(&pair.source, std::slice::from_ref(&pair.op), &opts, &mut |_| {}).map_err(|e| e.to_string())?;
         let last = out.into_iter().last().ok_or_else(|| "no outcome".to_string())?;
         let r = &last.report;

@@ -165,7 +165,7 @@ fn rel_yaw_facing(d: [f32; 2]) -> f32 {
 }
 
 /// Offsets from 0 outward in `step`s, up to `max` on both sides.
-fn offsets(max: f32, step: f32) -> Vec<f32> {
+pub fn offsets(max: f32, step: f32) -> Vec<f32> {
     let n = (max.max(0.0) / step + 1e-4).floor() as i32;
     let mut v = vec![0.0];
     for k in 1..=n {

@@ -126,7 +126,10 @@ pub fn edit(scene: &Scene, run: &[EditOp]) -> Option<Vec<EditOutcome>> {
 /// off): the exact result, as the editor would pin it, without sampling. `None` for anything
 /// else (the editor decides).
 pub fn exact(scene: &Scene, op: &EditOp) -> Option<EditOutcome> {
-    if !matches!(op, EditOp::Translate { .. } | EditOp::Rotate { .. } | EditOp::Scale { .. }) {
+    // Cheap first: a result in the way goes to the editor before any walkway is judged (the
+    // editor's plan judges them once).
+    let ex = conflict::exact_numeric(scene, op)?;
+    if !conflict::obstacles(scene, &ex, op.target().and_then(|t| scene.index_of(t))).is_empty() {
         return None;
     }
     let plan = super::placement::Plan::new(scene, op);

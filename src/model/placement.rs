@@ -16,7 +16,7 @@
 use crate::data::sizes::{best_piece, sizes_of};
 use crate::ops::conflict::{self, alternatives, cost, exact_numeric, is_free, obstacles, CandidateReport, OpReport};
 use crate::layout::arrange::{self, Place, Rule};
-use crate::ops::place::{arrangement, place_arranged, place_in_relation, relation_holds, replacement_spot, sensible_yaw, standing_y};
+use crate::ops::place::{arrangement, first_free_spot, place_in_relation, relation_holds, replacement_spot, sensible_yaw, standing_y};
 use crate::ops::{EditOp, OpKind};
 use crate::scene::collision;
 use crate::scene::{Category, Object, Scene};
@@ -222,13 +222,14 @@ impl Plan {
         o.position = [proposal.position[0], n.position[1], proposal.position[2]];
         match self.arrangement(reference) {
             Some((rule, place)) => {
-                if let Some(first) = arrange::spots(source, n, reference, rule, place).first() {
+                let spots = arrange::spots(source, n, reference, rule, place);
+                if let Some(first) = spots.first() {
                     (o.yaw, o.size, o.position[1]) = (first.yaw, first.size, first.position[1]);
                 }
                 if arrange::check(source, &o, reference, rule, place).is_none() && is_free(source, &o, None) {
                     return (o, "model", 0.0);
                 }
-                if let Some(mut p) = place_arranged(source, n, reference, rule, place) {
+                if let Some(mut p) = first_free_spot(source, &spots) {
                     p.id = o.id.clone();
                     let d = xz_dist(&p, &o);
                     return (p, rule.name(), d * 100.0);

@@ -37,7 +37,11 @@ pub fn arrangement(op: &EditOp, reference: &Object) -> Option<(Rule, Place)> {
 /// `proto` placed by `rule`: the rule's first spot that is inside the room, clear of
 /// everything and of the doors, covering no window when another spot serves.
 pub fn place_arranged(scene: &Scene, proto: &Object, reference: &Object, rule: Rule, place: Place) -> Option<Object> {
-    let spots = arrange::spots(scene, proto, reference, rule, place);
+    first_free_spot(scene, &arrange::spots(scene, proto, reference, rule, place))
+}
+
+/// The first of `spots` (best first) that is free, covering no window when another one serves.
+pub fn first_free_spot(scene: &Scene, spots: &[Object]) -> Option<Object> {
     [true, false].into_iter().find_map(|spare| spots.iter().find(|o| is_free(scene, o, None) && !(spare && covers_a_window(scene, o))).cloned())
 }
 

@@ -43,7 +43,7 @@ use super::{Plan, PlanError, Planner, aabb_half, approx_placement, check_ops, or
 use crate::layout::arrange;
 use crate::ops::{self, Direction, EditOp, Frame};
 use crate::scene::graph::{CLOSE_DISTANCE, Relation};
-use crate::scene::{Category, Object, Scene};
+use crate::scene::{wrap_degrees, Category, Object, Scene};
 
 /// The numbers a command gets when it gives none.
 #[derive(Debug, Clone, PartialEq)]
@@ -1033,15 +1033,12 @@ impl State<'_> {
         }
         let local = r.world_to_local_xz([o.position[0], o.position[2]]);
         let (near, far) = if local[0] < 0.0 { (Side::Left, Side::Right) } else { (Side::Right, Side::Left) };
-        // "next to": the nearer side, else the other one; "at the head of" / "at": a desk's
-        // front, a table's ends (on its long axis), beside a bed's head.
-        let desk_like = matches!(r.category, Category::Desk | Category::DressingTable);
-        let sides = match kind {
-            RelKind::Front | RelKind::Facing => vec![Side::Front],
-            RelKind::Behind => vec![Side::Back],
-            RelKind::Head if arrange::is_served_table(r.category) && !desk_like && r.size[2] > r.size[0] => vec![Side::Front, Side::Back],
-            RelKind::Head if desk_like || !(arrange::is_served_table(r.category) || r.category.is_bed()) => vec![Side::Front],
-            RelKind::Side | RelKind::Nearest | RelKind::Head => vec![near, far],
+        // "next to": the nearer side, else the other one.
+        let sides = match (kind, head_at(r)) {
+            (RelKind::Front | RelKind::Facing, _) | (RelKind::Head, HeadAt::Front) => vec![Side::Front],
+            (RelKind::Behind, _) => vec![Side::Back],
+            (RelKind::Head, HeadAt::FrontAndBack) => vec![Side::Front, Side::Back],
+            (RelKind::Side | RelKind::Nearest | RelKind::Head, _) => vec![near, far],
             _ => return Ok(false),
         };
         let mut rest = self.scene.clone();
@@ -1296,8 +1293,7 @@ impl State<'_> {
             c.position[2] += n[1] * gap + along[1] * off;
             c
         };
-        let offsets = (0..=(reach / 0.05) as i32).flat_map(|k| [k as f32 * 0.05, -(k as f32) * 0.05]).skip(1);
-        let off = std::iter::once(0.0).chain(offsets).find(|&off| ops::conflict::is_free(&rest, &at(off), None));
+        let off = arrange::offsets(reach, 0.05).into_iter().find(|&off| ops::conflict::is_free(&rest, &at(off), None));
         if gap < 0.01 && off.is_none_or(|f| f == 0.0) {
             self.note(format!("{id} is already against the {} wall; nothing to move", side.name()));
             return Ok(());
@@ -1780,7 +1776,7 @@ impl State<'_> {
                 )));
             }
             let category = head.new_category(room).ok_or_else(|| not_in_room(&noun, room))?;
-            if category.is_lamp() && !noun.contains("pendant") && !noun.contains("ceiling") {
+            if category.is_lamp() && (noun.contains("lamp") || noun.contains("light")) && !noun.contains("pendant") && !noun.contains("ceiling") {
                 self.note(format!(
                     "EditRoom has no floor or table lamps: “{noun}” is a {} hung from the ceiling, its bottom at 2.0 m or higher over the floor",
                     category.label()
@@ -2014,20 +2010,19 @@ impl State<'_> {
                 self.note(format!("“facing” {}: in front of its own front, turned to it", r.id));
                 vec![Relation::InFrontOf; count]
             }
-            RelKind::Head => {
-                let table = arrange::is_served_table(r.category) && !matches!(r.category, Category::Desk | Category::DressingTable);
-                if table && r.size[2] > r.size[0] {
+            RelKind::Head => match head_at(r) {
+                HeadAt::Front => vec![Relation::InFrontOf; count],
+                HeadAt::FrontAndBack => {
                     self.note(format!("“at the head of” {}: at its front end, on its long axis", r.id));
                     vec![Relation::InFrontOf; count]
-                } else if table || r.category.is_bed() {
+                }
+                HeadAt::Sides => {
                     let side = if freer == Relation::RightOf { "right" } else { "left" };
-                    let at = if table { format!("at its own {side} end") } else { format!("beside its head end, on its own {side}") };
+                    let at = if r.category.is_bed() { format!("beside its head end, on its own {side}") } else { format!("at its own {side} end") };
                     self.note(format!("“at the head of” {}: {at}, the side with more free space", r.id));
                     spread(freer)
-                } else {
-                    vec![Relation::InFrontOf; count]
                 }
-            }
+            },
             RelKind::Side | RelKind::Nearest => {
                 let rels = spread(freer);
                 self.note(format!("“next to” {}: {} it (its own side), the side with more free space", r.id, freer.name()));
@@ -2538,28 +2533,31 @@ fn axis_gap(o: &Object, r: &Object, d: Direction) -> f32 {
     g.max(0.0)
 }
 
-/// Free floor to the left and right of `r`: to the nearest object beside it or the wall.
+/// Free floor to the left and right of `r` (room directions): to the nearest object beside it
+/// or the wall.
 fn side_gaps(scene: &Scene, r: &Object) -> (f32, f32) {
-    let (x0, x1, _, _) = floor_bounds(scene);
-    let (hx, hz) = aabb_half(r);
-    let (rx0, rx1, rz0, rz1) = (r.position[0] - hx, r.position[0] + hx, r.position[2] - hz, r.position[2] + hz);
-    let (mut left, mut right) = (rx0 - x0, x1 - rx1);
-    for o in &scene.objects {
-        if o.id == r.id || o.category.is_lamp() {
-            continue;
-        }
-        let (ohx, ohz) = aabb_half(o);
-        let (ox0, ox1, oz0, oz1) = (o.position[0] - ohx, o.position[0] + ohx, o.position[2] - ohz, o.position[2] + ohz);
-        if oz1 <= rz0 || oz0 >= rz1 {
-            continue;
-        }
-        if ox1 <= rx0 + 0.01 {
-            left = left.min(rx0 - ox1);
-        } else if ox0 >= rx1 - 0.01 {
-            right = right.min(ox0 - rx1);
-        }
+    (free_toward(scene, r, Direction::Left), free_toward(scene, r, Direction::Right))
+}
+
+/// What "at the head of" (or "at") `r` names, in its own frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum HeadAt {
+    /// Its front: a desk or dressing table (used from the front), and anything but a table or bed.
+    Front,
+    /// A table longer front to back: its two ends are its front and back.
+    FrontAndBack,
+    /// A table longer side to side (its ends are its sides), or beside a bed's head.
+    Sides,
+}
+
+fn head_at(r: &Object) -> HeadAt {
+    let desk_like = matches!(r.category, Category::Desk | Category::DressingTable);
+    let table = arrange::is_served_table(r.category) && !desk_like;
+    match (table, r.category.is_bed()) {
+        (true, _) if r.size[2] > r.size[0] => HeadAt::FrontAndBack,
+        (true, _) | (_, true) => HeadAt::Sides,
+        _ => HeadAt::Front,
     }
-    (left.max(0.0), right.max(0.0))
 }
 
 /// Free floor beside `r`'s own left and right sides (its local −x and +x): to the nearest
@@ -2580,7 +2578,8 @@ fn relation_direction(rel: Relation) -> Direction {
 }
 
 /// Free floor from `r`'s box in room direction `d`: to the wall or the nearest object in the
-/// way (one whose box overlaps `r`'s across `d`).
+/// way (one whose box overlaps `r`'s across `d` and starts past `r`'s side, 1 cm slack; lamps
+/// hang out of the way).
 fn free_toward(scene: &Scene, r: &Object, d: Direction) -> f32 {
     let (hx, hz) = aabb_half(r);
     let across_x = matches!(d, Direction::Left | Direction::Right);
@@ -2588,8 +2587,8 @@ fn free_toward(scene: &Scene, r: &Object, d: Direction) -> f32 {
         let (ohx, ohz) = aabb_half(o);
         let overlaps = if across_x { (o.position[2] - r.position[2]).abs() < ohz + hz } else { (o.position[0] - r.position[0]).abs() < ohx + hx };
         let v = d.vector();
-        let ahead = (o.position[0] - r.position[0]) * v[0] + (o.position[2] - r.position[2]) * v[1] > 0.0;
-        overlaps && ahead
+        let (gap_x, gap_z) = ((o.position[0] - r.position[0]) * v[0] - ohx - hx, (o.position[2] - r.position[2]) * v[1] - ohz - hz);
+        overlaps && if across_x { gap_x } else { gap_z } >= -0.01
     };
     scene
         .objects
@@ -2684,14 +2683,6 @@ fn fmt(x: f32) -> String {
 }
 
 /// Degrees wrapped into (−180, 180].
-fn wrap_degrees(a: f32) -> f32 {
-    let mut r = a.rem_euclid(360.0);
-    if r > 180.0 {
-        r -= 360.0;
-    }
-    r
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
