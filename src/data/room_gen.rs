@@ -135,12 +135,12 @@ fn with_openings(mut scene: Scene, rng: &mut ChaCha8Rng) -> Option<Scene> {
         let width = cm(rng.random_range(DOOR_WIDTH.0..=DOOR_WIDTH.1));
         let height = cm(rng.random_range(DOOR_HEIGHT.0..=DOOR_HEIGHT.1)).min(scene.room.height());
         match crate::layout::fit::best_door(&scene, &format!("door-{k}"), width) {
-            Some(mut d) if k == 1 || apart_from_doors(&scene, &d) => {
+            Some(mut d) => {
                 d.height = height;
                 scene.room.openings.push(d);
             }
             None if k == 1 => return None,
-            _ => {}
+            None => {}
         }
     }
     for k in 1..=windows {
@@ -152,19 +152,6 @@ fn with_openings(mut scene: Scene, rng: &mut ChaCha8Rng) -> Option<Scene> {
         }
     }
     Some(scene)
-}
-
-/// Least wall between two doors (m): doors side by side read as one double door.
-const DOOR_SPACING: f32 = 1.0;
-
-/// Whether `door` keeps [`DOOR_SPACING`] of wall from every door of the room.
-fn apart_from_doors(scene: &Scene, door: &crate::scene::Opening) -> bool {
-    let floor = scene.room.floor_polygon();
-    let Some(s) = door.span(&floor) else { return false };
-    scene.room.doors().filter_map(|d| Some((d.span(&floor)?, d.width))).all(|(t, w)| {
-        let (a, b) = (s.centre(), t.centre());
-        (a[0] - b[0]).hypot(a[1] - b[1]) >= (door.width + w) / 2.0 + DOOR_SPACING
-    })
 }
 
 /// `n` rooms; room `i` comes from [`scene_rng`]`(seed, i)`, so any prefix is reproducible alone.
@@ -1266,7 +1253,7 @@ mod tests {
                 if let [a, b] = doors.as_slice() {
                     let f = s.room.floor_polygon();
                     let (p, q) = (a.span(&f).unwrap().centre(), b.span(&f).unwrap().centre());
-                    assert!((p[0] - q[0]).hypot(p[1] - q[1]) >= (a.width + b.width) / 2.0 + DOOR_SPACING - 1e-4, "{rt} {k}: doors side by side");
+                    assert!((p[0] - q[0]).hypot(p[1] - q[1]) >= (a.width + b.width) / 2.0 + crate::layout::fit::DOOR_SPACING - 1e-4, "{rt} {k}: doors side by side");
                 }
                 for d in doors {
                     assert!(within(d.width, DOOR_WIDTH) && within(d.height, DOOR_HEIGHT), "{rt} {k}: {d:?}");

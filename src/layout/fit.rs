@@ -11,14 +11,27 @@ const STEP: f32 = 0.1;
 const CORNER: f32 = 0.1;
 
 /// A door of `width` (or, where none fits, up to 10 cm narrower; 2.05 m high) where the room
-/// stays usable: of the spots whose zone is free, the one with the most room in front of it
-/// that keeps every piece reachable.
+/// stays usable: of the spots whose zone is free and that keep [`DOOR_SPACING`] from the other
+/// doors, the one with the most room in front of it that keeps every piece reachable.
 pub fn best_door(scene: &Scene, id: &str, width: f32) -> Option<Opening> {
     [width, width - 0.05, width - 0.1].into_iter().find_map(|w| best_door_of(scene, id, w))
 }
 
 /// Spots judged in full per door width, the ones with the most room in front of them first.
 const JUDGED: usize = 12;
+
+/// Least wall between two doors (m): doors side by side read as one double door.
+pub const DOOR_SPACING: f32 = 1.0;
+
+/// Whether `door` keeps [`DOOR_SPACING`] from every door of the room (centre to centre, less
+/// their half widths, so doors on two walls meeting at a corner count too).
+fn apart_from_doors(scene: &Scene, floor: &[[f32; 2]], door: &Opening) -> bool {
+    let Some(s) = door.span(floor) else { return false };
+    scene.room.doors().filter_map(|d| Some((d.span(floor)?, d.width))).all(|(t, w)| {
+        let (a, b) = (s.centre(), t.centre());
+        (a[0] - b[0]).hypot(a[1] - b[1]) >= (door.width + w) / 2.0 + DOOR_SPACING
+    })
+}
 
 fn best_door_of(scene: &Scene, id: &str, width: f32) -> Option<Opening> {
     let door = |wall, offset| Opening { id: id.into(), kind: OpeningKind::Door, wall, offset, width, height: 2.05_f32.min(scene.room.height()), sill: 0.0, swing: None, hinge: None };
@@ -27,7 +40,7 @@ fn best_door_of(scene: &Scene, id: &str, width: f32) -> Option<Opening> {
     let mut free: Vec<(f32, Opening)> = candidates(scene, width)
         .into_iter()
         .map(|(wall, offset)| door(wall, offset))
-        .filter(|d| !scene.objects.iter().any(|o| super::in_door_zone(&floor, d, o)))
+        .filter(|d| apart_from_doors(scene, &floor, d) && !scene.objects.iter().any(|o| super::in_door_zone(&floor, d, o)))
         .map(|d| (room_in_front(scene, &floor, &d), d))
         .collect();
     free.sort_by(|a, b| b.0.total_cmp(&a.0));
