@@ -129,6 +129,9 @@ enum Command {
         /// Forced-conflict cases (numeric ops whose exact result collides) evaluated beside the split.
         #[arg(long, default_value_t = 60)]
         conflicts: usize,
+        /// Sample adds without the constraint guidance (the geometric fix alone places them).
+        #[arg(long)]
+        no_guide: bool,
     },
     /// Edit a scene with the diffusion models: plan the command (or read op JSON), run each op
     /// through the target-graph and target-layout diffusion, write the edited scene.
@@ -161,6 +164,9 @@ enum Command {
         /// Do not move an edited object that pokes out of the room back inside.
         #[arg(long)]
         no_settle: bool,
+        /// Sample adds without the constraint guidance (the geometric fix alone places them).
+        #[arg(long)]
+        no_guide: bool,
         /// Write every denoising step's scene here.
         #[arg(long)]
         trace: Option<PathBuf>,
@@ -436,12 +442,12 @@ fn main() -> ExitCode {
             data_generate(room, scenes, seed, pairs_per_scene, &out)
         }
         Some(Command::Data(DataCommand::Stats { dir })) => data_stats(&dir),
-        Some(Command::Eval { room, pairs, seed, mode, editors, out, models, candidates, no_settle, rooms, conflicts }) => {
+        Some(Command::Eval { room, pairs, seed, mode, editors, out, models, candidates, no_settle, rooms, conflicts, no_guide }) => {
             let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
-            eval(editroom::eval::EvalArgs { room, pairs, seed, mode, editors, out, models, candidates, settle: !no_settle, rooms, conflicts })
+            eval(editroom::eval::EvalArgs { room, pairs, seed, mode, editors, out, models, candidates, settle: !no_settle, rooms, conflicts, guide: !no_guide })
         }
-        Some(Command::Edit { scene, command, ops, out, mode, seed, steps, ddpm, candidates, no_settle, trace, report, allow_collisions, planner, models }) => {
-            let opts = editroom::model::editor::EditOptions { mode, seed, graph_steps: steps, layout_steps: steps, ddpm, candidates, settle: !no_settle, cancel: None, guidance: None };
+        Some(Command::Edit { scene, command, ops, out, mode, seed, steps, ddpm, candidates, no_settle, no_guide, trace, report, allow_collisions, planner, models }) => {
+            let opts = editroom::model::editor::EditOptions { mode, seed, graph_steps: steps, layout_steps: steps, ddpm, candidates, settle: !no_settle, cancel: None, guidance: None, constraint_guidance: !no_guide };
             let models = models.unwrap_or_else(editroom::model::bundle::models_dir);
             let files = EditFiles { out: &out, trace: trace.as_deref(), report: report.as_deref(), allow_collisions, yes: cli.yes };
             match edit(&scene, command.as_deref(), ops.as_deref(), &files, &opts, &planner, &models) {

@@ -65,12 +65,44 @@ fn adds_on_hand_made_rooms_hold_their_relation_at_a_real_size() {
             assert_eq!(&new.description, description);
             let i = out.scene.index_of(&new.id).unwrap();
             assert!(is_free(&out.scene, new, Some(i)), "{}: the new {} collides or is outside", p.id, new.id);
+            // Every add passes the judge: nothing blocked, every piece still reachable.
+            assert!(out.valid && editroom::layout::judge(&out.scene).is_usable() || !editroom::layout::judge(&p.source).is_usable(), "{}: {}", p.id, out.report.message);
             n += 1;
-            held += usize::from(relation_holds(new, out.scene.get(reference).unwrap(), *relation));
+            if relation_holds(new, out.scene.get(reference).unwrap(), *relation) {
+                held += 1;
+            } else {
+                // Only where no free spot that keeps every way open meets it, and then said so.
+                assert!(out.report.message.contains("no free spot is"), "{}: relation missed silently: {}", p.id, out.report.message);
+            }
         }
     }
     assert!(n >= 16, "only {n} adds");
-    assert!(held as f64 >= 0.95 * n as f64, "relation held for {held} of {n} adds");
+    assert!(held as f64 >= 0.85 * n as f64, "relation held for {held} of {n} adds");
+}
+
+fn median(mut v: Vec<f32>) -> f32 {
+    v.sort_by(f32::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f32::NAN)
+}
+
+/// The models' own share of an add, apart from the geometric safety net: how far the net moves
+/// the (guided) sample on the hand-made bedrooms, and that the guidance shortens it. A worse
+/// model fails here even when the net still places every piece well.
+#[test]
+fn guided_samples_need_less_fixing_than_unguided_ones() {
+    let mut models = Models::load(&models_dir()).unwrap();
+    let pairs = splits::handmade(&root().join("tests/data/rooms"), RoomType::Bedroom, 11).unwrap();
+    let adds: Vec<_> = pairs.iter().filter(|p| p.op.kind() == OpKind::Add).collect();
+    let moved = |models: &mut Models, guide: bool| -> Vec<f32> {
+        let editor = models.editor(RoomType::Bedroom).unwrap();
+        let opts = EditOptions { seed: 3, constraint_guidance: guide, ..Default::default() };
+        adds.iter().filter_map(|p| editor.edit(&p.source, &p.op, &opts, &mut |_| {}).unwrap().report.moved_from_proposal).collect()
+    };
+    let (guided, unguided) = (moved(&mut models, true), moved(&mut models, false));
+    assert!(guided.len() >= 12 && guided.len() == unguided.len(), "{} / {} adds with a proposal", guided.len(), unguided.len());
+    let (g, u) = (median(guided), median(unguided));
+    eprintln!("median moved from the proposal over {} adds: guided {g:.3} m, unguided {u:.3} m", adds.len());
+    assert!(g <= 0.30 && g < 0.8 * u, "median moved from the proposal: guided {g:.3} m, unguided {u:.3} m");
 }
 
 #[test]

@@ -202,7 +202,9 @@ impl Timeline {
             match self.position() {
                 Some((stage, step, total, noise)) => {
                     let op = self.steps[self.pos].0 + 1;
-                    ui.label(RichText::new(format!("op {op} · {stage} step {step}/{total} · noise {noise:.2}")).monospace());
+                    let guided = if self.steps[self.pos].1.guided { " · guided" } else { "" };
+                    ui.label(RichText::new(format!("op {op} · {stage} step {step}/{total} · noise {noise:.2}{guided}")).monospace())
+                        .on_hover_text("guided: the step pulled the new piece toward a free spot that keeps what was asked (docs/USER_GUIDE.md, \"Guided steps\")");
                 }
                 None => {
                     ui.label(RichText::new("no edit yet: the denoising steps of the next chat edit show here").weak());

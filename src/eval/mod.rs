@@ -100,11 +100,13 @@ pub struct EditorOptions {
     pub candidates: usize,
     /// `EditOptions::settle` for the model editor.
     pub settle: bool,
+    /// `EditOptions::constraint_guidance` for the model editor.
+    pub guide: bool,
 }
 
 impl EditorOptions {
     pub fn new(room: RoomType) -> EditorOptions {
-        EditorOptions { room, mode: EditMode::default(), seed: 0, models: crate::model::bundle::models_dir(), candidates: 4, settle: true }
+        EditorOptions { room, mode: EditMode::default(), seed: 0, models: crate::model::bundle::models_dir(), candidates: 4, settle: true, guide: true }
     }
 }
 
@@ -121,7 +123,7 @@ impl ModelEditor {
     pub fn new(opts: &EditorOptions) -> Result<ModelEditor, String> {
         let mut models = crate::model::bundle::Models::load(&opts.models).map_err(|e| e.to_string())?;
         models.editor(opts.room).map_err(|e| e.to_string())?;
-        let e = crate::model::editor::EditOptions { mode: opts.mode, seed: opts.seed, candidates: opts.candidates, settle: opts.settle, ..Default::default() };
+        let e = crate::model::editor::EditOptions { mode: opts.mode, seed: opts.seed, candidates: opts.candidates, settle: opts.settle, constraint_guidance: opts.guide, ..Default::default() };
         Ok(ModelEditor { models, opts: e, count: 0, proposal: None })
     }
 }
@@ -286,6 +288,8 @@ pub struct EvalArgs {
     pub rooms: Option<PathBuf>,
     /// Forced-conflict cases (0: none).
     pub conflicts: usize,
+    /// The model editor samples adds with the constraint guidance.
+    pub guide: bool,
 }
 
 /// The folder under `out` the held-out split is generated into.
@@ -301,7 +305,7 @@ pub fn run(args: &EvalArgs, progress: &mut dyn FnMut(&str, usize, usize)) -> Res
     if args.editors.is_empty() {
         return Err("no editors to evaluate (--editors identity,exact,…)".into());
     }
-    let opts = EditorOptions { room: args.room, mode: args.mode, seed: args.seed, models: args.models.clone(), candidates: args.candidates, settle: args.settle };
+    let opts = EditorOptions { room: args.room, mode: args.mode, seed: args.seed, models: args.models.clone(), candidates: args.candidates, settle: args.settle, guide: args.guide };
     let mut editors: Vec<Box<dyn Editor>> = args.editors.iter().map(|n| build_editor(n.trim(), &opts)).collect::<Result<_, _>>()?;
     let data = args.out.join(TEST_DATA_DIR);
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;

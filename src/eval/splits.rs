@@ -156,7 +156,7 @@ fn feasible_adds(scene: &Scene, max: usize, rng: &mut ChaCha8Rng) -> Vec<EditOp>
             size: piece.size_m,
             yaw: 0.0,
         };
-        if place_in_relation(scene, &proto, relation, r, None, None).is_some() {
+        if place_in_relation(scene, &proto, relation, r, None, None, &|_| true).is_some() {
             out.push(EditOp::Add { frame: Default::default(), category, description: piece.description.clone(), relation, reference: r.id.clone() });
         }
     }

@@ -90,6 +90,9 @@ pub struct EditOptions {
     pub cancel: Option<Arc<AtomicBool>>,
     /// Classifier-free guidance scales instead of the models' defaults.
     pub guidance: Option<Guidance>,
+    /// Pull an added piece's layout sample toward a free spot that keeps its rule or relation
+    /// while it is denoised (`model::guidance`); off, the geometric fix alone places it.
+    pub constraint_guidance: bool,
 }
 
 /// Classifier-free guidance scales: the graph model's text and source conditions, the layout
@@ -118,7 +121,7 @@ pub const SETTLE_MAX_SHIFT: f32 = 0.25;
 
 impl Default for EditOptions {
     fn default() -> Self {
-        EditOptions { mode: EditMode::Preserve, seed: 0, graph_steps: None, layout_steps: None, ddpm: false, candidates: 4, settle: true, cancel: None, guidance: None }
+        EditOptions { mode: EditMode::Preserve, seed: 0, graph_steps: None, layout_steps: None, ddpm: false, candidates: 4, settle: true, cancel: None, guidance: None, constraint_guidance: true }
     }
 }
 
@@ -136,6 +139,8 @@ pub struct TraceStep {
     pub predicted: Option<Scene>,
     /// Graph steps: the ids of objects whose class is still masked (drawn at their source box).
     pub masked: Vec<String>,
+    /// A layout step the constraint guidance corrected (`model::guidance`).
+    pub guided: bool,
 }
 
 /// Progress for a live view: the stage, the step, and every candidate's state.
@@ -359,8 +364,10 @@ impl RoomEditor {
                 plan.pin(scene, plan.new_object(scene, retrieved).as_ref())
             })
             .collect();
-        let (boxes, layout_reports) = self.sample_layout(scene, inputs, opts, &graphs, &pins, rng, live, progress)?;
         let norm = &self.layout_meta.normalizer;
+        let guide = opts.constraint_guidance.then(|| super::guidance::AddGuide::new(plan, scene, norm, inputs.tslot, &pins)).flatten();
+        let guide = guide.as_ref().map(|g| g as &dyn super::layout_diffusion::LayoutGuide);
+        let (boxes, layout_reports) = self.sample_layout(scene, inputs, opts, (&graphs, &pins), guide, rng, live, progress)?;
         let settle = opts.settle.then_some(SETTLE_MAX_SHIFT);
         for (ci, g) in graphs.iter().enumerate() {
             let rows: Vec<[f32; BOX_DIM]> = (0..inputs.n).map(|s| boxes[(ci * inputs.n + s) * BOX_DIM..][..BOX_DIM].try_into().unwrap()).collect();
@@ -436,8 +443,8 @@ impl RoomEditor {
         scene: &Scene,
         inputs: &Inputs,
         opts: &EditOptions,
-        graphs: &[SlotGraph],
-        pins: &[Pin],
+        (graphs, pins): (&[SlotGraph], &[Pin]),
+        guide: Option<&dyn super::layout_diffusion::LayoutGuide>,
         rng: &mut ChaCha8Rng,
         live: bool,
         progress: &mut dyn FnMut(EditProgress),
@@ -464,7 +471,7 @@ impl RoomEditor {
         let mut reports = Vec::new();
         let mode = LayoutMode::Inpaint { dims: &dims, values: &values };
         let classes: Vec<Option<u32>> = graphs[0].classes.iter().map(|&c| (c < self.graph.config().node_empty()).then_some(c)).collect();
-        let boxes = self.layout.sample(&target, &source, &source_boxes, &anchors, &lcond, mode, &lopts, rng, &mut |r| {
+        let boxes = self.layout.sample_guided(&target, &source, &source_boxes, &anchors, &lcond, mode, &lopts, guide, rng, &mut |r| {
             let live = live.then(|| self.trace_step(scene, &r, 0, &inputs.src_rows, &classes)).flatten();
             progress(EditProgress { stage: "layout", report: r.clone(), live });
             reports.push(r);
@@ -679,12 +686,12 @@ impl RoomEditor {
                 let row = classes.get(ci)?;
                 let objects = row.iter().enumerate().filter_map(|(s, c)| c.and_then(|c| placeholder(s, c, src_box(s)))).collect();
                 let masked = row.iter().enumerate().filter(|(s, c)| c.is_none() && *s < scene.objects.len()).map(|(s, _)| scene.objects[s].id.clone()).collect();
-                Some(TraceStep { stage: "graph", step: r.step, total: r.total, noise: r.noise, scene: with(objects), predicted: None, masked })
+                Some(TraceStep { stage: "graph", step: r.step, total: r.total, noise: r.noise, scene: with(objects), predicted: None, masked, guided: false })
             }
             super::StepState::Layout { boxes, predicted } => {
                 let scene_of = |rows: &[[f32; BOX_DIM]]| with(rows.iter().enumerate().filter_map(|(s, b)| classes.get(s).copied().flatten().and_then(|c| placeholder(s, c, *b))).collect());
                 let (now, clean) = (scene_of(boxes.get(ci)?), scene_of(predicted.get(ci)?));
-                Some(TraceStep { stage: "layout", step: r.step, total: r.total, noise: r.noise, scene: now, predicted: Some(clean), masked: Vec::new() })
+                Some(TraceStep { stage: "layout", step: r.step, total: r.total, noise: r.noise, scene: now, predicted: Some(clean), masked: Vec::new(), guided: r.guided })
             }
         }
     }

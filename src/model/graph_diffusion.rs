@@ -624,7 +624,7 @@ impl GraphDiffusion {
                 .map(|g| g.classes.iter().map(|&c| if c == cfg.node_mask() { None } else { Some(c) }).collect())
                 .collect();
             let noise = s as f32 / cfg.graph_steps.max(1) as f32;
-            report(StepReport { step: step + 1, total, noise, state: StepState::Graph { classes } })?;
+            report(StepReport { step: step + 1, total, noise, guided: false, state: StepState::Graph { classes } })?;
         }
         for g in &mut state {
             g.clear_empty_nodes(cfg);

@@ -142,7 +142,7 @@ pub fn exact(scene: &Scene, op: &EditOp) -> Option<EditOutcome> {
     let id = out.objects[i].id.clone();
     let c = super::placement::Candidate { scene: out.clone(), changed: Some(id.clone()), source: "exact", cost: 0.0, rejected: None, settled: None, proposal: None };
     let report = plan.report(scene, std::slice::from_ref(&c), 0);
-    let trace = vec![TraceStep { stage: "exact", step: 0, total: 1, noise: 0.0, scene: out.clone(), predicted: None, masked: Vec::new() }];
+    let trace = vec![TraceStep { stage: "exact", step: 0, total: 1, noise: 0.0, scene: out.clone(), predicted: None, masked: Vec::new(), guided: false }];
     Some(EditOutcome { scene: out, changed: Some(id), notes: Vec::new(), trace, candidate: 0, valid: true, report })
 }
 
@@ -220,7 +220,7 @@ fn outcomes(scene: &Scene, run: &[EditOp], result: &Scene, names: &[String], ver
             feasible,
             message: message.clone(),
         };
-        let trace = vec![TraceStep { stage: "exact", step: 0, total: 1, noise: 0.0, scene: current.clone(), predicted: None, masked: Vec::new() }];
+        let trace = vec![TraceStep { stage: "exact", step: 0, total: 1, noise: 0.0, scene: current.clone(), predicted: None, masked: Vec::new(), guided: false }];
         out.push(EditOutcome { scene: current.clone(), changed: Some(id), notes: Vec::new(), trace, candidate: 0, valid: feasible, report });
     }
     out

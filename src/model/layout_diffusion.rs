@@ -219,6 +219,17 @@ pub enum LayoutMode<'a> {
     Inpaint { dims: &'a [Vec<[bool; BOX_DIM]>], values: &'a Tensor },
 }
 
+/// What pulls a layout sample toward what the room allows while it is denoised (the
+/// constraint guidance of PhyScene): on the steps it guides, it moves each candidate's clean
+/// estimate (normalised absolute boxes, one row per slot) out of collisions, walls and door
+/// zones and toward the requested relation. See `model::guidance`.
+pub trait LayoutGuide {
+    /// Whether step `k` (0-based) of `total` is guided.
+    fn guides(&self, k: usize, total: usize) -> bool;
+    /// Corrects candidate `b`'s estimate in place; true when it moved anything.
+    fn correct(&self, b: usize, rows: &mut [[f32; BOX_DIM]]) -> bool;
+}
+
 /// The target-layout denoiser.
 #[derive(Debug, Clone)]
 pub struct LayoutDiffusion {
@@ -462,6 +473,27 @@ impl LayoutDiffusion {
         rng: &mut dyn rand::RngCore,
         report: &mut dyn FnMut(StepReport) -> Result<()>,
     ) -> Result<Tensor> {
+        self.sample_guided(target, source, source_boxes, anchors, cond, mode, opts, None, rng, report)
+    }
+
+    /// [`Self::sample`] with `guide` correcting the clean estimate x̂_0 of the steps it guides:
+    /// the step then continues from the corrected estimate (its noise re-derived from it,
+    /// `ε = (x_t − √ᾱ_t x̂_0) / √(1 − ᾱ_t)`), so the network denoises on from a sample that
+    /// already keeps clear of what the guide judges.
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_guided(
+        &self,
+        target: &GraphTensors,
+        source: &GraphTensors,
+        source_boxes: &Tensor,
+        anchors: &Tensor,
+        cond: &Condition,
+        mode: LayoutMode,
+        opts: &LayoutSampleOptions,
+        guide: Option<&dyn LayoutGuide>,
+        rng: &mut dyn rand::RngCore,
+        report: &mut dyn FnMut(StepReport) -> Result<()>,
+    ) -> Result<Tensor> {
         let (b, n) = target.classes.dims2()?;
         let dev = target.classes.device().clone();
         // x̂_0 is clipped to the range of the diffused values: boxes lie in [−1, 1], offsets
@@ -511,16 +543,28 @@ impl LayoutDiffusion {
                 let noised = self.schedule.q_sample(&held, &randn(rng)?, &vec![t; b])?;
                 x = hold(&x, &noised)?;
             }
-            let eps = self.guided_eps(&x, &vec![t; b], target, source, source_boxes, anchors, &enc, opts.guidance)?;
-            let noise = if sampler.needs_noise(k) { Some(randn(rng)?) } else { None };
-            let x0 = self.schedule.predict_x0(&x, &eps, t, clip)?;
-            x = sampler.step(k, &eps, &x, noise.as_ref())?.broadcast_mul(&mask)?;
             let to_rows = |v: &Tensor| -> Result<Vec<Vec<[f32; BOX_DIM]>>> {
                 let v = absolute(v)?.flatten_all()?.to_vec1::<f32>()?;
                 Ok(v.chunks(n * BOX_DIM).map(|r| r.chunks(BOX_DIM).map(|c| c.try_into().unwrap()).collect()).collect())
             };
-            let noise = (1.0 - self.schedule.alpha_bar(Some(t))).max(0.0).sqrt() as f32;
-            report(StepReport { step: k + 1, total, noise, state: StepState::Layout { boxes: to_rows(&x)?, predicted: to_rows(&x0)? } })?;
+            let mut eps = self.guided_eps(&x, &vec![t; b], target, source, source_boxes, anchors, &enc, opts.guidance)?;
+            let noise = if sampler.needs_noise(k) { Some(randn(rng)?) } else { None };
+            let mut x0 = self.schedule.predict_x0(&x, &eps, t, clip)?;
+            let ab = self.schedule.alpha_bar(Some(t));
+            let mut guided = false;
+            if let Some(g) = guide.filter(|g| g.guides(k, total) && ab < 1.0) {
+                let mut rows = to_rows(&x0)?;
+                let moved = rows.iter_mut().enumerate().fold(false, |any, (bi, r)| g.correct(bi, r) | any);
+                if moved {
+                    let flat: Vec<f32> = rows.iter().flatten().flatten().copied().collect();
+                    x0 = self.to_diffused(&Tensor::from_vec(flat, shape, &dev)?, offset.as_ref())?.broadcast_mul(&mask)?;
+                    eps = ((&x - (&x0 * ab.sqrt())?)? / (1.0 - ab).sqrt())?;
+                    guided = true;
+                }
+            }
+            x = sampler.step(k, &eps, &x, noise.as_ref())?.broadcast_mul(&mask)?;
+            let noise = (1.0 - ab).max(0.0).sqrt() as f32;
+            report(StepReport { step: k + 1, total, noise, guided, state: StepState::Layout { boxes: to_rows(&x)?, predicted: to_rows(&x0)? } })?;
         }
         absolute(&x)
     }

@@ -33,6 +33,7 @@ pub mod fused;
 pub mod graph_diffusion;
 pub mod graph_transformer;
 pub mod group;
+pub mod guidance;
 pub mod layers;
 pub mod layout_diffusion;
 pub mod object_codes;
@@ -72,6 +73,8 @@ pub struct StepReport {
     /// The noise level of the step: the share of the schedule still masked (graph), or
     /// √(1 − ᾱ_t) (layout); 1 is pure noise, 0 clean.
     pub noise: f32,
+    /// A layout step whose clean estimate the constraint guidance corrected.
+    pub guided: bool,
     pub state: StepState,
 }
 

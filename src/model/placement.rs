@@ -16,7 +16,7 @@
 use crate::data::sizes::{best_piece, sizes_of};
 use crate::ops::conflict::{self, alternatives, cost, exact_numeric, is_free, obstacles, CandidateReport, OpReport};
 use crate::layout::arrange::{self, Place, Rule};
-use crate::ops::place::{arrangement, first_free_spot, place_in_relation, relation_holds, replacement_spot, sensible_yaw, standing_y};
+use crate::ops::place::{arrangement, first_free_spot, nearest_free_spot, nearest_spot, place_in_relation, relation_holds, replacement_spot, sensible_yaw, standing_y};
 use crate::ops::{EditOp, OpKind};
 use crate::scene::collision;
 use crate::scene::{Category, Object, Scene};
@@ -91,6 +91,18 @@ impl Plan {
     /// The pieces `after` cuts off that the source let a person reach, with why.
     fn cut_off(&self, source: &Scene, after: &Scene) -> Vec<String> {
         if self.reached.is_empty() { Vec::new() } else { conflict::cut_off_from(source, &self.reached, after) }
+    }
+
+    /// Whether an added piece at `o` leaves every piece reachable that the source let a person
+    /// reach (what [`Self::rejection`] asks of it), for the spot finders.
+    fn keeps_ways<'s>(&'s self, source: &'s Scene) -> impl Fn(&Object) -> bool + 's {
+        move |o: &Object| {
+            self.reached.is_empty() || {
+                let mut after = source.clone();
+                after.objects.push(o.clone());
+                self.cut_off(source, &after).is_empty()
+            }
+        }
     }
 
     /// A numeric op whose exact result is taken by something, or closes someone's way.
@@ -220,32 +232,22 @@ impl Plan {
         let mut o = n.clone();
         o.id = proposal.id.clone();
         o.position = [proposal.position[0], n.position[1], proposal.position[2]];
-        match self.arrangement(reference) {
-            Some((rule, place)) => {
-                let spots = arrange::spots(source, n, reference, rule, place);
-                if let Some(first) = spots.first() {
-                    (o.yaw, o.size, o.position[1]) = (first.yaw, first.size, first.position[1]);
-                }
-                if arrange::check(source, &o, reference, rule, place).is_none() && is_free(source, &o, None) {
-                    return (o, "model", 0.0);
-                }
-                if let Some(mut p) = first_free_spot(source, &spots) {
-                    p.id = o.id.clone();
-                    let d = xz_dist(&p, &o);
-                    return (p, rule.name(), d * 100.0);
-                }
-            }
-            None => {
-                o.yaw = sensible_yaw(source, o.category, [o.position[0], o.position[2]], Some(reference));
-                if relation_holds(&o, reference, *relation) && is_free(source, &o, None) {
-                    return (o, "model", 0.0);
-                }
+        let arranged = self.arrangement(reference).map(|(rule, place)| (rule, place, arrange::spots(source, n, reference, rule, place)));
+        let keeps = self.keeps_ways(source);
+        if self.kept_as_proposed(source, &mut o, reference, arranged.as_ref()) && keeps(&o) {
+            return (o, "model", 0.0);
+        }
+        if let Some((rule, _, spots)) = &arranged {
+            if let Some(mut p) = first_free_spot(source, spots, &keeps) {
+                p.id = o.id.clone();
+                let d = xz_dist(&p, &o);
+                return (p, rule.name(), d * 100.0);
             }
         }
-        if let Some(p) = place_in_relation(source, &o, *relation, reference, Some([o.position[0], o.position[2]]), None) {
+        if let Some(p) = place_in_relation(source, &o, *relation, reference, Some([o.position[0], o.position[2]]), None, &keeps) {
             let d = xz_dist(&p, &o);
             (p, "relation", d * 100.0)
-        } else if let Some(p) = crate::ops::place::nearest_usable_spot(source, &o, reference) {
+        } else if let Some(p) = crate::ops::place::nearest_usable_spot(source, &o, reference, &keeps) {
             // No free spot meets the relation: where a designer would put it instead,
             // the free spot nearest the reference, against nothing it would block.
             let d = xz_dist(&p, reference);
@@ -253,6 +255,45 @@ impl Plan {
         } else {
             (o, "model", 0.0)
         }
+    }
+
+    /// Whether an add's proposal `o` (at the new piece's size) stands as asked: by its rule
+    /// (`arranged`: the rule, place and spots), turned as the rule's spot nearest it, or without
+    /// one in its relation, turned the sensible way; and free. Sets `o`'s yaw (and by a rule its
+    /// size and height) either way.
+    fn kept_as_proposed(&self, source: &Scene, o: &mut Object, reference: &Object, arranged: Option<&(Rule, Place, Vec<Object>)>) -> bool {
+        let EditOp::Add { relation, .. } = &self.op else { return false };
+        match arranged {
+            Some((rule, place, spots)) => {
+                if let Some(s) = nearest_spot(spots, [o.position[0], o.position[2]]) {
+                    (o.yaw, o.size, o.position[1]) = (s.yaw, s.size, s.position[1]);
+                }
+                arrange::check(source, o, reference, *rule, *place).is_none() && is_free(source, o, None)
+            }
+            None => {
+                o.yaw = sensible_yaw(source, o.category, [o.position[0], o.position[2]], Some(reference));
+                relation_holds(o, reference, *relation) && is_free(source, o, None)
+            }
+        }
+    }
+
+    /// Where the layout guidance pulls an add whose current estimate stands at `at` (`[x, z]`;
+    /// `n`: the new piece at its size): nowhere when it already stands as asked
+    /// ([`Self::kept_as_proposed`]); else the free spot of its rule nearest it, or the nearest
+    /// spot where its relation holds: the spots the safety net chooses from, nearest the model.
+    pub fn guide_toward(&self, source: &Scene, at: [f32; 2], n: &Object) -> Option<[f32; 2]> {
+        let EditOp::Add { relation, reference, .. } = &self.op else { return None };
+        let reference = source.reference(reference)?;
+        let mut o = n.clone();
+        o.position = [at[0], n.position[1], at[1]];
+        let arranged = self.arrangement(&reference).map(|(rule, place)| (rule, place, arrange::spots(source, n, &reference, rule, place)));
+        let keeps = self.keeps_ways(source);
+        if self.kept_as_proposed(source, &mut o, &reference, arranged.as_ref()) && keeps(&o) {
+            return None;
+        }
+        let spot = arranged.and_then(|(_, _, spots)| nearest_free_spot(source, &spots, at, &keeps));
+        let spot = spot.or_else(|| place_in_relation(source, &o, *relation, &reference, Some(at), None, &keeps))?;
+        Some([spot.position[0], spot.position[2]])
     }
 
     /// Why an add placed from `placed_by` does not stand where it was asked to: its rule when

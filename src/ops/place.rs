@@ -36,13 +36,44 @@ pub fn arrangement(op: &EditOp, reference: &Object) -> Option<(Rule, Place)> {
 
 /// `proto` placed by `rule`: the rule's first spot that is inside the room, clear of
 /// everything and of the doors, covering no window when another spot serves.
-pub fn place_arranged(scene: &Scene, proto: &Object, reference: &Object, rule: Rule, place: Place) -> Option<Object> {
-    first_free_spot(scene, &arrange::spots(scene, proto, reference, rule, place))
+pub fn place_arranged(scene: &Scene, proto: &Object, reference: &Object, rule: Rule, place: Place, accept: Accept) -> Option<Object> {
+    first_free_spot(scene, &arrange::spots(scene, proto, reference, rule, place), accept)
+}
+
+/// What a spot must also pass beyond being free (see [`keeps_ways`]; `&|_| true`: nothing).
+pub type Accept<'a> = &'a dyn Fn(&Object) -> bool;
+
+/// Whether a new piece at `o` leaves every piece a person reaches in `scene` reachable (always
+/// in a room without a door): what the spot finders take as `accept` for an add, so that the
+/// spot they pick is one the edit's judge keeps.
+pub fn keeps_ways(scene: &Scene) -> impl Fn(&Object) -> bool + '_ {
+    let reached = scene.room.doors().next().is_some().then(|| crate::layout::reachable(scene));
+    move |o: &Object| {
+        reached.as_ref().is_none_or(|was| {
+            let mut after = scene.clone();
+            after.objects.push(o.clone());
+            super::conflict::cut_off_from(scene, was, &after).is_empty()
+        })
+    }
 }
 
 /// The first of `spots` (best first) that is free, covering no window when another one serves.
-pub fn first_free_spot(scene: &Scene, spots: &[Object]) -> Option<Object> {
-    [true, false].into_iter().find_map(|spare| spots.iter().find(|o| is_free(scene, o, None) && !(spare && covers_a_window(scene, o))).cloned())
+pub fn first_free_spot(scene: &Scene, spots: &[Object], accept: Accept) -> Option<Object> {
+    [true, false].into_iter().find_map(|spare| spots.iter().find(|o| is_free(scene, o, None) && !(spare && covers_a_window(scene, o)) && accept(o)).cloned())
+}
+
+/// The free one of `spots` nearest `at` (`[x, z]`), covering no window when another one serves:
+/// where the layout guidance pulls a sample (the model's choice of spot kept).
+pub fn nearest_free_spot(scene: &Scene, spots: &[Object], at: [f32; 2], accept: Accept) -> Option<Object> {
+    let d = |o: &Object| dist2([o.position[0], o.position[2]], at);
+    let mut by_distance: Vec<&Object> = spots.iter().collect();
+    by_distance.sort_by(|a, b| d(a).total_cmp(&d(b)));
+    [true, false].into_iter().find_map(|spare| by_distance.iter().find(|o| is_free(scene, o, None) && !(spare && covers_a_window(scene, o)) && accept(o)).map(|o| (*o).clone()))
+}
+
+/// The one of `spots` nearest `at` (`[x, z]`), free or not.
+pub fn nearest_spot(spots: &[Object], at: [f32; 2]) -> Option<&Object> {
+    spots.iter().min_by(|a, b| dist2([a.position[0], a.position[2]], at).total_cmp(&dist2([b.position[0], b.position[2]], at)))
 }
 
 /// The yaw (degrees) that makes an object face the room-frame direction `[x, z]`.
@@ -173,7 +204,7 @@ fn dist2(a: [f32; 2], b: [f32; 2]) -> f32 {
 /// reference" holds, it is inside the room and clear of everything: the first such spot,
 /// nearest `near` when given. Its yaw is `yaw` when given, else [`sensible_yaw`] at the spot.
 /// For above (a lamp over a table, say) the spots lie over the reference, its centre first.
-pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference: &Object, near: Option<[f32; 2]>, yaw: Option<f32>) -> Option<Object> {
+pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference: &Object, near: Option<[f32; 2]>, yaw: Option<f32>, accept: Accept) -> Option<Object> {
     let y = match rel {
         Relation::Above if !proto.category.is_lamp() => reference.top() + proto.size[1] / 2.0,
         _ => standing_y(scene, proto.category, proto.size),
@@ -185,7 +216,7 @@ pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference
         let mut o = proto.clone();
         o.position = [p[0], y, p[1]];
         o.yaw = yaw.unwrap_or_else(|| super::wrap_degrees(sensible_yaw(scene, proto.category, p, Some(reference)) + turn));
-        (relation_holds(&o, reference, rel) && is_free(scene, &o, None) && !(spare_windows && covers_a_window(scene, &o))).then_some(o)
+        (relation_holds(&o, reference, rel) && is_free(scene, &o, None) && !(spare_windows && covers_a_window(scene, &o)) && accept(&o)).then_some(o)
     };
     let turns: &[f32] = if yaw.is_some() { &[0.0] } else { &[0.0, 90.0] };
     let sector = |spare: bool| {
@@ -202,14 +233,15 @@ pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference
 /// Where the placer (rules alone, no model) puts an add's `proto`: by its rule when one
 /// applies and a spot is free, else on its relation's side (in the room frame).
 pub fn place_for_add(scene: &Scene, proto: &Object, op: &EditOp, reference: &Object) -> Option<Object> {
-    let by_rule = arrangement(op, reference).and_then(|(rule, place)| place_arranged(scene, proto, reference, rule, place));
+    let accept = keeps_ways(scene);
+    let by_rule = arrangement(op, reference).and_then(|(rule, place)| place_arranged(scene, proto, reference, rule, place, &accept));
     let relation = op.room_relation(reference.yaw)?;
-    by_rule.or_else(|| place_in_relation(scene, proto, relation, reference, None, None))
+    by_rule.or_else(|| place_in_relation(scene, proto, relation, reference, None, None, &accept))
 }
 
 /// Where `proto` goes when no free spot meets its relation to `reference`: the free floor spot
 /// nearest the reference (sensibly turned; covering no window when another spot serves).
-pub fn nearest_usable_spot(scene: &Scene, proto: &Object, reference: &Object) -> Option<Object> {
+pub fn nearest_usable_spot(scene: &Scene, proto: &Object, reference: &Object, accept: Accept) -> Option<Object> {
     let y = standing_y(scene, proto.category, proto.size);
     let spots = floor_spots(scene, [reference.position[0], reference.position[2]]);
     [true, false].into_iter().find_map(|spare| {
@@ -217,7 +249,7 @@ pub fn nearest_usable_spot(scene: &Scene, proto: &Object, reference: &Object) ->
             let mut o = proto.clone();
             o.position = [p[0], y, p[1]];
             o.yaw = sensible_yaw(scene, proto.category, p, Some(reference));
-            (is_free(scene, &o, None) && !(spare && covers_a_window(scene, &o))).then_some(o)
+            (is_free(scene, &o, None) && !(spare && covers_a_window(scene, &o)) && accept(&o)).then_some(o)
         })
     })
 }
@@ -279,7 +311,7 @@ mod tests {
         let mut s = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 3.6));
         s.objects.push(ob("cabinet-1", Category::Cabinet, -1.34, -1.55, [1.0, 1.8, 0.5], 0.0));
         let stool = ob("stool-1", Category::Stool, 0.0, 0.0, [0.4, 0.45, 0.4], 0.0);
-        let o = place_in_relation(&s, &stool, Relation::CloselyLeftOf, &s.objects[0], None, Some(0.0)).expect("a free spot exists");
+        let o = place_in_relation(&s, &stool, Relation::CloselyLeftOf, &s.objects[0], None, Some(0.0), &|_| true).expect("a free spot exists");
         assert!(relation_holds(&o, &s.objects[0], Relation::CloselyLeftOf) && is_free(&s, &o, None), "{o:?}");
         let (along, lateral) = (s.objects[0].position[0] - o.position[0], o.position[2] - s.objects[0].position[2]);
         assert!(lateral > 0.95 * along, "the spot lies on the 45° line ({along}, {lateral}), where only the floor search looks");
@@ -298,16 +330,16 @@ mod tests {
             (Relation::RightOf, &bed),
             (Relation::InFrontOf, &bed),
         ] {
-            let o = place_in_relation(&s, &proto, rel, r, None, None).unwrap_or_else(|| panic!("{rel:?}"));
+            let o = place_in_relation(&s, &proto, rel, r, None, None, &|_| true).unwrap_or_else(|| panic!("{rel:?}"));
             assert!(relation_holds(&o, r, rel), "{rel:?}: {:?}", o.position);
             assert!(is_free(&s, &o, None), "{rel:?}");
             assert_eq!(o.size, proto.size);
         }
-        assert!(place_in_relation(&s, &proto, Relation::CloselyLeftOf, &bed, None, None).is_none());
+        assert!(place_in_relation(&s, &proto, Relation::CloselyLeftOf, &bed, None, None, &|_| true).is_none());
         // The bed is against the back wall: nothing fits behind it.
-        assert!(place_in_relation(&s, &proto, Relation::Behind, &bed, None, None).is_none());
+        assert!(place_in_relation(&s, &proto, Relation::Behind, &bed, None, None, &|_| true).is_none());
         // Nearest the model's proposal first.
-        let near = place_in_relation(&s, &proto, Relation::InFrontOf, &bed, Some([1.0, 1.0]), None).unwrap();
+        let near = place_in_relation(&s, &proto, Relation::InFrontOf, &bed, Some([1.0, 1.0]), None, &|_| true).unwrap();
         assert!((near.position[0] - 1.0).abs() < 0.06 && (near.position[2] - 1.0).abs() < 0.06, "{:?}", near.position);
     }
 

@@ -1046,7 +1046,7 @@ impl State<'_> {
         let found = sides.iter().copied().find_map(|side| {
             let place = Place::Side(side);
             let rule = arrange::rule_for(o.category, r, place)?;
-            ops::place::place_arranged(&rest, o, r, rule, place).map(|spot| (side, rule, spot))
+            ops::place::place_arranged(&rest, o, r, rule, place, &|_| true).map(|spot| (side, rule, spot))
         });
         let Some((side, rule, spot)) = found else {
             // No rule, or no free spot keeps it: still the reference's own side, straight out

@@ -1,0 +1,104 @@
+//! Constraint guidance while the layout is denoised (as PhyScene guides its samples away from
+//! collisions, walls and blocked ways): on the guided steps, an added piece's clean estimate is
+//! pulled part of the way toward the nearest spot where it keeps its rule or relation, clear
+//! of every piece, the walls and the door zones. The pull is the gradient step of
+//! `½ d²` (d: the distance to that set, the spots the safety net would choose from), so a
+//! sample that already stands as asked is left alone, and the network denoises on from the
+//! corrected estimate. The last step is guided too, so the sample it ends with (the edit
+//! report's `proposal`) is the guided sample; `moved_from_proposal` measures how much the safety
+//! net still had to do, and `editroom eval --no-guide` what the network does without the pull.
+
+use super::layout_diffusion::{BoxNormalizer, LayoutGuide, BOX_DIM};
+use super::placement::{Pin, Plan};
+use crate::scene::{Object, Scene};
+
+/// Share of the distance to the acceptable spot each guided step moves the estimate.
+pub const PULL: f32 = 0.5;
+/// Guidance starts once this share of the steps has run (the early steps fix the rough
+/// layout; pulling pure noise would only drag every sample to the same spot).
+pub const START: f32 = 0.4;
+
+/// The guide of one op's layout sample: what pulls the op's new piece (adds) into place.
+pub struct AddGuide<'a> {
+    plan: &'a Plan,
+    scene: &'a Scene,
+    normalizer: &'a BoxNormalizer,
+    /// The op's target slot.
+    slot: usize,
+    /// Per candidate, the new piece at its real size (`None`: nothing to guide).
+    pieces: Vec<Option<Object>>,
+}
+
+impl<'a> AddGuide<'a> {
+    /// The guide of an add's candidates (`pins`: one per candidate); `None` for other ops.
+    pub fn new(plan: &'a Plan, scene: &'a Scene, normalizer: &'a BoxNormalizer, slot: Option<usize>, pins: &[Pin]) -> Option<AddGuide<'a>> {
+        if !matches!(plan.op, crate::ops::EditOp::Add { .. }) {
+            return None;
+        }
+        let pieces: Vec<Option<Object>> = pins.iter().map(|p| if let Pin::Size(n) = p { Some(n.clone()) } else { None }).collect();
+        pieces.iter().any(Option::is_some).then_some(AddGuide { plan, scene, normalizer, slot: slot?, pieces })
+    }
+}
+
+impl LayoutGuide for AddGuide<'_> {
+    fn guides(&self, k: usize, total: usize) -> bool {
+        // Every step from START on, the last one included: at the last (t = 0) the network's
+        // estimate barely depends on its input, so an unguided last step would throw the
+        // guided trajectory away (measured: it jumps 0.2–0.4 m back to the network's own spot).
+        k as f32 >= START * total as f32
+    }
+
+    fn correct(&self, b: usize, rows: &mut [[f32; BOX_DIM]]) -> bool {
+        let (Some(Some(piece)), Some(row)) = (self.pieces.get(b), rows.get_mut(self.slot)) else { return false };
+        let raw = self.normalizer.denormalize(row);
+        let at = [raw[0], raw[2]];
+        let Some(to) = self.plan.guide_toward(self.scene, at, piece) else { return false };
+        let mut moved = raw;
+        moved[0] += PULL * (to[0] - at[0]);
+        moved[2] += PULL * (to[1] - at[1]);
+        let n = self.normalizer.normalize(&moved);
+        (row[0], row[2]) = (n[0], n[2]);
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ops::EditOp;
+    use crate::scene::graph::Relation;
+    use crate::scene::{Category, RoomType};
+
+    fn bedroom() -> Scene {
+        crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap()
+    }
+
+    #[test]
+    fn a_sample_in_the_way_is_pulled_toward_a_free_spot_and_one_in_place_is_left_alone() {
+        let scene = bedroom();
+        let bed = scene.objects.iter().find(|o| o.category == Category::DoubleBed || o.category == Category::SingleBed).unwrap().clone();
+        let op = EditOp::Add { frame: Default::default(), category: Category::Nightstand, description: String::new(), relation: Relation::LeftOf, reference: bed.id.clone() };
+        let plan = Plan::new(&scene, &op);
+        let n = plan.new_object(&scene, None).unwrap();
+        let norm = BoxNormalizer::for_room(RoomType::Bedroom);
+        let slot = scene.objects.len();
+        let guide = AddGuide::new(&plan, &scene, &norm, Some(slot), &[Pin::Size(n.clone())]).unwrap();
+        assert!(!guide.guides(0, 15) && !guide.guides(5, 15) && guide.guides(6, 15) && guide.guides(14, 15));
+        // The estimate in the middle of the bed: pulled half-way toward a spot that holds.
+        let mut rows = vec![[0.0; BOX_DIM]; slot + 1];
+        let mut o = n.clone();
+        o.position = [bed.position[0], n.position[1], bed.position[2]];
+        rows[slot] = norm.normalize(&BoxNormalizer::raw_box(&o));
+        let to = plan.guide_toward(&scene, [o.position[0], o.position[2]], &n).expect("a spot to pull toward");
+        assert!(guide.correct(0, &mut rows));
+        let got = norm.denormalize(&rows[slot]);
+        let half = [o.position[0] + 0.5 * (to[0] - o.position[0]), o.position[2] + 0.5 * (to[1] - o.position[2])];
+        assert!((got[0] - half[0]).abs() < 1e-3 && (got[2] - half[1]).abs() < 1e-3, "{got:?} vs {half:?}");
+        // At the spot itself: nothing to correct.
+        let mut at = n.clone();
+        at.position = [to[0], n.position[1], to[1]];
+        rows[slot] = norm.normalize(&BoxNormalizer::raw_box(&at));
+        assert!(plan.guide_toward(&scene, to, &n).is_none());
+        assert!(!guide.correct(0, &mut rows));
+    }
+}
