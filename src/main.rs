@@ -782,7 +782,7 @@ fn bench_edit(runs: usize, candidates: usize, room: Option<scene::RoomType>, mod
     editroom::model::tune_allocator();
     let mut m = editroom::model::bundle::Models::load(&models.unwrap_or_else(editroom::model::bundle::models_dir))?;
     let opts = editroom::model::editor::EditOptions { candidates, ..Default::default() };
-    let mut rows = Vec::new();
+    let (mut rows, mut commands) = (Vec::new(), Vec::new());
     for r in scene::RoomType::ALL.into_iter().filter(|r| room.is_none_or(|x| x == *r)) {
         let path = editroom::catalog::paths::assets_dir().join(format!("scenes/{}.room.json", r.name()));
         let s = scene::load(&path)?;
@@ -792,8 +792,10 @@ fn bench_edit(runs: usize, candidates: usize, room: Option<scene::RoomType>, mod
         }
         eprintln!("benchmarking {r} ({} objects, {runs} runs)…", s.objects.len());
         rows.push(bench::bench_room(&mut m, r, &s, &opts, runs)?);
+        commands.extend(bench::bench_commands(&mut m, r, &s, &opts, runs)?);
     }
     print!("{}", bench::render_table(&rows, candidates));
+    print!("\n{}", bench::render_commands(&commands));
     Ok(())
 }
 

@@ -9,7 +9,9 @@
 //! net still had to do, and `editroom eval --no-guide` what the network does without the pull.
 
 use super::layout_diffusion::{BoxNormalizer, LayoutGuide, BOX_DIM};
-use super::placement::{Pin, Plan};
+use std::cell::Cell;
+
+use super::placement::{Pin, Plan, Pull};
 use crate::scene::{Object, Scene};
 
 /// Share of the distance to the acceptable spot each guided step moves the estimate.
@@ -27,6 +29,8 @@ pub struct AddGuide<'a> {
     slot: usize,
     /// Per candidate, the new piece at its real size (`None`: nothing to guide).
     pieces: Vec<Option<Object>>,
+    /// Per candidate: no spot to pull toward was found (searching again each step cost 30 ms).
+    nowhere: Vec<Cell<bool>>,
 }
 
 impl<'a> AddGuide<'a> {
@@ -36,7 +40,8 @@ impl<'a> AddGuide<'a> {
             return None;
         }
         let pieces: Vec<Option<Object>> = pins.iter().map(|p| if let Pin::Size(n) = p { Some(n.clone()) } else { None }).collect();
-        pieces.iter().any(Option::is_some).then_some(AddGuide { plan, scene, normalizer, slot: slot?, pieces })
+        let nowhere = pieces.iter().map(|_| Cell::new(false)).collect();
+        pieces.iter().any(Option::is_some).then_some(AddGuide { plan, scene, normalizer, slot: slot?, pieces, nowhere })
     }
 }
 
@@ -48,11 +53,25 @@ impl LayoutGuide for AddGuide<'_> {
         k as f32 >= START * total as f32
     }
 
-    fn correct(&self, b: usize, rows: &mut [[f32; BOX_DIM]]) -> bool {
+    fn correct(&self, (k, total): (usize, usize), b: usize, rows: &mut [[f32; BOX_DIM]]) -> bool {
         let (Some(Some(piece)), Some(row)) = (self.pieces.get(b), rows.get_mut(self.slot)) else { return false };
+        if self.nowhere[b].get() {
+            return false;
+        }
         let raw = self.normalizer.denormalize(row);
         let at = [raw[0], raw[2]];
-        let Some(to) = self.plan.guide_toward(self.scene, at, piece) else { return false };
+        // Whether a spot cuts anyone off is judged at the last step only (a walkway map per
+        // spot tried: 10 ms each, the dearest part of the guidance; the steps before steer by
+        // the rule or relation, the pieces, the walls and the door zones).
+        let ways = k + 1 == total;
+        let to = match self.plan.guide_toward(self.scene, at, piece, ways) {
+            Pull::Toward(to) => to,
+            Pull::Kept => return false,
+            Pull::Nowhere => {
+                self.nowhere[b].set(true);
+                return false;
+            }
+        };
         let mut moved = raw;
         moved[0] += PULL * (to[0] - at[0]);
         moved[2] += PULL * (to[1] - at[1]);
@@ -89,8 +108,8 @@ mod tests {
         let mut o = n.clone();
         o.position = [bed.position[0], n.position[1], bed.position[2]];
         rows[slot] = norm.normalize(&BoxNormalizer::raw_box(&o));
-        let to = plan.guide_toward(&scene, [o.position[0], o.position[2]], &n).expect("a spot to pull toward");
-        assert!(guide.correct(0, &mut rows));
+        let Pull::Toward(to) = plan.guide_toward(&scene, [o.position[0], o.position[2]], &n, true) else { panic!("a spot to pull toward") };
+        assert!(guide.correct((14, 15), 0, &mut rows));
         let got = norm.denormalize(&rows[slot]);
         let half = [o.position[0] + 0.5 * (to[0] - o.position[0]), o.position[2] + 0.5 * (to[1] - o.position[2])];
         assert!((got[0] - half[0]).abs() < 1e-3 && (got[2] - half[1]).abs() < 1e-3, "{got:?} vs {half:?}");
@@ -98,7 +117,7 @@ mod tests {
         let mut at = n.clone();
         at.position = [to[0], n.position[1], to[1]];
         rows[slot] = norm.normalize(&BoxNormalizer::raw_box(&at));
-        assert!(plan.guide_toward(&scene, to, &n).is_none());
-        assert!(!guide.correct(0, &mut rows));
+        assert_eq!(plan.guide_toward(&scene, to, &n, true), Pull::Kept);
+        assert!(!guide.correct((14, 15), 0, &mut rows));
     }
 }

@@ -226,8 +226,9 @@ pub enum LayoutMode<'a> {
 pub trait LayoutGuide {
     /// Whether step `k` (0-based) of `total` is guided.
     fn guides(&self, k: usize, total: usize) -> bool;
-    /// Corrects candidate `b`'s estimate in place; true when it moved anything.
-    fn correct(&self, b: usize, rows: &mut [[f32; BOX_DIM]]) -> bool;
+    /// Corrects candidate `b`'s estimate at step `k` of `total` in place; true when it moved
+    /// anything.
+    fn correct(&self, step: (usize, usize), b: usize, rows: &mut [[f32; BOX_DIM]]) -> bool;
 }
 
 /// The target-layout denoiser.
@@ -554,7 +555,7 @@ impl LayoutDiffusion {
             let mut guided = false;
             if let Some(g) = guide.filter(|g| g.guides(k, total) && ab < 1.0) {
                 let mut rows = to_rows(&x0)?;
-                let moved = rows.iter_mut().enumerate().fold(false, |any, (bi, r)| g.correct(bi, r) | any);
+                let moved = rows.iter_mut().enumerate().fold(false, |any, (bi, r)| g.correct((k, total), bi, r) | any);
                 if moved {
                     let flat: Vec<f32> = rows.iter().flatten().flatten().copied().collect();
                     x0 = self.to_diffused(&Tensor::from_vec(flat, shape, &dev)?, offset.as_ref())?.broadcast_mul(&mask)?;

@@ -37,6 +37,18 @@ pub enum Pin {
     Size(Object),
 }
 
+/// Where the layout guidance pulls an add's sample ([`Plan::guide_toward`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pull {
+    /// It stands as asked: no pull.
+    Kept,
+    /// Toward this spot (`[x, z]`).
+    Toward([f32; 2]),
+    /// No free spot near its reference keeps what was asked (none will at a later step
+    /// either: the spots do not depend on the sample).
+    Nowhere,
+}
+
 /// One candidate result of an op, with where it came from and how far from the request.
 #[derive(Debug, Clone)]
 pub struct Candidate {
@@ -280,20 +292,26 @@ impl Plan {
     /// Where the layout guidance pulls an add whose current estimate stands at `at` (`[x, z]`;
     /// `n`: the new piece at its size): nowhere when it already stands as asked
     /// ([`Self::kept_as_proposed`]); else the free spot of its rule nearest it, or the nearest
-    /// spot where its relation holds: the spots the safety net chooses from, nearest the model.
-    pub fn guide_toward(&self, source: &Scene, at: [f32; 2], n: &Object) -> Option<[f32; 2]> {
-        let EditOp::Add { relation, reference, .. } = &self.op else { return None };
-        let reference = source.reference(reference)?;
+    /// spot in its relation's sector: the spots the safety net chooses from, nearest the model.
+    /// `ways`: the spot must also keep every piece reachable.
+    pub fn guide_toward(&self, source: &Scene, at: [f32; 2], n: &Object, ways: bool) -> Pull {
+        let EditOp::Add { relation, reference, .. } = &self.op else { return Pull::Nowhere };
+        let Some(reference) = source.reference(reference) else { return Pull::Nowhere };
         let mut o = n.clone();
         o.position = [at[0], n.position[1], at[1]];
         let arranged = self.arrangement(&reference).map(|(rule, place)| (rule, place, arrange::spots(source, n, &reference, rule, place)));
-        let keeps = self.keeps_ways(source);
+        let all_ways = self.keeps_ways(source);
+        let keeps: &dyn Fn(&Object) -> bool = if ways { &all_ways } else { &|_| true };
         if self.kept_as_proposed(source, &mut o, &reference, arranged.as_ref()) && keeps(&o) {
-            return None;
+            return Pull::Kept;
         }
-        let spot = arranged.and_then(|(_, _, spots)| nearest_free_spot(source, &spots, at, &keeps));
-        let spot = spot.or_else(|| place_in_relation(source, &o, *relation, &reference, Some(at), None, &keeps))?;
-        Some([spot.position[0], spot.position[2]])
+        let spot = arranged.and_then(|(_, _, spots)| nearest_free_spot(source, &spots, at, keeps));
+        // Within the relation's sector only: where only a spot across the room would do, the
+        // safety net's search of the whole floor decides, not a pull across the room.
+        match spot.or_else(|| crate::ops::place::place_in_relation_sector(source, &o, *relation, &reference, Some(at), keeps)) {
+            Some(spot) => Pull::Toward([spot.position[0], spot.position[2]]),
+            None => Pull::Nowhere,
+        }
     }
 
     /// Why an add placed from `placed_by` does not stand where it was asked to: its rule when

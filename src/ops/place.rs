@@ -205,6 +205,16 @@ fn dist2(a: [f32; 2], b: [f32; 2]) -> f32 {
 /// nearest `near` when given. Its yaw is `yaw` when given, else [`sensible_yaw`] at the spot.
 /// For above (a lamp over a table, say) the spots lie over the reference, its centre first.
 pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference: &Object, near: Option<[f32; 2]>, yaw: Option<f32>, accept: Accept) -> Option<Object> {
+    relation_spot(scene, proto, (rel, reference), near, yaw, accept, true)
+}
+
+/// [`place_in_relation`] within the relation's sector only, without the search of the whole
+/// floor behind it (the layout guidance's cheap step; the safety net searches it all).
+pub fn place_in_relation_sector(scene: &Scene, proto: &Object, rel: Relation, reference: &Object, near: Option<[f32; 2]>, accept: Accept) -> Option<Object> {
+    relation_spot(scene, proto, (rel, reference), near, None, accept, false)
+}
+
+fn relation_spot(scene: &Scene, proto: &Object, (rel, reference): (Relation, &Object), near: Option<[f32; 2]>, yaw: Option<f32>, accept: Accept, whole_floor: bool) -> Option<Object> {
     let y = match rel {
         Relation::Above if !proto.category.is_lamp() => reference.top() + proto.size[1] / 2.0,
         _ => standing_y(scene, proto.category, proto.size),
@@ -227,7 +237,7 @@ pub fn place_in_relation(scene: &Scene, proto: &Object, rel: Relation, reference
     // Then the whole floor: a relation's region ends at its 45° lines, which the sector's
     // spots stop just short of.
     let floor = |spare: bool| turns.iter().find_map(|&turn| floor_spots(scene, near.unwrap_or([reference.position[0], reference.position[2]])).into_iter().find_map(|p| at(p, turn, spare)));
-    [true, false].into_iter().find_map(|spare| sector(spare).or_else(|| floor(spare)))
+    [true, false].into_iter().find_map(|spare| sector(spare).or_else(|| if whole_floor { floor(spare) } else { None }))
 }
 
 /// Where the placer (rules alone, no model) puts an add's `proto`: by its rule when one
