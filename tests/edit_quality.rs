@@ -96,7 +96,10 @@ fn guided_samples_need_less_fixing_than_unguided_ones() {
     let moved = |models: &mut Models, guide: bool| -> Vec<f32> {
         let editor = models.editor(RoomType::Bedroom).unwrap();
         let opts = EditOptions { seed: 3, constraint_guidance: guide, ..Default::default() };
-        adds.iter().filter_map(|p| editor.edit(&p.source, &p.op, &opts, &mut |_| {}).unwrap().report.moved_from_proposal).collect()
+        let outs: Vec<_> = adds.iter().map(|p| editor.edit(&p.source, &p.op, &opts, &mut |_| {}).unwrap()).collect();
+        // The timeline marks the guided steps, and only when guided.
+        assert_eq!(outs.iter().any(|o| o.trace.iter().any(|t| t.guided)), guide);
+        outs.iter().filter_map(|o| o.report.moved_from_proposal).collect()
     };
     let (guided, unguided) = (moved(&mut models, true), moved(&mut models, false));
     assert!(guided.len() >= 12 && guided.len() == unguided.len(), "{} / {} adds with a proposal", guided.len(), unguided.len());
