@@ -24,17 +24,13 @@ fn fs_main(in: VOut) -> @location(0) vec4<f32> {
     return textureSample(src, src_sampler, in.uv);
 }
 
-// For a target that is not sRGB (egui's window surface): the sampled colour is linear, so it
-// is encoded here, as an sRGB target would do in hardware.
-fn encode(c: f32) -> f32 {
-    if c <= 0.0031308 {
-        return c * 12.92;
-    }
-    return 1.055 * pow(c, 1.0 / 2.4) - 0.055;
-}
-
+// For a target that is not sRGB, when `src` is the renderer's image seen without its sRGB
+// decode (its encoded bytes) and has the viewport's size: each pixel copied 1:1, with no
+// filtering and no transfer function (a per-pixel sRGB encode cost a software rasterizer about
+// a third of the frame).
 @fragment
-fn fs_encode(in: VOut) -> @location(0) vec4<f32> {
-    let c = textureSample(src, src_sampler, in.uv);
-    return vec4<f32>(encode(c.r), encode(c.g), encode(c.b), c.a);
+fn fs_copy(in: VOut) -> @location(0) vec4<f32> {
+    let size = textureDimensions(src);
+    let p = min(vec2<u32>(in.uv * vec2<f32>(size)), size - vec2<u32>(1u, 1u));
+    return textureLoad(src, p, 0);
 }

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Frame rates of the real window under Xvfb on lavapipe, from the app's status file: UI frames
-# and 3D-view redraws per second, while the pointer sweeps over the chat (50 moves a second, no
-# 3D change), idle and while a five-op chat command is denoised on the worker; and how long the
-# command takes with the pointer moving and with it still. A measurement, not a test: prints the
-# samples' medians and exits 0 when both phases were sampled.
+# Frame rates of the real window under Xvfb (1280x800) on lavapipe, with continuous repaint
+# (every frame is drawn, so the status file's `fps` is the UI's own limit): idle, and while a
+# chat command of three adds is denoised on the worker. Then, in a second window without
+# continuous repaint (as the app runs), how long that command takes once the models are
+# loaded, against `editroom edit` on the command line, whose own time includes loading them. The script reads the status file with bash builtins four times a
+# second and spawns one xdotool per keystroke burst, so it does not load the machine it
+# measures. A measurement, not a test: prints the medians and exits 0 when both phases were
+# sampled.
 #
 #   tests/xvfb_fps.sh [path/to/editroom]      (default: target/release/editroom)
 set -euo pipefail
@@ -13,48 +16,55 @@ WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 export EDITROOM_STATUS_FILE="$WORK/status.json" EDITROOM_CONFIG_DIR="$WORK/config" EDITROOM_DATA_DIR="$WORK/data" EDITROOM_FURNITURE_DIR="$WORK/none"
 export WGPU_BACKEND=vulkan XDG_RUNTIME_DIR="$WORK/xdg" BIN WORK SCENE="$ROOT/assets/scenes/bedroom.room.json"
+export COMMAND="add a stool in front of the desk, add a nightstand left of the bed and add a pendant lamp above the bed"
 mkdir -p -m 700 "$XDG_RUNTIME_DIR"
-export XVFB_LIB="$ROOT/tests/xvfb_lib.sh"
-xvfb-run -a -s "-screen 0 1280x800x24" bash -euo pipefail -c '
+export XVFB_LIB="$ROOT/tests/xvfb_lib.sh" COMMAND
+session() {
+  EDITROOM_CONTINUOUS_REPAINT=$1 PHASE=$2 xvfb-run -a -s "-screen 0 1280x800x24" bash -euo pipefail -c '
   source "$XVFB_LIB"
-  "$BIN" open "$SCENE" >"$WORK/app.log" 2>&1 &
+  rm -f "$EDITROOM_STATUS_FILE"
+  "$BIN" open "$SCENE" >"$WORK/app-$PHASE.log" 2>&1 &
   APP=$!
   trap "kill $APP 2>/dev/null || true" EXIT
-  for _ in $(seq 1 900); do grep -q "\"double_bed-1\": \"" "$EDITROOM_STATUS_FILE" 2>/dev/null && break; sleep 0.2; done
+  status() { if [ -f "$EDITROOM_STATUS_FILE" ]; then STATUS=$(<"$EDITROOM_STATUS_FILE"); else STATUS=""; fi; }
+  field() { [[ $STATUS =~ \"$1\":\ ([0-9]+) ]] && echo "${BASH_REMATCH[1]}" || echo 0; }
+  state() { [[ $STATUS =~ \"state\":\ \"([a-z]+)\" ]] && echo "${BASH_REMATCH[1]}" || echo none; }
+  now() { echo "$EPOCHREALTIME"; }
+  for _ in $(seq 1 900); do status; [[ $STATUS == *"\"double_bed-1\": \""* ]] && break; sleep 0.2; done
   find_window
-  xdotool windowfocus "$WID" 2>/dev/null || true
-  field() { grep -o "\"$1\": [0-9]*" "$EDITROOM_STATUS_FILE" | head -1 | grep -o "[0-9]*$" || echo 0; }
-  median() { sort -n | awk "{a[NR]=\$1} END {print (NR ? a[int((NR+1)/2)] : \"-\")}"; }
-  # The pointer sweeps over the chat 50 times a second (each move is a UI frame), so the UI
-  # frame rate is the UI'"'"'s own limit, not the input'"'"'s.
-  sweep() { for k in $(seq 1 $1); do xdotool mousemove --window "$WID" $((1000 + (k % 20) * 8)) $((300 + (k % 40) * 4)); sleep 0.02; done; }
-  : >"$WORK/hover"
-  sweep 600 &
-  SWEEP=$!
-  sleep 2
-  for i in $(seq 1 20); do sleep 0.4; echo "$(field fps) $(field view_fps)" >>"$WORK/hover"; done
-  wait $SWEEP
-  xdotool key ctrl+l; sleep 0.5
-  xdotool type --delay 15 "move the desk 20 cm back, rotate the chair 90 degrees, move the stool 10 cm right, make the wardrobe 10% smaller and move the bed 10 cm front"
-  xdotool key Return
-  START=$(date +%s.%N)
-  sweep 6000 &
-  SWEEP=$!
-  : >"$WORK/run"
-  for _ in $(seq 1 600); do
-    sleep 0.2
-    if grep -q "\"state\": \"running\"" "$EDITROOM_STATUS_FILE"; then echo "$(field fps) $(field view_fps)" >>"$WORK/run"; fi
-    if grep -q "\"state\": \"idle\"" "$EDITROOM_STATUS_FILE" && [ -s "$WORK/run" ]; then break; fi
-  done
-  kill $SWEEP 2>/dev/null || true
-  echo "the five-op command took $(awk "BEGIN { printf \"%.1f\", $(date +%s.%N) - $START }") s"
-  # The same command with the pointer still: the worker alone.
-  xdotool key ctrl+z; sleep 1; xdotool key ctrl+l Up Return
-  START=$(date +%s.%N)
-  sleep 0.5
-  for _ in $(seq 1 600); do sleep 0.1; grep -q "\"state\": \"idle\"" "$EDITROOM_STATUS_FILE" && break; done
-  echo "again, pointer still: $(awk "BEGIN { printf \"%.1f\", $(date +%s.%N) - $START }") s"
-  echo "pointer over the chat, idle: UI fps median $(cut -d" " -f1 "$WORK/hover" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/hover" | median) ($(wc -l <"$WORK/hover") samples)"
-  echo "pointer over the chat, denoising: UI fps median $(cut -d" " -f1 "$WORK/run" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/run" | median) ($(wc -l <"$WORK/run") samples)"
-  [ -s "$WORK/hover" ] && [ -s "$WORK/run" ]
-'
+  xdotool windowsize "$WID" 1280 800 windowfocus "$WID" 2>/dev/null || true
+  # Runs the chat command, sampling fps while the worker runs into file $1; prints the seconds.
+  run() {
+    xdotool key ctrl+l sleep 0.3 type --delay 10 "$COMMAND"
+    xdotool key Return
+    local start; start=$(now)
+    : >"$1"
+    for _ in $(seq 1 1200); do
+      sleep 0.25; status
+      if [ "$(state)" = running ]; then echo "$(field fps) $(field view_fps)" >>"$1"; fi
+      if [ "$(state)" = idle ] && [ -s "$1" ]; then break; fi
+    done
+    awk "BEGIN { printf \"%.2f\", $(now) - $start }"
+  }
+  sleep 3
+  if [ "$PHASE" = fps ]; then
+    : >"$WORK/idle"
+    for _ in $(seq 1 20); do sleep 0.5; status; echo "$(field fps) $(field view_fps)" >>"$WORK/idle"; done
+    run "$WORK/run" >/dev/null
+  else
+    run "$WORK/first" >"$WORK/first_s"
+    xdotool key ctrl+z; sleep 1
+    run "$WORK/second" >"$WORK/app_s"
+  fi
+  '
+}
+median() { sort -n | awk '{a[NR]=$1} END {print (NR ? a[int((NR+1)/2)] : "-")}'; }
+session 1 fps
+session 0 time
+START=$EPOCHREALTIME
+"$BIN" edit --scene "$SCENE" --command "$COMMAND" --out "$WORK/cli.room.json" >/dev/null 2>&1
+CLI_S=$(awk "BEGIN { printf \"%.2f\", $EPOCHREALTIME - $START }")
+echo "continuous repaint, idle: UI fps median $(cut -d" " -f1 "$WORK/idle" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/idle" | median) ($(wc -l <"$WORK/idle") samples)"
+echo "continuous repaint, denoising: UI fps median $(cut -d" " -f1 "$WORK/run" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/run" | median) ($(wc -l <"$WORK/run") samples)"
+echo "\"$COMMAND\": app $(<"$WORK/app_s") s with the models loaded (first run: $(<"$WORK/first_s") s); command line $CLI_S s including loading them"
+[ -s "$WORK/idle" ] && [ -s "$WORK/run" ] || { tail -5 "$WORK"/app-*.log >&2; exit 1; }

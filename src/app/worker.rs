@@ -256,7 +256,7 @@ impl Worker {
         let thread = std::thread::Builder::new()
             .name("editroom-worker".into())
             .spawn(move || {
-                lower_priority();
+                set_priority();
                 let out = Outbox { tx: ev_tx, wake };
                 for job in job_rx {
                     let result = std::panic::catch_unwind(AssertUnwindSafe(|| runner.run(&job, &flag, &out)));
@@ -316,16 +316,21 @@ impl Drop for Worker {
     }
 }
 
-/// The worker yields the CPU to the UI thread and the software rasterizer's threads: on a
-/// two-core machine a diffusion at normal priority halves the UI's frame rate. On Linux nice
-/// is per thread, and threads the worker starts (a compute pool) inherit it. (The idle
-/// scheduling class was tried too: no steadier frame rate on lavapipe, edits up to 2.6× slower.)
-fn lower_priority() {
+/// The worker's nice value (Linux; per thread, inherited by threads it starts): 0 unless
+/// `EDITROOM_WORKER_NICE` says otherwise. It was 10, to yield both cores to the UI and the
+/// software rasterizer; measured under Xvfb on lavapipe (2 cores, continuous repaint,
+/// `tests/xvfb_fps.sh`), a three-add command took 2.69 s in the app at 10, 1.89 s at 5 and
+/// 1.07 s at 0 (0.95 s on the command line, model loading included), while the UI drew 28, 30
+/// and 27 frames a second: the lower priority bought no frames and cost the designer's wait.
+/// (The idle scheduling class was tried too: no steadier frame rate, edits up to 2.6× slower.)
+fn set_priority() {
     #[cfg(target_os = "linux")]
-    // SAFETY: setpriority on the calling thread's own id changes nothing but its scheduling.
-    unsafe {
-        let tid = libc::gettid();
-        libc::setpriority(libc::PRIO_PROCESS, tid as libc::id_t, 10);
+    {
+        let nice: i32 = std::env::var("EDITROOM_WORKER_NICE").ok().and_then(|v| v.parse().ok()).unwrap_or(0);
+        if nice != 0 {
+            // SAFETY: setpriority on the calling thread's own id changes nothing but its scheduling.
+            unsafe { libc::setpriority(libc::PRIO_PROCESS, libc::gettid() as libc::id_t, nice) };
+        }
     }
 }
 

@@ -17,6 +17,8 @@ pub struct ViewportResources {
     blit_bgl: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     blit_bg: Option<(wgpu::BindGroup, [u32; 2])>,
+    /// The blit copies the image's encoded bytes (a target that is not sRGB).
+    copy_encoded: bool,
     /// Stats of the last frame, for the status bar.
     pub last_stats: super::gpu::FrameStats,
     /// What the target holds now: egui repaints for UI reasons often; the 3D view is only
@@ -59,9 +61,10 @@ impl ViewportResources {
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
-                // The renderer's image is sRGB (sampled as linear); egui's surface usually is not,
-                // and then the blit encodes the colours itself.
-                entry_point: Some(if render_state.target_format.is_srgb() { "fs_main" } else { "fs_encode" }),
+                // The renderer's image is sRGB: an sRGB target samples it as linear colour and
+                // encodes it again in hardware; a target that is not (egui's surface, usually)
+                // gets its encoded bytes copied 1:1 (see `Renderer::output_encoded`).
+                entry_point: Some(if render_state.target_format.is_srgb() { "fs_main" } else { "fs_copy" }),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState { format: render_state.target_format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
             }),
@@ -75,6 +78,7 @@ impl ViewportResources {
             blit_bgl,
             sampler,
             blit_bg: None,
+            copy_encoded: !render_state.target_format.is_srgb(),
             last_stats: Default::default(),
             last: None,
             rendered_frames: 0,
@@ -108,7 +112,8 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
             res.rendered_frames += 1;
         }
         if res.blit_bg.as_ref().is_none_or(|(_, s)| *s != size) {
-            let (_, view) = res.renderer.output().expect("rendered");
+            let view = if res.copy_encoded { res.renderer.output_encoded() } else { res.renderer.output().map(|(_, v)| v) };
+            let view = view.expect("rendered");
             let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("blit"),
                 layout: &res.blit_bgl,

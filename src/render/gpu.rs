@@ -18,6 +18,8 @@ use crate::catalog::{Catalog, Mesh, TextureImage, Vertex};
 use crate::scene::Scene;
 
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// [`COLOR_FORMAT`] without the sRGB decode: the same bytes, read as they are stored.
+pub const ENCODED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Shadow-map side: ~6 mm texels over a 6 m room, affordable on software rasterizers.
 pub const SHADOW_SIZE: u32 = 1024;
@@ -79,6 +81,8 @@ struct Target {
     depth: wgpu::TextureView,
     resolve: wgpu::Texture,
     resolve_view: wgpu::TextureView,
+    /// `resolve` seen as [`ENCODED_FORMAT`].
+    encoded_view: wgpu::TextureView,
 }
 
 /// A growable vertex buffer rewritten every frame.
@@ -556,14 +560,22 @@ impl Renderer {
             return;
         }
         let extent = wgpu::Extent3d { width: size[0].max(1), height: size[1].max(1), depth_or_array_layers: 1 };
-        let tex = |label: &str, format, samples, usage| {
-            self.device.create_texture(&wgpu::TextureDescriptor { label: Some(label), size: extent, mip_level_count: 1, sample_count: samples, dimension: wgpu::TextureDimension::D2, format, usage, view_formats: &[] })
+        let tex = |label: &str, format, samples, usage, view_formats: &[wgpu::TextureFormat]| {
+            self.device.create_texture(&wgpu::TextureDescriptor { label: Some(label), size: extent, mip_level_count: 1, sample_count: samples, dimension: wgpu::TextureDimension::D2, format, usage, view_formats })
         };
-        let resolve = tex("scene colour", COLOR_FORMAT, 1, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC);
-        let msaa_color = (self.sample_count > 1).then(|| tex("scene colour msaa", COLOR_FORMAT, self.sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default()));
-        let depth = tex("scene depth", DEPTH_FORMAT, self.sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default());
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
+        let resolve = tex("scene colour", COLOR_FORMAT, 1, usage, &[ENCODED_FORMAT]);
+        let msaa_color = (self.sample_count > 1).then(|| tex("scene colour msaa", COLOR_FORMAT, self.sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT, &[]).create_view(&Default::default()));
+        let depth = tex("scene depth", DEPTH_FORMAT, self.sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT, &[]).create_view(&Default::default());
         let resolve_view = resolve.create_view(&Default::default());
-        self.target = Some(Target { size, msaa_color, depth, resolve, resolve_view });
+        let encoded_view = resolve.create_view(&wgpu::TextureViewDescriptor { format: Some(ENCODED_FORMAT), ..Default::default() });
+        self.target = Some(Target { size, msaa_color, depth, resolve, resolve_view, encoded_view });
+    }
+
+    /// The last frame's colour as its sRGB-encoded bytes (read as they are, not decoded): what
+    /// a window whose surface is not sRGB shows 1:1, with no transfer function per pixel.
+    pub fn output_encoded(&self) -> Option<&wgpu::TextureView> {
+        self.target.as_ref().map(|t| &t.encoded_view)
     }
 
     /// The resolved colour of the last frame.
