@@ -402,6 +402,9 @@ fn main() -> ExitCode {
     {
         // SAFETY: set at the start of main, before any thread exists.
         unsafe { std::env::set_var("RAYON_NUM_THREADS", "1") };
+        // Instead, the guidance passes of a step run side by side on two cores (the main
+        // thread's edits; the app's worker sets its own).
+        editroom::model::parallel::use_available_cores();
     }
     if cli.command.is_some() {
         // A command line tool piped into `head` ends quietly when the pipe closes, as cat does,

@@ -48,7 +48,13 @@ fn binary_prints_ops_and_exits_with_the_right_code() {
     let out = run("replace the sofa with an l-shaped sofa and remove the lounge chair");
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let ops: Vec<EditOp> = serde_json::from_slice(&out.stdout).expect("stdout is the op JSON array");
-    assert_eq!(ops.len(), 2);
+    // The ops themselves, written by hand: the sofa replaced by an L-shaped one, the lounge
+    // chair removed, nothing else.
+    let want: Vec<EditOp> = serde_json::from_str(
+        r#"[{"op":"replace","target":"multi_seat_sofa-1","category":"l_shaped_sofa","description":"an l-shaped sofa"},{"op":"remove","target":"lounge_chair-1"}]"#,
+    )
+    .unwrap();
+    assert_eq!(ops, want);
     let out = run("rotate the armchair 30 degrees");
     assert_eq!(out.status.code(), Some(2));
     assert!(out.stdout.is_empty());

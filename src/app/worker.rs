@@ -257,6 +257,7 @@ impl Worker {
             .name("editroom-worker".into())
             .spawn(move || {
                 set_priority();
+                crate::model::parallel::use_available_cores();
                 let out = Outbox { tx: ev_tx, wake };
                 for job in job_rx {
                     let result = std::panic::catch_unwind(AssertUnwindSafe(|| runner.run(&job, &flag, &out)));

@@ -135,7 +135,8 @@ pub struct CommandBench {
     pub edit: &'static str,
     pub ops: usize,
     pub runs: usize,
-    pub median_ms: f64,
+    /// With one and with two workers for the guidance passes (`model::parallel`).
+    pub median_ms: [f64; 2],
 }
 
 /// The edits a designer waits for, each as the command line runs it (`Models::edit_all`):
@@ -152,18 +153,25 @@ pub fn bench_commands(models: &mut Models, room: RoomType, scene: &Scene, opts: 
         ("replace", vec![replace], opts),
         ("five numeric ops", five_free_ops(scene), opts),
     ];
+    let before = super::parallel::workers();
     let mut out = Vec::new();
     for (edit, ops, opts) in cases {
-        let mut times = Vec::new();
+        // One and two workers interleaved, run by run, so both see the same machine.
+        let mut times = [Vec::new(), Vec::new()];
         for run in 0..=runs {
-            let start = Instant::now();
-            models.edit_all(scene, &ops, &EditOptions { seed: run as u64, ..opts.clone() }, &mut |_| {})?;
-            if run > 0 {
-                times.push(start.elapsed().as_secs_f64() * 1e3);
+            for (w, t) in times.iter_mut().enumerate() {
+                super::parallel::set_workers(w + 1);
+                let start = Instant::now();
+                models.edit_all(scene, &ops, &EditOptions { seed: run as u64, ..opts.clone() }, &mut |_| {})?;
+                if run > 0 {
+                    t.push(start.elapsed().as_secs_f64() * 1e3);
+                }
             }
         }
-        out.push(CommandBench { room, edit, ops: ops.len(), runs, median_ms: median(times) });
+        let [one, two] = times;
+        out.push(CommandBench { room, edit, ops: ops.len(), runs, median_ms: [median(one), median(two)] });
     }
+    super::parallel::set_workers(before);
     Ok(out)
 }
 
@@ -191,11 +199,11 @@ fn five_free_ops(scene: &Scene) -> Vec<EditOp> {
 
 pub fn render_commands(rows: &[CommandBench]) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "edits as the command line runs them (plan given, models loaded), median ms:");
-    let _ = writeln!(s, "| room | edit | ops | runs | median ms |");
-    let _ = writeln!(s, "|---|---|---|---|---|");
+    let _ = writeln!(s, "edits as the command line runs them (plan given, models loaded), median ms with 1 and 2 workers for the guidance passes:");
+    let _ = writeln!(s, "| room | edit | ops | runs | 1 worker ms | 2 workers ms |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
     for r in rows {
-        let _ = writeln!(s, "| {} | {} | {} | {} | {:.1} |", r.room, r.edit, r.ops, r.runs, r.median_ms);
+        let _ = writeln!(s, "| {} | {} | {} | {} | {:.1} | {:.1} |", r.room, r.edit, r.ops, r.runs, r.median_ms[0], r.median_ms[1]);
     }
     s
 }

@@ -528,32 +528,40 @@ impl GraphDiffusion {
         let passes: Vec<(f64, f32, f32)> =
             [(1.0 - ss, 0.0, 0.0), (ss - ts, 0.0, 1.0), (ts, 1.0, 1.0)].into_iter().filter(|p| p.0 != 0.0).collect();
         let b = noisy.batch();
-        let p = passes.len();
         let dev = noisy.classes.device();
-        let tk: Vec<f32> = passes.iter().flat_map(|q| std::iter::repeat_n(q.1, b)).collect();
-        let sk: Vec<f32> = passes.iter().flat_map(|q| std::iter::repeat_n(q.2, b)).collect();
-        let tt: Vec<usize> = (0..p).flat_map(|_| t.iter().copied()).collect();
-        let lg = self.forward(
-            &noisy.repeat(p)?,
-            &tt,
-            &source.repeat(p)?,
-            &enc.repeat(p)?,
-            &Tensor::from_vec(tk, p * b, dev)?,
-            &Tensor::from_vec(sk, p * b, dev)?,
-        )?;
-        let combine = |x: &Tensor| -> Result<Tensor> {
-            let last = x.rank() - 1;
-            let mut acc: Option<Tensor> = None;
-            for (i, q) in passes.iter().enumerate() {
-                let lp = (log_softmax(&x.narrow(0, i * b, b)?, last)? * q.0)?;
-                acc = Some(match acc {
-                    Some(a) => (a + lp)?,
-                    None => lp,
-                });
-            }
-            softmax(&acc.expect("guidance weights sum to 1, so one pass is non-zero"), last)
+        // The passes in one batch, or (two workers) the first on a thread of its own.
+        let run = |group: &[(f64, f32, f32)]| -> Result<GraphLogits> {
+            let p = group.len();
+            let tk: Vec<f32> = group.iter().flat_map(|q| std::iter::repeat_n(q.1, b)).collect();
+            let sk: Vec<f32> = group.iter().flat_map(|q| std::iter::repeat_n(q.2, b)).collect();
+            let tt: Vec<usize> = (0..p).flat_map(|_| t.iter().copied()).collect();
+            self.forward(&noisy.repeat(p)?, &tt, &source.repeat(p)?, &enc.repeat(p)?, &Tensor::from_vec(tk, p * b, dev)?, &Tensor::from_vec(sk, p * b, dev)?)
         };
-        Ok(GraphProbs { classes: combine(&lg.classes)?, codes: combine(&lg.codes)?, edges: combine(&lg.edges)? })
+        let groups: Vec<(&[(f64, f32, f32)], GraphLogits)> = if super::parallel::workers() > 1 && passes.len() > 1 {
+            let (first, rest) = passes.split_at(1);
+            let (a, r) = super::parallel::join(|| run(first), || run(rest));
+            vec![(first, a?), (rest, r?)]
+        } else {
+            vec![(&passes[..], run(&passes)?)]
+        };
+        let combine = |pick: fn(&GraphLogits) -> &Tensor| -> Result<Tensor> {
+            let mut acc: Option<Tensor> = None;
+            for (group, lg) in &groups {
+                let x = pick(lg);
+                let last = x.rank() - 1;
+                for (i, q) in group.iter().enumerate() {
+                    let lp = (log_softmax(&x.narrow(0, i * b, b)?, last)? * q.0)?;
+                    acc = Some(match acc {
+                        Some(a) => (a + lp)?,
+                        None => lp,
+                    });
+                }
+            }
+            let acc = acc.expect("guidance weights sum to 1, so one pass is non-zero");
+            let last = acc.rank() - 1;
+            softmax(&acc, last)
+        };
+        Ok(GraphProbs { classes: combine(|l| &l.classes)?, codes: combine(|l| &l.codes)?, edges: combine(|l| &l.edges)? })
     }
 
     /// Samples target graphs for a batch of edits, from all-masked through `opts.steps` reverse
@@ -905,6 +913,11 @@ pub(crate) mod tests {
         assert!(close(&guided(0.0, 0.0), &single(0.0, 0.0)), "unconditional");
         assert!(close(&guided(0.0, 1.0), &single(0.0, 1.0)), "source only");
         assert!(!close(&single(1.0, 1.0), &single(0.0, 0.0)), "the condition matters");
+        // Two workers (the first pass on a thread of its own) give the same probabilities.
+        crate::model::parallel::set_workers(2);
+        let (two, two_src) = (guided(1.5, 2.0), guided(0.0, 1.0));
+        crate::model::parallel::set_workers(1);
+        assert!(close(&two, &guided(1.5, 2.0)) && close(&two_src, &single(0.0, 1.0)), "two workers");
         let g = guided(1.5, 2.0);
         let sums: Vec<f32> = g.chunks(22).map(|c| c.iter().sum()).collect();
         assert!(sums.iter().all(|s| (s - 1.0).abs() < 1e-5));

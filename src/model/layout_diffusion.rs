@@ -440,6 +440,16 @@ impl LayoutDiffusion {
             let one = Tensor::ones(b, DType::F32, dev)?;
             return self.forward(noisy_boxes, t, target, source, source_boxes, anchors, enc, &one, &one);
         }
+        if super::parallel::workers() > 1 {
+            // The two passes side by side, one thread each.
+            let (zero, one) = (Tensor::zeros(b, DType::F32, dev)?, Tensor::ones(b, DType::F32, dev)?);
+            let (u, c) = super::parallel::join(
+                || self.forward(noisy_boxes, t, target, source, source_boxes, anchors, enc, &zero, &zero),
+                || self.forward(noisy_boxes, t, target, source, source_boxes, anchors, enc, &one, &one),
+            );
+            let u = u?;
+            return &u + ((c? - &u)? * scale as f64)?;
+        }
         let keep: Vec<f32> = (0..2 * b).map(|i| if i < b { 0.0 } else { 1.0 }).collect();
         let keep = Tensor::from_vec(keep, 2 * b, dev)?;
         let tt: Vec<usize> = t.iter().chain(t.iter()).copied().collect();
@@ -745,6 +755,25 @@ mod tests {
             assert!((g[i] - (u[i] + 1.2 * (c[i] - u[i]))).abs() < 1e-4);
         }
     }
+
+    #[test]
+    fn two_workers_give_the_one_worker_guidance() {
+        let dev = Device::Cpu;
+        let cfg = tiny_cfg();
+        let (_vm, m) = model(&cfg);
+        let batch = toy_layout(&cfg, 2, 3, &dev);
+        let enc = m.encode_condition(&batch.cond).unwrap();
+        let x = Tensor::randn(0f32, 1.0, (2, 4, 8), &dev).unwrap();
+        let eps = |w: usize| {
+            crate::model::parallel::set_workers(w);
+            let e = m.guided_eps(&x, &[300, 300], &batch.target, &batch.source, &batch.source_boxes, &batch.anchors, &enc, 1.5).unwrap();
+            e.flatten_all().unwrap().to_vec1::<f32>().unwrap()
+        };
+        let (one, two) = (eps(1), eps(2));
+        crate::model::parallel::set_workers(1);
+        assert!(one.iter().zip(&two).all(|(a, b)| (a - b).abs() < 1e-5), "two workers differ from one");
+    }
+
 
     #[test]
     fn anchored_loss_diffuses_offsets_from_the_anchor_with_slot_weights() {

@@ -38,6 +38,7 @@ pub mod layers;
 pub mod layout_diffusion;
 pub mod object_codes;
 pub mod openings;
+pub mod parallel;
 pub mod placement;
 pub mod minilm;
 pub mod schedule;

@@ -418,6 +418,9 @@ pub fn train(opts: &TrainOptions, on_log: &mut dyn FnMut(&StepLog)) -> Result<Tr
     }
     if state.step >= opts.steps && !checkpoint::paths(&opts.out, name).0.exists() {
         save_checkpoint(opts, &vm, &meta, &opt, &state)?;
+    } else if let (Some(ship), true) = (&opts.ship, state.step >= opts.steps) {
+        // A finished run asked again with --ship: its f16 copy, once it has been evaluated.
+        checkpoint::save(ship, name, &vm, &meta, DType::F16)?;
     }
     Ok(TrainSummary { checkpoint: checkpoint::paths(&opts.out, name).0, state })
 }
