@@ -201,25 +201,3 @@ fn a_blocked_move_stops_short_names_the_obstacle_and_an_impossible_one_exits_3()
     let o = run("move the left nightstand 1 m back", &["--allow-collisions"]);
     assert!(o.status.success() && out.exists(), "{}", String::from_utf8_lossy(&o.stderr));
 }
-
-/// An add whose class the graph model left out (seed 57010 in the bedroom) has the class
-/// imposed after the graph stage; the trace's layout steps still draw the new object (the live
-/// view and the timeline showed the room without it before).
-#[test]
-fn an_imposed_class_shows_in_the_trace() {
-    let mut models = Models::load(&models_dir()).unwrap();
-    let scene = bundled("bedroom");
-    let op: EditOp = serde_json::from_str(r#"{"op":"add","category":"nightstand","description":"a nightstand","relation":"closely right of","reference":"wardrobe-1"}"#).unwrap();
-    let editor = models.editor(scene.room.room_type).unwrap();
-    let out = editor.edit(&scene, &op, &EditOptions { seed: 57010, ..Default::default() }, &mut |_| {}).unwrap();
-    assert!(out.notes.iter().any(|n| n.contains("class was imposed")), "this seed has the graph model leave the class out: {:?}", out.notes);
-    let layout: Vec<_> = out.trace.iter().filter(|t| t.stage == "layout").collect();
-    assert!(!layout.is_empty());
-    for t in layout {
-        let new: Vec<_> = t.scene.objects.iter().filter(|o| scene.get(&o.id).is_none()).collect();
-        assert!(new.len() == 1 && new[0].category == Category::Nightstand, "layout step {}: {:?}", t.step, t.scene.objects.iter().map(|o| &o.id).collect::<Vec<_>>());
-        assert!(t.predicted.as_ref().is_some_and(|p| p.objects.iter().any(|o| scene.get(&o.id).is_none())), "x̂0 has it too");
-    }
-    let last_graph = out.trace.iter().rfind(|t| t.stage == "graph").unwrap();
-    assert!(last_graph.scene.objects.iter().any(|o| scene.get(&o.id).is_none()), "the last graph step shows the imposed class");
-}

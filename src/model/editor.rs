@@ -742,6 +742,31 @@ mod tests {
         s
     }
 
+    /// An add whose class the graph model left out has the class imposed after the graph
+    /// stage; the trace's layout steps still draw the new object (the live view and the
+    /// timeline showed the room without it before). The untrained graph model leaves it out at
+    /// most seeds.
+    #[test]
+    fn an_imposed_class_shows_in_the_trace() {
+        let ed = tiny_editor();
+        let scene = bedroom();
+        let op = EditOp::Add { frame: Default::default(), category: Category::Nightstand, description: "a nightstand".into(), relation: crate::scene::graph::Relation::CloselyRightOf, reference: "wardrobe-1".into() };
+        let opts = EditOptions { candidates: 1, ..Default::default() };
+        let out = (0..20)
+            .map(|seed| ed.edit(&scene, &op, &EditOptions { seed, ..opts.clone() }, &mut |_| {}).unwrap())
+            .find(|o| o.notes.iter().any(|n| n.contains("class was imposed")))
+            .expect("the untrained graph model leaves the class out at some seed");
+        let layout: Vec<_> = out.trace.iter().filter(|t| t.stage == "layout").collect();
+        assert!(!layout.is_empty());
+        for t in layout {
+            let new: Vec<_> = t.scene.objects.iter().filter(|o| scene.get(&o.id).is_none()).collect();
+            assert!(new.len() == 1 && new[0].category == Category::Nightstand, "layout step {}: {:?}", t.step, t.scene.objects.iter().map(|o| &o.id).collect::<Vec<_>>());
+            assert!(t.predicted.as_ref().is_some_and(|p| p.objects.iter().any(|o| scene.get(&o.id).is_none())), "x̂0 has it too");
+        }
+        let last_graph = out.trace.iter().rfind(|t| t.stage == "graph").unwrap();
+        assert!(last_graph.scene.objects.iter().any(|o| scene.get(&o.id).is_none()), "the last graph step shows the imposed class");
+    }
+
     fn ops() -> Vec<EditOp> {
         vec![
             EditOp::Translate { target: "desk-1".into(), direction: Direction::Left, distance: 0.5 },

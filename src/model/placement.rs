@@ -271,11 +271,11 @@ impl Plan {
 
     /// Whether an add's proposal `o` (at the new piece's size) stands as asked: by its rule
     /// (`arranged`: the rule, place and spots), turned as the rule's spot nearest it, or without
-    /// one in its relation, turned the sensible way; and free. Sets `o`'s yaw (and by a rule its
-    /// size and height) either way.
+    /// one in its relation, turned the sensible way; free, and not across a window. Sets `o`'s
+    /// yaw (and by a rule its size and height) either way.
     fn kept_as_proposed(&self, source: &Scene, o: &mut Object, reference: &Object, arranged: Option<&(Rule, Place, Vec<Object>)>) -> bool {
         let EditOp::Add { relation, .. } = &self.op else { return false };
-        match arranged {
+        let kept = match arranged {
             Some((rule, place, spots)) => {
                 if let Some(s) = nearest_spot(spots, [o.position[0], o.position[2]]) {
                     (o.yaw, o.size, o.position[1]) = (s.yaw, s.size, s.position[1]);
@@ -286,7 +286,9 @@ impl Plan {
                 o.yaw = sensible_yaw(source, o.category, [o.position[0], o.position[2]], Some(reference));
                 relation_holds(o, reference, *relation) && is_free(source, o, None)
             }
-        }
+        };
+        // A tall piece across a window only where the safety net finds no other spot either.
+        kept && !crate::ops::place::covers_a_window(source, o)
     }
 
     /// Where the layout guidance pulls an add whose current estimate stands at `at` (`[x, z]`;

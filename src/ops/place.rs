@@ -265,7 +265,7 @@ pub fn nearest_usable_spot(scene: &Scene, proto: &Object, reference: &Object, ac
 }
 
 /// Whether `o` stands against a window of the room, taller than its sill.
-fn covers_a_window(scene: &Scene, o: &Object) -> bool {
+pub fn covers_a_window(scene: &Scene, o: &Object) -> bool {
     let floor = scene.room.floor_polygon();
     scene.room.openings.iter().any(|w| crate::layout::covers_window(&floor, w, o))
 }
