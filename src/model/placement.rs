@@ -382,6 +382,7 @@ impl Plan {
                 let outside = newly_outside(source, out);
                 (outside > 0).then(|| format!("{outside} other object(s) outside the room"))
             })
+            .or_else(|| newly_blocking(source, out, i))
             .or_else(|| self.cut_off(source, out).first().map(|why| format!("cuts off {why}")))
     }
 
@@ -497,6 +498,15 @@ pub fn choose(candidates: &[Candidate]) -> Option<usize> {
 
 /// Objects of `out` outside the room that were inside it (or absent) in `source`: a room
 /// drawn elsewhere may come with a piece through a wall, and an edit is not to blame for it.
+/// The first piece of `out` other than index `i` that stands in a door's zone where it did not
+/// in `source` (regenerate mode moves them all), with the doors.
+fn newly_blocking(source: &Scene, out: &Scene, i: usize) -> Option<String> {
+    out.objects.iter().enumerate().filter(|&(j, _)| j != i).find_map(|(_, o)| {
+        let doors = conflict::doors_in_the_way(source, o, source.index_of(&o.id));
+        (!doors.is_empty()).then(|| format!("{} blocks {}", o.id, doors.join(", ")))
+    })
+}
+
 fn newly_outside(source: &Scene, out: &Scene) -> usize {
     collision::out_of_room(out).into_iter().filter(|&i| !outside_in(source, &out.objects[i].id)).count()
 }
