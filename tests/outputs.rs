@@ -58,23 +58,21 @@ fn outputs_are_checked_first_read_only_files_kept_and_symlinks_followed() {
     assert_eq!(std::fs::read_to_string(d("photo.jpg")).unwrap(), "a photo");
 }
 
-/// A valid scene whose edit would leave the valid range (a nightstand 30 cm inside the
-/// position limit, moved 50 cm further out, collisions allowed): the edit's own result is
+/// A valid scene whose edit's result is not one: an add whose description (kept as given,
+/// whatever the models sample) is longer than a scene file allows. The edit's own result is
 /// checked, named as the edit's doing, and nothing is written.
 #[test]
 fn an_edit_whose_result_is_not_a_valid_scene_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let d = |n: &str| dir.path().join(n).display().to_string();
-    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(bedroom()).unwrap()).unwrap();
-    let i = v["objects"].as_array().unwrap().iter().position(|o| o["id"] == "nightstand-1").unwrap();
-    v["objects"][i]["position"][0] = serde_json::json!(999.7);
-    std::fs::write(d("far.room.json"), v.to_string()).unwrap();
-    assert!(editroom::scene::load(Path::new(&d("far.room.json"))).is_ok(), "the input is valid");
-    std::fs::write(d("ops.json"), r#"[{"op":"translate","target":"nightstand-1","direction":"right","distance":0.5}]"#).unwrap();
-    let (code, err) = editroom(&["edit", "--scene", &d("far.room.json"), "--ops", &d("ops.json"), "--out", &d("out.room.json"), "--allow-collisions"]);
+    let long = format!("a {}long stool", "very ".repeat(200));
+    assert!(long.len() > editroom::scene::io::MAX_DESCRIPTION);
+    let ops = serde_json::json!([{"op": "add", "category": "stool", "description": long, "relation": "left of", "reference": "desk-1"}]);
+    std::fs::write(d("ops.json"), ops.to_string()).unwrap();
+    let (code, err) = editroom(&["edit", "--scene", &bedroom(), "--ops", &d("ops.json"), "--out", &d("out.room.json"), "--allow-collisions"]);
     assert_eq!(code, 1, "{err}");
     let last = err.lines().last().unwrap();
-    assert!(last.starts_with("error: the edit's result is not a valid scene ($.objects[1].position[0]: "), "{err}");
+    assert!(last.starts_with("error: the edit's result is not a valid scene ($.objects[9].description: longer than"), "{err}");
     assert!(last.ends_with(&format!("nothing written to {}", d("out.room.json"))), "{err}");
     assert!(!Path::new(&d("out.room.json")).exists());
 }
