@@ -108,13 +108,7 @@ impl Plan {
     /// Whether an added piece at `o` leaves every piece reachable that the source let a person
     /// reach (what [`Self::rejection`] asks of it), for the spot finders.
     fn keeps_ways<'s>(&'s self, source: &'s Scene) -> impl Fn(&Object) -> bool + 's {
-        move |o: &Object| {
-            self.reached.is_empty() || {
-                let mut after = source.clone();
-                after.objects.push(o.clone());
-                self.cut_off(source, &after).is_empty()
-            }
-        }
+        move |o: &Object| conflict::adding_keeps_reach(source, &self.reached, o)
     }
 
     /// A numeric op whose exact result is taken by something, or closes someone's way.

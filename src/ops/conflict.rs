@@ -71,6 +71,17 @@ pub fn cut_off_from(before: &Scene, was: &[bool], after: &Scene) -> Vec<String> 
         .collect()
 }
 
+/// Whether adding `o` to `scene` leaves reachable every piece that `reached` (from
+/// [`layout::reachable`] on `scene`) says a person could reach; an empty `reached` (a room
+/// without doors) judges nothing. The one check behind both spot finders' walkway test.
+pub fn adding_keeps_reach(scene: &Scene, reached: &[bool], o: &Object) -> bool {
+    reached.is_empty() || {
+        let mut after = scene.clone();
+        after.objects.push(o.clone());
+        cut_off_from(scene, reached, &after).is_empty()
+    }
+}
+
 /// The edited object's box as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BoxReport {

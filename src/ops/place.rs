@@ -47,14 +47,8 @@ pub type Accept<'a> = &'a dyn Fn(&Object) -> bool;
 /// in a room without a door): what the spot finders take as `accept` for an add, so that the
 /// spot they pick is one the edit's judge keeps.
 pub fn keeps_ways(scene: &Scene) -> impl Fn(&Object) -> bool + '_ {
-    let reached = scene.room.doors().next().is_some().then(|| crate::layout::reachable(scene));
-    move |o: &Object| {
-        reached.as_ref().is_none_or(|was| {
-            let mut after = scene.clone();
-            after.objects.push(o.clone());
-            super::conflict::cut_off_from(scene, was, &after).is_empty()
-        })
-    }
+    let reached = if scene.room.doors().next().is_some() { crate::layout::reachable(scene) } else { Vec::new() };
+    move |o: &Object| super::conflict::adding_keeps_reach(scene, &reached, o)
 }
 
 /// The first of `spots` (best first) that is free, covering no window when another one serves.
