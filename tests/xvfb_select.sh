@@ -3,7 +3,8 @@
 # at the window pixels the app reports, and check the selection through its status file.
 # Then Delete removes the selection and Ctrl+Z brings it back; then a command typed into the
 # chat (Ctrl+L focuses it) runs on the worker and its result arrives, and the UI keeps drawing
-# frames while it runs (fps from the status file).
+# at least 5 frames a second while an add denoises (fps from the status file). The picture is
+# checked on real pixels: object colours at their click targets, the panels' background.
 #
 #   tests/xvfb_select.sh [path/to/editroom]      (default: target/debug/editroom)
 #
@@ -103,6 +104,10 @@ for oid, xy in st["targets"].items():
 n = len(st["targets"])
 print(f"xvfb_select: {ok}/{n} objects show their colour at their target", file=sys.stderr)
 assert st["targets"] and ok * 10 >= len(st["targets"]) * 8, bad
+# The panels are not filled: the window is cleared to their colour (the dark panel fill of egui,
+# grey 27). An empty spot in the tools panel and in the chat panel must show exactly that.
+for x, y in [(100, 600), (1150, 600)]:
+    assert pixel(x, y) == (27, 27, 27), f"panel background at {x},{y} is {pixel(x, y)}, not (27, 27, 27)"
 PY
   xdotool key c
   sleep 0.5
@@ -121,6 +126,22 @@ PY
   # Delete made node 1, Ctrl+Z went back to the root, so the chat edit is a second branch.
   grep -q "\"branches\": 2" "$EDITROOM_STATUS_FILE" && grep -q "\"current\": 2" "$EDITROOM_STATUS_FILE" \
     || { log "expected the chat edit as node 2 on a second branch"; cat "$EDITROOM_STATUS_FILE" >&2; exit 1; }
+  # While a command denoises on the worker the UI keeps drawing: the worker asks for a frame
+  # ten times a second, so the fps in the status file (frames in the last second) stays at 5 or more.
+  xdotool key ctrl+l
+  xdotool type --delay 20 "add a stool in front of the desk"
+  xdotool key Return
+  SAMPLES=""
+  for _ in $(seq 1 1200); do
+    sleep 0.25
+    if grep -q "\"state\": \"running\"" "$EDITROOM_STATUS_FILE"; then
+      SAMPLES="$SAMPLES $(grep -o "\"fps\": [0-9]*" "$EDITROOM_STATUS_FILE" | grep -o "[0-9]*$")"
+    elif [ -n "$SAMPLES" ]; then break; fi
+  done
+  MEDIAN=$(echo $SAMPLES | tr " " "\n" | sort -n | awk "{a[NR]=\$1} END {print (NR ? a[int((NR+1)/2)] : 0)}")
+  log "UI fps while denoising the add: $SAMPLES (median $MEDIAN)"
+  [ "$(echo $SAMPLES | wc -w)" -ge 2 ] && [ "$MEDIAN" -ge 5 ] || { log "the UI did not keep drawing while the worker ran"; exit 1; }
+  wait_for 60 "\"state\": \"idle\""
   sleep 1.5
   log "idle: $(grep -o "\"fps\": [0-9]*\|\"view_fps\": [0-9]*" "$EDITROOM_STATUS_FILE" | tr "\n" " ")"
   log "PASS"

@@ -567,25 +567,38 @@ impl EditRoomApp {
     }
 
     fn panels(&mut self, ui: &mut egui::Ui, triangles: usize) {
-        egui::Panel::top("menu").show(ui, |ui| menu::menu_bar(ui, &self.doc, &self.view, self.recent.list(), &self.tx));
+        let frame = bare_panel_frame(ui.style());
+        egui::Panel::top("menu").frame(frame).show(ui, |ui| menu::menu_bar(ui, &self.doc, &self.view, self.recent.list(), &self.tx));
         self.problems_panel.update(&self.doc);
         let problems = self.problems_panel.count();
-        egui::Panel::bottom("status").show(ui, |ui| {
+        egui::Panel::bottom("status").frame(frame).show(ui, |ui| {
             let bar = status::Bar { line: &self.status_line, problems, frame_ms: self.frame_ms, triangles };
             status::status_bar(ui, &self.doc, &self.view, &bar, &self.tx)
         });
-        egui::Panel::bottom("timeline").resizable(false).show(ui, |ui| self.edits.timeline.ui(ui));
-        egui::Panel::left("tools").default_size(290.0).resizable(true).show(ui, |ui| self.tools(ui));
+        egui::Panel::bottom("timeline").frame(frame).resizable(false).show(ui, |ui| self.edits.timeline.ui(ui));
+        egui::Panel::left("tools").frame(frame).default_size(290.0).resizable(true).show(ui, |ui| self.tools(ui));
         let room = self.doc.scene().room.room_type;
         let busy = self.edits.busy();
-        let actions = egui::Panel::right("chat").default_size(300.0).resizable(true).show(ui, |ui| self.edits.chat.ui(ui, room, busy)).inner;
+        let actions = egui::Panel::right("chat").frame(frame).default_size(300.0).resizable(true).show(ui, |ui| self.edits.chat.ui(ui, room, busy)).inner;
         self.edits.act(&self.doc, &self.view, &self.tx, actions);
         self.update_overlay();
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.viewport.ui(ui, &self.doc, &self.view, &self.catalog, &self.tx));
     }
 }
 
+/// A side or top panel's frame without its fill: the window is cleared to the panel colour
+/// (see `clear_color`), so a fill would only shade every pixel of the panel a second time, and
+/// on a software rasterizer that textured draw is most of an idle frame's cost.
+fn bare_panel_frame(style: &egui::Style) -> egui::Frame {
+    egui::Frame::side_top_panel(style).fill(egui::Color32::TRANSPARENT)
+}
+
 impl eframe::App for EditRoomApp {
+    /// The panels' colour, which they then need not paint (see [`bare_panel_frame`]).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         let started = std::time::Instant::now();
