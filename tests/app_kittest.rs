@@ -304,6 +304,92 @@ fn a_blocked_move_offers_to_apply_it_exactly() {
 }
 
 #[test]
+fn also_moving_what_is_in_the_way_says_so_and_supersedes_the_result() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    let before = h.state().doc().scene().clone();
+    type_command(&mut h, "move the desk 0.5 m left");
+    wait_for_job(&mut h);
+    let result_node = h.state().doc().history().current_id();
+    h.get_by_label("also move what is in the way").click();
+    h.run_steps(3);
+    // Both pieces moved the whole 0.5 m left (-x), exactly; nothing else moved.
+    let scene = h.state().doc().scene().clone();
+    for id in ["desk-1", "chair-1"] {
+        let (was, now) = (before.get(id).unwrap().position, scene.get(id).unwrap().position);
+        assert!((now[0] - (was[0] - 0.5)).abs() < 1e-5 && now[2] == was[2], "{id}: {was:?} -> {now:?}");
+    }
+    assert!(before.objects.iter().filter(|o| o.id != "desk-1" && o.id != "chair-1").all(|o| scene.get(&o.id) == Some(o)));
+    assert!(h.state().doc().issues().is_empty(), "{:?}", h.state().doc().issues());
+    // The chat says what the choice did, and the node is labelled by it.
+    assert!(chat_text(&h).contains("chair-1 moved along"), "{}", chat_text(&h));
+    let t = h.state().doc().history();
+    let node = t.node(t.current_id()).unwrap();
+    assert!(node.info.label.ends_with("; chair-1 moved along"), "{}", node.info.label);
+    // The result it replaced stays beside it, named as superseded; one undo goes back to the room.
+    let old = t.node(result_node).unwrap();
+    assert!(old.name.as_deref().is_some_and(|n| n.starts_with("superseded by: ")), "{:?}", old.name);
+    assert_ne!(t.current_id(), result_node);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().doc().scene(), &before);
+}
+
+#[test]
+fn the_keys_the_user_guide_lists_do_what_it_says() {
+    use editroom::render::{Style, camera::MAX_PITCH};
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    // Esc while a command runs cancels it, and the room stays as it was.
+    let before = h.state().doc().scene().clone();
+    type_command(&mut h, "add a stool in front of the desk");
+    assert!(h.state().edits().busy(), "the add runs on the worker");
+    h.key_press(Key::Escape);
+    wait_for_job(&mut h);
+    assert!(chat_text(&h).contains("cancelled; the room is as it was"), "{}", chat_text(&h));
+    assert_eq!(h.state().doc().scene(), &before);
+    assert!(h.query_by_label_contains("Cancel").is_none(), "Send is back");
+    // Up in the empty chat field recalls the last command sent.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::L);
+    h.run_steps(1);
+    h.key_press(Key::ArrowUp);
+    h.run_steps(1);
+    let recalled = h.query_all_by_role(egui::accesskit::Role::MultilineTextInput).any(|n| n.value().as_deref() == Some("add a stool in front of the desk"));
+    assert!(recalled, "Up recalls the last command into the chat field");
+    // Plain keys act once the pointer has taken focus from the chat: select the bed.
+    let bed = target(&h, "double_bed-1");
+    click(&mut h, bed, Modifiers::NONE);
+    assert_eq!(h.state().view().selection(), Some("double_bed-1"));
+    let press = |h: &mut Harness<'_, EditRoomApp>, k: Key| {
+        h.key_press(k);
+        h.run_steps(2);
+    };
+    let snap = h.state().view().snap();
+    press(&mut h, Key::G);
+    assert_eq!(h.state().view().snap(), !snap, "G toggles snapping");
+    press(&mut h, Key::B);
+    assert_eq!(h.state().view().render().style, Style::Boxes, "B: boxes");
+    press(&mut h, Key::B);
+    assert_eq!(h.state().view().render().style, Style::Shaded, "B again: shaded");
+    press(&mut h, Key::C);
+    assert_eq!(h.state().view().render().style, Style::Flat, "C: category colours");
+    press(&mut h, Key::T);
+    assert!((h.state().view().camera().pitch - MAX_PITCH).abs() < 1e-4, "T: from above");
+    press(&mut h, Key::F);
+    assert!((h.state().view().camera().pitch.to_degrees() - 18.0).abs() < 0.5 && h.state().view().camera().yaw == 0.0, "F: the front view");
+    press(&mut h, Key::I);
+    assert!((h.state().view().camera().pitch.to_degrees() - 38.0).abs() < 0.5, "I: the iso view");
+    // Ctrl+D duplicates the selection as one undo step.
+    let (n, steps) = (h.state().doc().scene().objects.len(), h.state().doc().history().len());
+    h.key_press_modifiers(Modifiers::COMMAND, Key::D);
+    h.run_steps(2);
+    assert_eq!(h.state().doc().scene().objects.len(), n + 1, "Ctrl+D adds a copy");
+    assert_eq!(h.state().doc().history().len(), steps + 1);
+    let copy = h.state().doc().scene().objects.last().unwrap().clone();
+    assert!(copy.id.starts_with("double_bed-") && copy.id != "double_bed-1" && copy.category == editroom::scene::Category::DoubleBed, "{copy:?}");
+}
+
+#[test]
 fn scrubbing_the_finished_edit_redraws_a_denoising_step() {
     use egui_kittest::kittest::Queryable;
     let mut h = harness();
@@ -328,6 +414,24 @@ fn scrubbing_the_finished_edit_redraws_a_denoising_step() {
     assert!(!overlay.scene.objects.is_empty(), "untouched objects drawn normally");
     let ids: Vec<&str> = overlay.scene.objects.iter().map(|o| o.id.as_str()).collect();
     assert!(overlay.ghosts.len() >= 2, "the new nightstand as x̂0 and x_t boxes: {} ghosts at {stage} {step}/{total}, drawn {ids:?}, chat:\n{}", overlay.ghosts.len(), chat_text(&h));
+    // `,` and `.` step back and forward as the buttons do; play runs on, pause stops.
+    let at = |h: &Harness<'_, EditRoomApp>| h.state().edits().timeline.position().unwrap().1;
+    let here = at(&h);
+    h.key_press(Key::Comma);
+    h.run_steps(1);
+    assert_eq!(at(&h), here - 1, ", steps back");
+    h.key_press(Key::Period);
+    h.run_steps(1);
+    assert_eq!(at(&h), here, ". steps forward");
+    h.get_by_label("play").click();
+    h.run_steps(3);
+    let played = at(&h);
+    assert!(played > here, "play went on from step {here}: at {played}");
+    h.get_by_label("pause").click();
+    h.run_steps(1);
+    let paused = at(&h);
+    h.run_steps(10);
+    assert_eq!(at(&h), paused, "pause holds the step");
     h.run_steps(2);
     if let Some(dir) = std::env::var_os("EDITROOM_TEST_SHOTS") {
         h.render().unwrap().save(std::path::Path::new(&dir).join("app-mid-edit.png")).unwrap();
@@ -418,6 +522,8 @@ fn the_chat_names_the_llm_that_planned_and_says_why_it_fell_back() {
 fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
     use egui_kittest::kittest::Queryable;
     let mut h = harness();
+    let width = |h: &Harness<'_, EditRoomApp>| h.state().viewport().rect.expect("the 3D view is laid out").width();
+    let view_width = width(&h);
     h.get_by_label("x2").click();
     h.run_steps(1);
     assert_eq!(h.state().edits().chat.variants, 2);
@@ -437,8 +543,21 @@ fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
         std::thread::sleep(std::time::Duration::from_millis(20));
         h.run_steps(1);
     }
+    h.run_steps(2);
     let text = chat_text(&h);
     assert!(text.contains("2 variants") && text.contains("variant 1 (seed") && text.contains("variant 2 (seed"), "{text}");
+    // The cards fit the chat panel: the 3D view keeps its width (four cards: the chat unit test).
+    assert!((width(&h) - view_width).abs() < 1.0, "the 3D view went from {view_width} to {} px wide", width(&h));
+    // Each card says where its new nightstand stands, in metres from its nearest piece.
+    let cards = h.state().edits().chat.entries().iter().find_map(|e| match e {
+        Entry::Result { cards, .. } if !cards.is_empty() => Some(cards.clone()),
+        _ => None,
+    });
+    for card in cards.expect("the variant cards") {
+        let line = card.numbers.first().unwrap_or_else(|| panic!("no numbers for variant seed {}: {:?}", card.seed, card.lines));
+        assert!(line.starts_with("nightstand-") && line.contains(" m ") && line.contains(" of "), "{line}");
+        assert!(h.query_all_by_label_contains(line).next().is_some(), "the card shows {line}");
+    }
     // Hovering a card shows that variant in the 3D view.
     let card = h.get_by_label_contains("variant 2 (seed");
     card.hover();
@@ -453,6 +572,7 @@ fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
     assert_eq!(h.state().doc().history().len(), steps + 1, "one history step");
     assert!(h.query_by_label_contains("variant 1 (seed").is_none(), "the other variant is dropped");
     assert_eq!(h.state().edits().chat.thumbnails(), 0);
+    assert!((width(&h) - view_width).abs() < 1.0, "a pick gives the width back");
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
     assert_eq!(h.state().doc().scene(), &before);

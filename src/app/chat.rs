@@ -44,6 +44,8 @@ pub enum Choice {
 pub struct Card {
     pub seed: u64,
     pub lines: Vec<String>,
+    /// Where each changed piece stands, beside its picture ("0.42 m left of desk-1, facing it").
+    pub numbers: Vec<String>,
 }
 
 /// A variant's top-view picture: as rendered, then as a texture once drawn.
@@ -84,7 +86,7 @@ impl Entry {
             Entry::Plan { chips, planner, .. } => format!("plan ({planner}): {}", chips.iter().map(|c| c.label.as_str()).collect::<Vec<_>>().join("; ")),
             Entry::Working(t, _) => t.clone(),
             Entry::Result { lines, footer, cards, .. } if !cards.is_empty() => {
-                let each: Vec<String> = cards.iter().enumerate().map(|(k, c)| format!("variant {} (seed {}): {}", k + 1, c.seed, c.lines.join("; "))).collect();
+                let each: Vec<String> = cards.iter().enumerate().map(|(k, c)| format!("variant {} (seed {}): {} [{}]", k + 1, c.seed, c.lines.join("; "), c.numbers.join("; "))).collect();
                 format!("{} ({footer}): {}", lines.join("; "), each.join(" | "))
             }
             Entry::Result { lines, footer, .. } => format!("{} ({footer})", lines.join("; ")),
@@ -309,18 +311,26 @@ impl ChatPanel {
         });
     }
 
-    /// The variants of result `i`, each a picture and a button; hovering shows it in 3D,
-    /// clicking keeps it.
+    /// The variants of result `i` in a 2 × 2 grid scaled to the panel (so the 3D view keeps its
+    /// width), each a picture, a button and where its changed piece stands; hovering shows it
+    /// in 3D, clicking keeps it.
     fn cards_ui(&mut self, ui: &mut egui::Ui, i: usize, cards: &[Card], actions: &mut Vec<ChatAction>) {
-        ui.horizontal_wrapped(|ui| {
+        let gap = ui.spacing().item_spacing.x;
+        let cell = ((ui.available_width() - gap) / 2.0).floor().max(48.0);
+        let size = egui::vec2(cell, cell * thumbnails::SIZE[1] as f32 / thumbnails::SIZE[0] as f32);
+        egui::Grid::new(("variants", i)).num_columns(2).spacing([gap, gap]).min_col_width(cell).max_col_width(cell).show(ui, |ui| {
             for (k, card) in cards.iter().enumerate() {
                 ui.vertical(|ui| {
-                    let size = egui::vec2(thumbnails::SIZE[0] as f32 / 2.0, thumbnails::SIZE[1] as f32 / 2.0);
+                    ui.set_width(cell);
                     let pic = match self.thumbnail(ui.ctx(), (i, k)) {
                         Some(t) => ui.add(egui::Image::new(&t).fit_to_exact_size(size).sense(egui::Sense::click())),
                         None => ui.allocate_response(size, egui::Sense::click()),
                     };
-                    let button = ui.button(format!("variant {} (seed {})", k + 1, card.seed)).on_hover_text(card.lines.join("\n"));
+                    let label = RichText::new(format!("variant {} (seed {})", k + 1, card.seed)).small();
+                    let button = ui.add(egui::Button::new(label).truncate()).on_hover_text(card.lines.join("\n"));
+                    for n in &card.numbers {
+                        ui.add(egui::Label::new(RichText::new(n).small().weak()).wrap());
+                    }
                     if pic.hovered() || button.hovered() {
                         self.hovered_variant = Some((i, k));
                     }
@@ -328,6 +338,9 @@ impl ChatPanel {
                         actions.push(ChatAction::Choose { message: i, choice: Choice::Variant(k) });
                     }
                 });
+                if k % 2 == 1 {
+                    ui.end_row();
+                }
             }
         });
     }
@@ -365,7 +378,9 @@ impl ChatPanel {
                 self.recall = Some(k);
             }
         }
-        ui.horizontal(|ui| {
+        // Wrapped: while busy the Cancel button is wider than Send, and a row that does not
+        // fit would widen the panel (and narrow the 3D view) for good.
+        ui.horizontal_wrapped(|ui| {
             ui.label(RichText::new("variants").small());
             for n in 1..=4 {
                 ui.selectable_value(&mut self.variants, n, format!("x{n}")).on_hover_text(format!("sample {n} result(s) per command and pick one"));
@@ -383,5 +398,46 @@ impl ChatPanel {
                 self.focus_next = true;
             }
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The chat panel as the app shows it (a resizable right panel, 300 px wide by default) with
+    /// `cards` variant cards; returns the panel's width on each of a few frames, the first
+    /// ones while a job runs (the Cancel button shows), the last ones after it.
+    fn panel_widths(cards: usize) -> Vec<f32> {
+        let card = |k: usize| Card {
+            seed: 1_000_000 + k as u64,
+            lines: vec![format!("added nightstand-{k} closely right of wardrobe-1 by the beside rule (moved 0.12 m from the model's proposal)")],
+            numbers: vec![format!("nightstand-{k}: 0.42 m right of wardrobe-1, facing it")],
+        };
+        let mut chat = ChatPanel::default();
+        // Enough earlier messages that the history scrolls, as it does after a few commands.
+        for k in 0..30 {
+            chat.push(Entry::User(format!("move the desk {k} cm back")));
+        }
+        chat.push(Entry::User("add a nightstand closely right of the wardrobe".into()));
+        let result = Entry::Result { lines: vec![format!("{cards} variants: hover to see one in 3D, click to keep it")], footer: "1.20 s · seed 1000000 · 4 variants".into(), choices: Vec::new(), cards: (0..cards).map(card).collect(), decided: false };
+        chat.push(result);
+        let mut h = egui_kittest::Harness::builder().with_size([1280.0, 800.0]).build_ui_state(
+            |ui, (chat, widths): &mut (ChatPanel, Vec<f32>)| {
+                let busy = widths.len() < 3;
+                let r = egui::Panel::right("chat").default_size(300.0).resizable(true).show(ui, |ui| chat.ui(ui, crate::scene::RoomType::Bedroom, busy));
+                widths.push(r.response.rect.width());
+            },
+            (chat, Vec::new()),
+        );
+        h.run_steps(6);
+        h.state().1.clone()
+    }
+
+    #[test]
+    fn four_variant_cards_fit_the_panel_without_widening_it() {
+        let plain = 300.0;
+        let with_cards = panel_widths(4);
+        assert!(with_cards.iter().all(|w| (w - plain).abs() < 0.5), "the panel is {plain} px without cards, {with_cards:?} with four");
     }
 }

@@ -23,9 +23,10 @@ pub enum Command {
     CommitPreview(String),
     CancelPreview,
     /// A scene made elsewhere (a chat edit) as one history node, with the chat lines that led
-    /// to it. `replacing`: first undo the current node when it carries this same label (a
-    /// conflict choice replaces the result it was offered for instead of stacking on it).
-    ApplyScene { scene: Scene, info: NodeInfo, chat: Vec<String>, select: Option<String>, replacing: bool },
+    /// to it. `supersedes`: the label of the result a conflict choice replaces; when that is
+    /// the current node, it is marked superseded and the choice becomes its sibling instead of
+    /// stacking on it.
+    ApplyScene { scene: Scene, info: NodeInfo, chat: Vec<String>, select: Option<String>, supersedes: Option<String> },
     Undo,
     Redo,
     /// Checks out a node of the history tree.

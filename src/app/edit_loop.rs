@@ -371,7 +371,7 @@ impl EditLoop {
         let i = self.chat.push(Entry::Result { lines, footer, choices, cards: cards.clone(), decided: false });
         if !cards.is_empty() {
             for (k, v) in variants.iter().enumerate() {
-                self.thumbnails.request((i, k), v.scene.clone(), catalog.clone());
+                self.thumbnails.request((i, k), v.scene.clone(), v.changed.iter().flatten().cloned().collect(), catalog.clone());
             }
         }
         let chat = self.chat.entries()[r.first_entry.min(i)..].iter().map(Entry::text).collect();
@@ -382,7 +382,7 @@ impl EditLoop {
         if applied {
             let v = &f.variants[0];
             let select = v.changed.iter().flatten().last().cloned();
-            tx.send(Command::ApplyScene { scene: v.scene.clone(), info: f.node(Some(v.seed)), chat: f.chat.clone(), select, replacing: false });
+            tx.send(Command::ApplyScene { scene: v.scene.clone(), info: f.node(Some(v.seed)), chat: f.chat.clone(), select, supersedes: None });
         }
         self.finished.insert(i, f);
         self.chat.focus();
@@ -407,8 +407,15 @@ impl EditLoop {
         if let Some(s) = scene {
             // The node this makes keeps the trace of the variant it came from.
             self.last_trace = trace;
+            let (mut info, mut chat) = (f.node(seed), f.chat.clone());
+            let result_label = info.label.clone();
+            if let Some(done) = chosen_outcome(choice, &f.ops, &f.source, &s) {
+                info.label = format!("{result_label} ; {done}");
+                chat.push(done.clone());
+                self.chat.push(Entry::Note(done));
+            }
             // Replaces the applied result (if it is still the current step) rather than stack on it.
-            tx.send(Command::ApplyScene { scene: s, info: f.node(seed), chat: f.chat.clone(), select: None, replacing: f.applied });
+            tx.send(Command::ApplyScene { scene: s, info, chat, select: None, supersedes: f.applied.then_some(result_label) });
         }
         // The variants not picked are dropped.
         if let (Choice::Variant(k), Some(f)) = (choice, self.finished.get_mut(&message))
@@ -445,12 +452,19 @@ fn offer_result(r: &Running, v: &Variant, current: bool) -> (Vec<String>, Vec<(C
 
 /// Several variants: nothing is applied; each is a card to pick (with its picture).
 fn offer_variants(variants: &[Variant], current: bool) -> (Vec<String>, Vec<(Choice, String)>, Vec<Card>) {
-    let cards = variants.iter().map(|v| Card { seed: v.seed, lines: v.reports.iter().map(|x| x.message.clone()).collect() }).collect();
+    let cards = variants.iter().map(|v| Card { seed: v.seed, lines: v.reports.iter().map(|x| x.message.clone()).collect(), numbers: key_numbers(v) }).collect();
     let mut lines = vec![format!("{} variants: hover to see one in 3D, click to keep it", variants.len())];
     if !current {
         lines.push("the room changed meanwhile: picking one applies it anyway".into());
     }
     (lines, Vec::new(), cards)
+}
+
+/// Where each piece the variant changed stands ("nightstand-3: 0.42 m right of wardrobe-1,
+/// facing it"), for its card.
+fn key_numbers(v: &Variant) -> Vec<String> {
+    let changed = v.changed.iter().flatten().filter_map(|id| v.scene.get(id));
+    changed.filter_map(|o| crate::scene::graph::placement_line(&v.scene, o).map(|l| format!("{}: {l}", o.id))).collect()
 }
 
 /// What an edit changed from `source` to `result`, carried over to `current` (a room that
@@ -500,6 +514,26 @@ fn moved_with_obstacle(source: &Scene, ops: &[EditOp], v: &Variant) -> Option<Sc
     let moved: Vec<&str> = report.obstacles.iter().map(String::as_str).chain(op.target()).collect();
     let all_free = moved.iter().all(|id| s.index_of(id).is_some_and(|i| is_free(&s, &s.objects[i], Some(i))));
     all_free.then_some(s)
+}
+
+/// What a conflict choice did, in words for its chat line and its history node's label:
+/// "stool-1 moved along", "applied exactly as asked: tv_stand-1 overlaps stool-1". `None` for
+/// the choices that only keep or pick a result as it was shown.
+fn chosen_outcome(choice: Choice, ops: &[EditOp], source: &Scene, result: &Scene) -> Option<String> {
+    match choice {
+        Choice::MoveObstacle => {
+            let target = ops.first().and_then(|op| op.target());
+            let moved: Vec<&str> = source.objects.iter().filter(|o| Some(o.id.as_str()) != target && result.get(&o.id).is_some_and(|r| r.position != o.position)).map(|o| o.id.as_str()).collect();
+            Some(format!("{} moved along", moved.join(", ")))
+        }
+        Choice::Exact => {
+            let hits = crate::scene::collision::collisions(result);
+            let pairs: Vec<String> = hits.iter().map(|&(a, b)| format!("{} overlaps {}", result.objects[a].id, result.objects[b].id)).collect();
+            Some(if pairs.is_empty() { "applied exactly as asked".into() } else { format!("applied exactly as asked: {}", pairs.join(", ")) })
+        }
+        Choice::ApplyStale => Some("applied onto the room as it is now".into()),
+        Choice::Keep | Choice::Variant(_) => None,
+    }
 }
 
 /// UI and 3D-view frame counters over the last second.

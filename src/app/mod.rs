@@ -341,9 +341,9 @@ impl EditRoomApp {
                 self.doc.cancel_preview();
                 None
             }
-            Command::ApplyScene { scene, info, chat, select, replacing } => match self.doc.room_for_a_node() {
+            Command::ApplyScene { scene, info, chat, select, supersedes } => match self.doc.room_for_a_node() {
                 Err(m) => Some(format!("cannot: {m}")),
-                Ok(()) => self.apply_scene(scene, info, chat, select, replacing),
+                Ok(()) => self.apply_scene(scene, info, chat, select, supersedes),
             },
             Command::Undo => self.doc.undo().map(|l| format!("undo {l}")),
             Command::Redo => self.doc.redo().map(|l| format!("redo {l}")),
@@ -363,10 +363,17 @@ impl EditRoomApp {
         }
     }
 
-    /// A chat result (or a choice of one) becomes a node; `replacing` takes the place of the
-    /// result applied before it when that is still the current step.
-    fn apply_scene(&mut self, scene: crate::scene::Scene, info: crate::project::NodeInfo, chat: Vec<String>, select: Option<String>, replacing: bool) -> Option<String> {
-        if replacing && self.doc.history().undo_label() == Some(info.label.as_str()) {
+    /// A chat result (or a choice of one) becomes a node; a choice takes the place of the
+    /// result it `supersedes` when that is still the current step: the result stays in the tree
+    /// as a sibling, named superseded, so the history shows which one the designer chose.
+    fn apply_scene(&mut self, scene: crate::scene::Scene, info: crate::project::NodeInfo, chat: Vec<String>, select: Option<String>, supersedes: Option<String>) -> Option<String> {
+        if let Some(old) = supersedes
+            && self.doc.history().undo_label() == Some(old.as_str())
+        {
+            let id = self.doc.history().current_id();
+            if self.doc.history().node(id).is_some_and(|n| n.name.is_none()) {
+                self.doc.rename(id, Some(format!("superseded by: {}", info.label)));
+            }
             self.doc.undo();
         }
         let (label, from_chat) = (info.label.clone(), info.origin == crate::project::Origin::Chat);

@@ -20,6 +20,8 @@ pub type Key = (usize, usize);
 struct Request {
     key: Key,
     scene: Scene,
+    /// What the edit changed (ids in `scene`), framed and outlined.
+    changed: Vec<String>,
     catalog: Arc<Catalog>,
 }
 
@@ -38,7 +40,7 @@ impl Thumbnailer {
             for r in rx {
                 let off = device.get_or_insert_with(|| Offscreen::new(1).map_err(|e| e.to_string()));
                 let result = match off {
-                    Ok(off) => render(off, &r.scene, &r.catalog),
+                    Ok(off) => render(off, &r.scene, &r.changed, &r.catalog),
                     Err(e) => Err(e.clone()),
                 };
                 if tx.send((r.key, result)).is_err() {
@@ -50,8 +52,8 @@ impl Thumbnailer {
         Thumbnailer { requests, done }
     }
 
-    pub fn request(&self, key: Key, scene: Scene, catalog: Arc<Catalog>) {
-        let _ = self.requests.send(Request { key, scene, catalog });
+    pub fn request(&self, key: Key, scene: Scene, changed: Vec<String>, catalog: Arc<Catalog>) {
+        let _ = self.requests.send(Request { key, scene, changed, catalog });
     }
 
     /// Pictures finished since the last call (never blocks).
@@ -60,14 +62,80 @@ impl Thumbnailer {
     }
 }
 
-/// The scene from straight above in category colours (cheap on a software rasterizer, and the
-/// colours tell the pieces apart at this size).
-pub fn render(off: &mut Offscreen, scene: &Scene, catalog: &Catalog) -> Result<egui::ColorImage, String> {
+/// The edited region from straight above in category colours (cheap on a software rasterizer,
+/// and the colours tell the pieces apart at this size), the first changed piece outlined with
+/// its front arrow: four variants that differ by one small piece then look different.
+pub fn render(off: &mut Offscreen, scene: &Scene, changed: &[String], catalog: &Catalog) -> Result<egui::ColorImage, String> {
     let [w, h] = SIZE;
+    let aspect = w as f32 / h as f32;
     let mut camera = OrbitCamera::default();
-    camera.set_preset(scene, ViewPreset::Top, w as f32 / h as f32);
+    match edited_region(scene, changed, aspect) {
+        Some((lo, hi)) => camera.frame_top(lo, hi, scene.room.height(), aspect),
+        None => camera.set_preset(scene, ViewPreset::Top, aspect),
+    }
     let mut input = FrameInput::new(scene.clone(), camera);
-    input.options = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: false, door_arcs: true, walkways: false };
+    input.selected = changed.first().cloned();
+    input.options = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: true, door_arcs: true, walkways: false };
     let img = off.render(&input, catalog, w, h).map_err(|e| e.to_string())?;
     Ok(egui::ColorImage::from_rgba_unmultiplied([w as usize, h as usize], img.as_raw()))
+}
+
+/// Metres of room shown around the changed pieces, and the smallest width framed.
+const MARGIN: f32 = 1.0;
+const MIN_WIDTH: f32 = 2.4;
+
+/// The floor rectangle (`[x, z]` corners) around the changed pieces with a metre of their
+/// surroundings, at least [`MIN_WIDTH`] wide at `aspect`, kept within the room; `None` when
+/// nothing named is in the scene.
+pub fn edited_region(scene: &Scene, changed: &[String], aspect: f32) -> Option<([f32; 2], [f32; 2])> {
+    let pieces: Vec<_> = changed.iter().filter_map(|id| scene.get(id)).collect();
+    if pieces.is_empty() {
+        return None;
+    }
+    let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
+    for o in pieces {
+        let r = (o.size[0].hypot(o.size[2])) / 2.0;
+        for (k, c) in [o.position[0], o.position[2]].into_iter().enumerate() {
+            lo[k] = lo[k].min(c - r - MARGIN);
+            hi[k] = hi[k].max(c + r + MARGIN);
+        }
+    }
+    let want = [MIN_WIDTH.max((hi[1] - lo[1]) * aspect), (MIN_WIDTH / aspect).max((hi[0] - lo[0]) / aspect)];
+    let (room_lo, room_hi) = room_bounds(scene);
+    for k in 0..2 {
+        let grow = (want[k] - (hi[k] - lo[k])).max(0.0) / 2.0;
+        lo[k] = (lo[k] - grow).max(room_lo[k]);
+        hi[k] = (hi[k] + grow).min(room_hi[k]);
+    }
+    Some((lo, hi))
+}
+
+/// The room's floor bounds with the walls' thickness around them.
+fn room_bounds(scene: &Scene) -> ([f32; 2], [f32; 2]) {
+    let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
+    for p in scene.room.floor_polygon() {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k] - 0.15);
+            hi[k] = hi[k].max(p[k] + 0.15);
+        }
+    }
+    (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_region_frames_the_changed_piece_within_the_room() {
+        let scene = crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap();
+        let aspect = SIZE[0] as f32 / SIZE[1] as f32;
+        assert_eq!(edited_region(&scene, &["no-such-piece".into()], aspect), None);
+        let desk = scene.get("desk-1").unwrap();
+        let (lo, hi) = edited_region(&scene, &["desk-1".into()], aspect).unwrap();
+        assert!(lo[0] < desk.position[0] && desk.position[0] < hi[0] && lo[1] < desk.position[2] && desk.position[2] < hi[1]);
+        let (room_lo, room_hi) = room_bounds(&scene);
+        assert!(lo[0] >= room_lo[0] && lo[1] >= room_lo[1] && hi[0] <= room_hi[0] && hi[1] <= room_hi[1], "inside the room");
+        assert!(hi[0] - lo[0] < room_hi[0] - room_lo[0] || hi[1] - lo[1] < room_hi[1] - room_lo[1], "smaller than the whole room");
+    }
 }

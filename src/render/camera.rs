@@ -151,15 +151,7 @@ impl OrbitCamera {
         // A narrower lens from above keeps the plan undistorted; the others see more.
         self.fov_y = if view == ViewPreset::Top { 30f32.to_radians() } else { 45f32.to_radians() };
         match view {
-            ViewPreset::Top => {
-                self.yaw = 0.0;
-                self.pitch = MAX_PITCH;
-                self.target = [cx, 0.0, cz];
-                // Fit the floor rectangle: x across the width, z along the height of the view.
-                let tv = (self.fov_y / 2.0).tan();
-                let th = tv * aspect.max(1e-3);
-                self.distance = ((hx / th).max(hz / tv) * 1.04 + h).clamp(MIN_DISTANCE, MAX_DISTANCE);
-            }
+            ViewPreset::Top => self.frame_top([lo[0] - 0.15, lo[1] - 0.15], [hi[0] + 0.15, hi[1] + 0.15], h, aspect),
             ViewPreset::Front => {
                 self.yaw = 0.0;
                 self.pitch = 18f32.to_radians();
@@ -175,6 +167,19 @@ impl OrbitCamera {
                 self.distance = self.fit_distance(r * 0.92, aspect);
             }
         }
+    }
+
+    /// Looks straight down on the floor rectangle `lo`–`hi` (`[x, z]`, metres) so that it fills
+    /// a view of aspect `aspect`, from above a room `height` tall: x across the view, z along it.
+    pub fn frame_top(&mut self, lo: [f32; 2], hi: [f32; 2], height: f32, aspect: f32) {
+        self.fov_y = 30f32.to_radians();
+        self.yaw = 0.0;
+        self.pitch = MAX_PITCH;
+        self.target = [(lo[0] + hi[0]) / 2.0, 0.0, (lo[1] + hi[1]) / 2.0];
+        let (hx, hz) = ((hi[0] - lo[0]) / 2.0, (hi[1] - lo[1]) / 2.0);
+        let tv = (self.fov_y / 2.0).tan();
+        let th = tv * aspect.max(1e-3);
+        self.distance = ((hx / th).max(hz / tv) * 1.04 + height).clamp(MIN_DISTANCE, MAX_DISTANCE);
     }
 
     /// Looks at an object from the current direction, close enough to fill most of the view.

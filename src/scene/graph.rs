@@ -165,6 +165,32 @@ fn close(r: Relation) -> Relation {
     }
 }
 
+/// Where `o` stands in the numbers a designer reads when choosing between variants:
+/// "0.42 m left of desk-1, facing it" (the gap between the footprints to the nearest other
+/// piece, the room-frame relation to it, and whether `o`'s front points at it within 30°; a
+/// lamp is a reference only for another lamp). `None` when `o` has no other piece within
+/// [`MAX_EDGE_DISTANCE`].
+pub fn placement_line(scene: &Scene, o: &Object) -> Option<String> {
+    let outline = o.footprint();
+    let gap = |b: &Object| super::collision::polygon_distance(&outline, &b.footprint());
+    let candidates = scene.objects.iter().filter(|b| b.id != o.id && (o.category.is_lamp() || !b.category.is_lamp()));
+    let near = candidates.min_by(|a, b| gap(a).total_cmp(&gap(b)))?;
+    let rel = relation(o, near)?;
+    if matches!(rel, Relation::Above | Relation::Below) {
+        let h = (o.position[1] - near.position[1]).abs() - (o.size[1] + near.size[1]) / 2.0;
+        return Some(format!("{:.2} m {} {}", h.max(0.0), rel.name(), near.id));
+    }
+    let (dx, dz) = (near.position[0] - o.position[0], near.position[2] - o.position[2]);
+    let d = dx.hypot(dz).max(1e-6);
+    let f = o.front_xz();
+    let facing = match (f[0] * dx + f[1] * dz) / d {
+        c if c >= 30f32.to_radians().cos() => ", facing it",
+        c if c <= -(30f32.to_radians().cos()) => ", its back to it",
+        _ => "",
+    };
+    Some(format!("{:.2} m {} {}{facing}", gap(near), rel.loose().name(), near.id))
+}
+
 /// One directed edge between object indices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Edge {
@@ -239,6 +265,25 @@ pub fn named_edges(scene: &Scene) -> Vec<NamedEdge> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_placement_line_names_distance_side_and_facing() {
+        use crate::scene::{Category, Object, Room, RoomType, Scene};
+        let piece = |id: &str, category, x: f32, z: f32, yaw: f32| Object { id: id.into(), category, description: String::new(), asset: None, position: [x, 0.4, z], size: [0.5, 0.8, 0.5], yaw };
+        let mut scene = Scene::new(Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 4.0));
+        scene.objects.push(piece("desk-1", Category::Desk, 0.0, 0.0, 0.0));
+        // A chair 0.42 m left (-x) of the desk, edge to edge (both 0.5 m wide), turned to face
+        // +x (yaw 90°: front [1, 0]); a pendant lamp nearer to it is no reference.
+        let chair = piece("chair-1", Category::DiningChair, -0.92, 0.0, 90.0);
+        scene.objects.push(Object { position: [-0.92, 2.4, 0.3], ..piece("pendant_lamp-1", Category::PendantLamp, 0.0, 0.0, 0.0) });
+        scene.objects.push(chair.clone());
+        assert_eq!(super::placement_line(&scene, &chair).as_deref(), Some("0.42 m left of desk-1, facing it"));
+        let turned = Object { yaw: -90.0, ..chair.clone() };
+        assert_eq!(super::placement_line(&scene, &turned).as_deref(), Some("0.42 m left of desk-1, its back to it"));
+        let far = Object { position: [0.0, 0.4, 3.5], ..chair };
+        assert_eq!(super::placement_line(&scene, &far).as_deref(), None, "nothing within 3 m");
+    }
+
+
     use super::*;
     use crate::scene::{Category, Object, Room, RoomType};
 
