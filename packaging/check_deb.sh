@@ -73,4 +73,49 @@ print(f"check_deb: desk-1 moved {dz:+.3f} m in z (back), the other {len(others)}
 PY
 "$BIN" render "$OUT/edited.room.json" --out "$OUT/edited.png" --width 640 --height 400 --bundled-only
 [ -s "$OUT/edited.png" ] || fail "render wrote no picture"
+# The pictures themselves: the room from above in category colours before and after the edit.
+# Only the desk moved, and it stands in the right half of the room (x 1.9 m of ±2.2 m), so
+# the pixels that differ must be there, and there must be some (it moved 0.2 m).
+for s in before:"$SCENES/bedroom.room.json" after:"$OUT/edited.room.json"; do
+  "$BIN" render "${s#*:}" --out "$OUT/top-${s%%:*}.png" --width 640 --height 400 --view top --style flat --msaa 1 --bundled-only
+done
+python3 - "$OUT/top-before.png" "$OUT/top-after.png" <<'PY' || fail "the rendered pictures do not show the desk moved"
+import struct, sys, zlib
+def rows(path):
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, idat, w, h, bpp = 8, b"", 0, 0, 4
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, colour = struct.unpack(">IIBB", body[:10])
+            bpp = {6: 4, 2: 3}[colour]
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw, out, prev = zlib.decompress(idat), [], bytearray(w * bpp)
+    stride = w * bpp
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+            p = {0: 0, 1: a, 2: b, 3: (a + b) // 2}.get(f)
+            if p is None:
+                q = a + b - c
+                pa, pb, pc = abs(q - a), abs(q - b), abs(q - c)
+                p = a if pa <= pb and pa <= pc else b if pb <= pc else c
+            line[i] = (line[i] + p) & 255
+        out.append([tuple(line[x * bpp:x * bpp + 3]) for x in range(w)])
+        prev = line
+    return w, h, out
+w, h, a = rows(sys.argv[1])
+_, _, b = rows(sys.argv[2])
+diff = [(x, y) for y in range(h) for x in range(w) if a[y][x] != b[y][x]]
+assert len(diff) > 200, f"only {len(diff)} pixels changed"
+left = min(x for x, _ in diff)
+assert left > w // 2, f"pixels changed at x = {left} of {w}, left of the desk's half"
+print(f"check_deb: {len(diff)} pixels changed, all in x {left}..{max(x for x, _ in diff)} of {w} (the desk's side)")
+PY
 log "PASS"

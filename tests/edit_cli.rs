@@ -92,6 +92,10 @@ fn train_resume_then_edit() {
             let (x1, z1) = (e["position"][0].as_f64().unwrap(), e["position"][2].as_f64().unwrap());
             assert!(x1 - x0 <= -0.05 && x1 - x0 >= -0.52, "moved left by up to 0.5 m: {x0} -> {x1}");
             assert!((z1 - z0).abs() < 1e-4, "and only left: {z0} -> {z1}");
+            // The chair stands left of the desk: it stops short of it. Both are turned a
+            // quarter (yaw ±90°), so their x extents are their depths: the desk's left edge
+            // (x1 − 0.30) stays right of the chair's right edge (1.002 + 0.2475).
+            assert!(x1 - 0.30 >= 1.002 + 0.2475 - 1e-3, "the desk at x {x1} runs into the chair");
         } else {
             assert_eq!(&e, o, "{id} must be untouched");
         }
@@ -103,6 +107,15 @@ fn train_resume_then_edit() {
     let out2 = dir.path().join("b.room.json");
     ok(&editroom(&args(&out2).iter().map(String::as_str).collect::<Vec<_>>()));
     assert_eq!(std::fs::read(&out1).unwrap(), std::fs::read(&out2).unwrap());
+
+    // A free move is exact: 30 cm to the front (+z), with nothing in the way, puts the desk at
+    // z 0.85 + 0.30 = 1.15 to the centimetre, x, y, size and yaw as they were.
+    let free = dir.path().join("free.room.json");
+    ok(&editroom(&["edit", "--scene", scene, "--command", "move the desk 30 cm to the front", "--out", free.to_str().unwrap(), "--models", m]));
+    let desk = by_id(&read_json(&free), "desk-1").unwrap();
+    let p: Vec<f64> = desk["position"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert!((p[0] - 1.9).abs() <= 0.01 && (p[1] - 0.376).abs() <= 0.01 && (p[2] - 1.15).abs() <= 0.01, "desk at {p:?}, not [1.9, 0.376, 1.15]");
+    assert_eq!((&desk["size"], desk["yaw"].as_f64()), (&serde_json::json!([1.2, 0.752, 0.6]), Some(-90.0)));
 
     // A command goes through the planner; remove takes exactly the named object away.
     let out3 = dir.path().join("c.room.json");

@@ -260,3 +260,22 @@ fn a_prefix_bound_to_no_namespace_is_still_not_the_attribute() {
     assert_eq!(p.x, 1.0, "Sweet Home 3D's x is the unprefixed one");
     assert_eq!(&xml[p.values["x"].clone()], "1");
 }
+
+#[test]
+fn a_home_xml_over_64_mb_is_refused_by_its_own_limit() {
+    // 65 MiB of Home.xml, stored (no compression, so no zip-bomb ratio) and under the 128 MiB
+    // entry cap: only the 64 MiB Home.xml limit can refuse it, before a byte is parsed.
+    let dir = tempfile::tempdir().unwrap();
+    let head = b"<?xml version='1.0'?><home><!-- ";
+    let mut xml = Vec::with_capacity(65 << 20);
+    xml.extend_from_slice(head);
+    xml.resize((65 << 20) - 10, b'x');
+    xml.extend_from_slice(b" --></home>");
+    let path = dir.path().join("big.sh3d");
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+    z.start_file("Home.xml", zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored).large_file(false)).unwrap();
+    z.write_all(&xml).unwrap();
+    z.finish().unwrap();
+    let e = open_err(&path);
+    assert!(e.contains("big.sh3d!Home.xml is 68157441 bytes, over the 67108864-byte limit"), "{e}");
+}
