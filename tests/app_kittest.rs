@@ -558,6 +558,9 @@ fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
         assert!(line.starts_with("nightstand-") && line.contains(" m ") && line.contains(" of "), "{line}");
         assert!(h.query_all_by_label_contains(line).next().is_some(), "the card shows {line}");
     }
+    if let Some(dir) = std::env::var_os("EDITROOM_TEST_SHOTS") {
+        h.render().unwrap().save(std::path::Path::new(&dir).join("app-variants.png")).unwrap();
+    }
     // Hovering a card shows that variant in the 3D view.
     let card = h.get_by_label_contains("variant 2 (seed");
     card.hover();
