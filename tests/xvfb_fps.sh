@@ -55,6 +55,9 @@ session() {
     run "$WORK/first" >"$WORK/first_s"
     xdotool key ctrl+z; sleep 1
     run "$WORK/second" >"$WORK/app_s"
+    # The time the worker itself took for that run, from the result footer ("(1.20 s · seed 7)").
+    status
+    [[ $STATUS =~ \(([0-9.]+)\ s\ ·\ seed[^\(]*$ ]] && echo "${BASH_REMATCH[1]}" >"$WORK/worker_s" || echo "-" >"$WORK/worker_s"
   fi
   '
 }
@@ -66,5 +69,5 @@ START=$EPOCHREALTIME
 CLI_S=$(awk "BEGIN { printf \"%.2f\", $EPOCHREALTIME - $START }")
 echo "continuous repaint, idle: UI fps median $(cut -d" " -f1 "$WORK/idle" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/idle" | median) ($(wc -l <"$WORK/idle") samples)"
 echo "continuous repaint, denoising: UI fps median $(cut -d" " -f1 "$WORK/run" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/run" | median) ($(wc -l <"$WORK/run") samples)"
-echo "\"$COMMAND\": app $(<"$WORK/app_s") s with the models loaded (first run: $(<"$WORK/first_s") s); command line $CLI_S s including loading them"
+echo "\"$COMMAND\": app $(<"$WORK/app_s") s with the models loaded (the worker's own time $(<"$WORK/worker_s") s; first run: $(<"$WORK/first_s") s); command line $CLI_S s including loading them"
 [ -s "$WORK/idle" ] && [ -s "$WORK/run" ] || { tail -5 "$WORK"/app-*.log >&2; exit 1; }
