@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The glTF export checked by the Khronos glTF validator (npm package gltf-validator): the
 # three demo rooms and an L-shaped hand-made room, each exported with `editroom export
-# --format glb`, must have no errors (warnings and infos are printed).
+# --format glb`, must have no errors and no warnings (infos and hints are printed), and hold
+# one mesh node per object, door and window of the scene by id, besides the floor and walls.
 #
 #   tests/gltf_validate.sh [path/to/editroom]      (default: target/debug/editroom)
 # The validator is installed once into $EDITROOM_NPM_CACHE (default ~/.cache/editroom-npm).
@@ -25,7 +26,7 @@ for room in "$ROOT/assets/scenes/bedroom.room.json" "$ROOT/assets/scenes/living_
   out="$WORK/$(basename "$room" .room.json).glb"
   "$BIN" export "$room" --format glb --out "$out" > "$WORK/export.txt"
   head -1 "$WORK/export.txt"
-  files+=("$out")
+  files+=("$out=$room")
 done
 NODE_PATH="$NPM_CACHE/node_modules" node "$ROOT/tests/gltf/validate.js" "${files[@]}"
 echo "gltf_validate: ok"
