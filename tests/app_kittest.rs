@@ -259,6 +259,7 @@ fn a_chat_command_edits_the_room_and_undo_brings_it_back() {
     // A free move needs no model: the timeline holds one exact step, no replayed denoising;
     // the view is back on the real room.
     assert_eq!(h.state().edits().timeline.len(), 1, "an exact move is one step");
+    assert!(text.contains("· exact)"), "the chat says it ran exactly: {text}");
     assert!(h.state().view().overlay().is_none());
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
@@ -389,6 +390,49 @@ fn the_keys_the_user_guide_lists_do_what_it_says() {
     assert!(copy.id.starts_with("double_bed-") && copy.id != "double_bed-1" && copy.category == editroom::scene::Category::DoubleBed, "{copy:?}");
 }
 
+/// Asks the window to close, as the window manager's close button does.
+fn request_close(h: &mut Harness<'_, EditRoomApp>) {
+    h.input_mut().viewports.entry(egui::ViewportId::ROOT).or_default().events.push(egui::ViewportEvent::Close);
+    h.run_steps(2);
+}
+
+/// Whether the last frame told the window to close.
+fn closing(h: &Harness<'_, EditRoomApp>) -> bool {
+    h.output().viewport_output.get(&egui::ViewportId::ROOT).is_some_and(|v| v.commands.iter().any(|c| matches!(c, egui::ViewportCommand::Close)))
+}
+
+#[test]
+fn a_node_is_starred_and_closing_with_unsaved_changes_asks_first() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    // A change: delete the stool (one history node, the document dirty).
+    let stool = target(&h, "stool-1");
+    click(&mut h, stool, Modifiers::NONE);
+    h.key_press(Key::Delete);
+    h.run_steps(2);
+    assert!(h.state().doc().dirty());
+    // The History tab stars the node.
+    h.get_by_label("History").click();
+    h.run_steps(2);
+    let node = h.state().doc().history().current_id();
+    assert!(!h.state().doc().history().node(node).unwrap().starred);
+    h.get_all_by_label(".").last().expect("a star button per node").click();
+    h.run_steps(2);
+    assert!(h.state().doc().history().node(node).unwrap().starred, "the current node is starred");
+    // Closing asks; Cancel keeps the window and the change.
+    request_close(&mut h);
+    assert!(h.query_by_label("Unsaved changes").is_some(), "the close asks first");
+    assert!(!closing(&h));
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(h.query_by_label("Unsaved changes").is_none() && !closing(&h) && h.state().doc().dirty());
+    // Discard closes.
+    request_close(&mut h);
+    h.get_by_label("Discard").click();
+    h.run_steps(1);
+    assert!(closing(&h), "Discard closes the window");
+}
+
 #[test]
 fn scrubbing_the_finished_edit_redraws_a_denoising_step() {
     use egui_kittest::kittest::Queryable;
@@ -397,6 +441,7 @@ fn scrubbing_the_finished_edit_redraws_a_denoising_step() {
     wait_for_job(&mut h);
     let n = h.state().edits().timeline.len();
     assert!(n >= 20, "{n} steps recorded");
+    assert!(chat_text(&h).contains("· denoised)"), "the chat says the models ran: {}", chat_text(&h));
     assert!(h.state().view().overlay().is_none(), "real meshes once the edit is done");
     // Back to the first step, then forward into the layout stage.
     h.get_by_label("|<").click();
@@ -876,6 +921,29 @@ fn drag(h: &mut Harness<'_, EditRoomApp>, from: Pos2, by: egui::Vec2) {
     }
     h.event(Event::PointerButton { pos: from + by, button: PointerButton::Primary, pressed: false, modifiers: Modifiers::NONE });
     h.run_steps(2);
+}
+
+#[test]
+fn shift_drag_turns_and_ctrl_drag_scales_the_piece_under_the_pointer() {
+    let mut h = harness();
+    for (mods, turn) in [(Modifiers::SHIFT, true), (Modifiers::COMMAND, false)] {
+        let before = h.state().doc().scene().get("desk-1").unwrap().clone();
+        let steps = h.state().doc().history().len();
+        let at = target(&h, "desk-1");
+        h.event(Event::ModifiersChanged(mods));
+        drag(&mut h, at + egui::vec2(8.0, 0.0), egui::vec2(-30.0, 50.0));
+        h.event(Event::ModifiersChanged(Modifiers::NONE));
+        h.run_steps(1);
+        let after = h.state().doc().scene().get("desk-1").unwrap().clone();
+        let (x, z) = (after.position[0] - before.position[0], after.position[2] - before.position[2]);
+        assert!(x.abs() < 1e-4 && z.abs() < 1e-4, "{mods:?}-drag keeps the desk where it stands: moved {x}, {z}");
+        if turn {
+            assert!((after.yaw - before.yaw).abs() > 1.0 && after.size == before.size, "Shift+drag turns: {} -> {}", before.yaw, after.yaw);
+        } else {
+            assert!(after.size != before.size && after.yaw == before.yaw, "Ctrl+drag scales: {:?} -> {:?}", before.size, after.size);
+        }
+        assert_eq!(h.state().doc().history().len(), steps + 1, "one undo step");
+    }
 }
 
 fn door(h: &Harness<'_, EditRoomApp>) -> editroom::scene::Opening {

@@ -366,7 +366,7 @@ impl EditLoop {
         let Some(first) = variants.first() else { return };
         self.timeline.finish(first.trace.clone());
         let current = revision == doc.revision() && !doc.previewing();
-        let footer = format!("{:.2} s · seed {}{}", ms / 1e3, first.seed, if variants.len() > 1 { format!(" · {} variants", variants.len()) } else { String::new() });
+        let footer = format!("{:.2} s · seed {}{}{}", ms / 1e3, first.seed, if variants.len() > 1 { format!(" · {} variants", variants.len()) } else { String::new() }, how_ran(&first.trace));
         let (lines, choices, cards) = if variants.len() > 1 { offer_variants(&variants, current) } else { offer_result(&r, first, current) };
         let i = self.chat.push(Entry::Result { lines, footer, choices, cards: cards.clone(), decided: false });
         if !cards.is_empty() {
@@ -514,6 +514,26 @@ fn moved_with_obstacle(source: &Scene, ops: &[EditOp], v: &Variant) -> Option<Sc
     let moved: Vec<&str> = report.obstacles.iter().map(String::as_str).chain(op.target()).collect();
     let all_free = moved.iter().all(|id| s.index_of(id).is_some_and(|i| is_free(&s, &s.objects[i], Some(i))));
     all_free.then_some(s)
+}
+
+/// Which ops were applied exactly and which the models denoised, for the result's footer:
+/// " · exact" when every op was, " · denoised" when none was, else " · op 1, 3 exact; op 2
+/// denoised" (from the trace: an exact op leaves one "exact" step).
+fn how_ran(trace: &[(usize, crate::model::editor::TraceStep)]) -> String {
+    let mut ops: Vec<(usize, bool)> = Vec::new();
+    for (op, step) in trace {
+        match ops.iter_mut().find(|(o, _)| o == op) {
+            Some((_, exact)) => *exact &= step.stage == "exact",
+            None => ops.push((*op, step.stage == "exact")),
+        }
+    }
+    let list = |exact: bool| ops.iter().filter(|(_, e)| *e == exact).map(|(o, _)| (o + 1).to_string()).collect::<Vec<_>>();
+    match (list(true), list(false)) {
+        (e, d) if e.is_empty() && d.is_empty() => String::new(),
+        (_, d) if d.is_empty() => " · exact".into(),
+        (e, _) if e.is_empty() => " · denoised".into(),
+        (e, d) => format!(" · op {} exact; op {} denoised", e.join(", "), d.join(", ")),
+    }
 }
 
 /// What a conflict choice did, in words for its chat line and its history node's label:
