@@ -16,6 +16,7 @@ WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 export EDITROOM_STATUS_FILE="$WORK/status.json" EDITROOM_CONFIG_DIR="$WORK/config" EDITROOM_DATA_DIR="$WORK/data" EDITROOM_FURNITURE_DIR="$WORK/none"
 export WGPU_BACKEND=vulkan XDG_RUNTIME_DIR="$WORK/xdg" BIN WORK SCENE="$ROOT/assets/scenes/bedroom.room.json"
+export FIVE="move the desk 10 cm back, move the stool 10 cm right, rotate the chair 30 degrees, make the tv stand 5% smaller and move nightstand-1 10 cm left"
 export COMMAND="add a stool in front of the desk, add a nightstand left of the bed and add a pendant lamp above the bed"
 mkdir -p -m 700 "$XDG_RUNTIME_DIR"
 export XVFB_LIB="$ROOT/tests/xvfb_lib.sh" COMMAND
@@ -46,6 +47,20 @@ session() {
     done
     awk "BEGIN { printf \"%.2f\", $(now) - $start }"
   }
+  # Runs command $1, which is quick, and prints the seconds from Return until its result is in
+  # the chat (one more result footer), polling 20 times a second.
+  quick() {
+    footers() { local rest=${STATUS//" s · seed"/}; echo $(( ${#STATUS} - ${#rest} )); }
+    status; local before; before=$(footers)
+    xdotool key ctrl+l sleep 0.3 type --delay 10 "$1"
+    xdotool key Return
+    local start; start=$(now)
+    for _ in $(seq 1 600); do
+      sleep 0.05; status
+      [ "$(footers)" != "$before" ] && [ "$(state)" = idle ] && break
+    done
+    awk "BEGIN { printf \"%.2f\", $(now) - $start }"
+  }
   sleep 3
   if [ "$PHASE" = fps ]; then
     : >"$WORK/idle"
@@ -58,6 +73,8 @@ session() {
     # The time the worker itself took for that run, from the result footer ("(1.20 s · seed 7)").
     status
     [[ $STATUS =~ \(([0-9.]+)\ s\ ·\ seed[^\(]*$ ]] && echo "${BASH_REMATCH[1]}" >"$WORK/worker_s" || echo "-" >"$WORK/worker_s"
+    xdotool key ctrl+z; sleep 1
+    quick "$FIVE" >"$WORK/five_s"
   fi
   '
 }
@@ -70,4 +87,5 @@ CLI_S=$(awk "BEGIN { printf \"%.2f\", $EPOCHREALTIME - $START }")
 echo "continuous repaint, idle: UI fps median $(cut -d" " -f1 "$WORK/idle" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/idle" | median) ($(wc -l <"$WORK/idle") samples)"
 echo "continuous repaint, denoising: UI fps median $(cut -d" " -f1 "$WORK/run" | median), 3D-view fps median $(cut -d" " -f2 "$WORK/run" | median) ($(wc -l <"$WORK/run") samples)"
 echo "\"$COMMAND\": app $(<"$WORK/app_s") s with the models loaded (the worker's own time $(<"$WORK/worker_s") s; first run: $(<"$WORK/first_s") s); command line $CLI_S s including loading them"
+echo "five numeric ops (\"$FIVE\"): app $(<"$WORK/five_s") s from Return until the result is in the chat"
 [ -s "$WORK/idle" ] && [ -s "$WORK/run" ] || { tail -5 "$WORK"/app-*.log >&2; exit 1; }
