@@ -7,12 +7,13 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use editroom::eval::metrics::{changed_object, within_tolerance};
+mod common;
+use common::geometry;
+
+use editroom::eval::metrics::changed_object;
 use editroom::eval::splits;
 use editroom::model::bundle::{models_dir, Models};
 use editroom::model::editor::EditOptions;
-use editroom::ops::conflict::is_free;
-use editroom::ops::place::relation_holds;
 use editroom::ops::{EditOp, OpKind};
 use editroom::scene::{Category, RoomType, Scene};
 
@@ -38,9 +39,11 @@ fn numeric_ops_on_hand_made_rooms_are_within_tolerance() {
         // Every third op (a dozen per room type) keeps the test short in debug builds.
         for p in pairs.iter().filter(|p| matches!(p.op.kind(), OpKind::Translate | OpKind::Rotate | OpKind::Scale)).step_by(3).take(12) {
             let out = edit(&mut models, &p.source, &p.op);
-            let want = p.target.get(p.op.target().unwrap()).unwrap();
+            // The expected box from the op's definition, not from the code's own `ops::apply`.
+            let want = geometry::expected_box(&p.source, &p.op).unwrap();
             let got = changed_object(&p.source, &p.op, &out.scene).unwrap();
-            assert!(within_tolerance(got, want), "{}: {:?}\nwant {want:?}\ngot  {got:?}", p.id, p.op);
+            assert!(geometry::alike(got, &want), "{}: {:?}\nwant {want:?}\ngot  {got:?}", p.id, p.op);
+            assert!(geometry::stands_free(&out.scene, got), "{}: {} collides or is outside", p.id, got.id);
             assert!(out.valid && out.report.feasible && out.report.obstacles.is_empty(), "{}: {}", p.id, out.report.message);
             for o in p.source.objects.iter().filter(|o| o.id != want.id) {
                 assert_eq!(out.scene.get(&o.id), Some(o), "{}: {} moved", p.id, o.id);
@@ -63,12 +66,11 @@ fn adds_on_hand_made_rooms_hold_their_relation_at_a_real_size() {
             assert_eq!(new.category, *category);
             assert!(editroom::data::sizes::plausible_size(new.category, new.size), "{}: {:?}", p.id, new.size);
             assert_eq!(&new.description, description);
-            let i = out.scene.index_of(&new.id).unwrap();
-            assert!(is_free(&out.scene, new, Some(i)), "{}: the new {} collides or is outside", p.id, new.id);
+            assert!(geometry::stands_free(&out.scene, new), "{}: the new {} collides or is outside", p.id, new.id);
             // Every add passes the judge: nothing blocked, every piece still reachable.
             assert!(out.valid && editroom::layout::judge(&out.scene).is_usable() || !editroom::layout::judge(&p.source).is_usable(), "{}: {}", p.id, out.report.message);
             n += 1;
-            if relation_holds(new, out.scene.get(reference).unwrap(), *relation) {
+            if geometry::relation(new, out.scene.get(reference).unwrap()) == Some(relation.name()) {
                 held += 1;
             } else {
                 // Only where no free spot that keeps every way open meets it, and then said so.
@@ -133,7 +135,8 @@ fn the_issue_examples() {
         let s = editroom::data::sizes::sizes_of(Category::Stool).unwrap();
         assert!(stool.size[0] <= s.p95[0] && stool.size[1] <= s.p95[1], "a real stool, not {:?}", stool.size);
         assert!(out.valid, "{}", out.report.message);
-        assert!(relation_holds(stool, out.scene.get(&reference).unwrap(), relation), "{:?} {relation:?} {reference}", stool.position);
+        assert_eq!(geometry::relation(stool, out.scene.get(&reference).unwrap()), Some(relation.name()), "{:?} {reference}", stool.position);
+        assert!(geometry::stands_free(&out.scene, stool), "the stool collides or is outside: {stool:?}");
     }
     // A replacement keeps the spot and takes the real size of the described piece.
     let bedroom = bundled("bedroom");
@@ -149,7 +152,9 @@ fn the_issue_examples() {
     let at_old_spot_free = {
         let mut o = new.clone();
         o.position = [old.position[0], new.size[1] / 2.0, old.position[2]];
-        is_free(&bedroom, &o, bedroom.index_of("desk-1"))
+        let mut without = bedroom.clone();
+        without.objects.retain(|x| x.id != "desk-1");
+        geometry::stands_free(&without, &o)
     };
     assert!(if at_old_spot_free { moved < 1e-6 } else { moved <= 1.5 }, "moved {moved} m");
 }
@@ -200,4 +205,24 @@ fn a_blocked_move_stops_short_names_the_obstacle_and_an_impossible_one_exits_3()
     assert!(r["ops"][0]["obstacles"].as_array().unwrap().contains(&serde_json::json!("wall")));
     let o = run("move the left nightstand 1 m back", &["--allow-collisions"]);
     assert!(o.status.success() && out.exists(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// The oracle itself, on boxes placed by hand (docs/FORMATS.md's rules): touching is not
+/// colliding, 2 mm of overlap is; a box turned 45° reaches further; the relation's sides and
+/// "closely" band.
+#[test]
+fn the_independent_geometry_follows_the_documented_rules() {
+    use editroom::scene::Object;
+    let boxed = |id: &str, x: f32, z: f32, yaw: f32| Object { id: id.into(), category: Category::Cabinet, description: String::new(), asset: None, position: [x, 0.5, z], size: [1.0, 1.0, 1.0], yaw };
+    let a = boxed("a", 0.0, 0.0, 0.0);
+    assert!(!geometry::collide(&a, &boxed("b", 1.0, 0.0, 0.0)), "touching");
+    assert!(geometry::collide(&a, &boxed("b", 0.998, 0.0, 0.0)), "2 mm of overlap");
+    // Turned 45°, a unit box reaches √2/2 ≈ 0.707 m from its centre along x.
+    assert!(geometry::collide(&a, &boxed("b", 1.15, 0.0, 45.0)) && !geometry::collide(&a, &boxed("b", 1.25, 0.0, 45.0)));
+    assert_eq!(geometry::relation(&boxed("b", -1.5, 0.0, 0.0), &a), Some("left of"));
+    assert_eq!(geometry::relation(&boxed("b", -0.9, 0.3, 0.0), &a), Some("closely left of"));
+    assert_eq!(geometry::relation(&boxed("b", 0.0, 2.0, 0.0), &a), Some("in front of"));
+    assert_eq!(geometry::relation(&boxed("b", 0.0, -3.5, 0.0), &a), None);
+    let turned = geometry::expected_box(&Scene { objects: vec![a.clone()], ..bundled("bedroom") }, &EditOp::Rotate { target: "a".into(), angle: 90.0 }).unwrap();
+    assert!(geometry::alike(&turned, &Object { yaw: -270.0, ..a.clone() }) && !geometry::alike(&turned, &a));
 }
