@@ -946,6 +946,35 @@ fn shift_drag_turns_and_ctrl_drag_scales_the_piece_under_the_pointer() {
     }
 }
 
+#[test]
+fn a_value_typed_into_the_inspector_is_one_undo_step() {
+    use egui_kittest::kittest::{By, Queryable};
+    let mut h = harness();
+    let desk = target(&h, "desk-1");
+    click(&mut h, desk, Modifiers::NONE);
+    assert_eq!(h.state().view().selection(), Some("desk-1"));
+    let before = h.state().doc().scene().clone();
+    let was = before.get("desk-1").unwrap().clone();
+    let steps = h.state().doc().history().len();
+    // The desk stands at yaw −90° and is 1.2 m wide: the inspector's yaw and width fields.
+    let field = |v: f64| By::new().role(egui::accesskit::Role::SpinButton).predicate(move |n| n.numeric_value().is_some_and(|x| (x - v).abs() < 1e-4));
+    h.get(field(-90.0)).set_value_accesskit(-45.0);
+    h.run_steps(2);
+    let now = h.state().doc().scene().get("desk-1").unwrap().clone();
+    assert_eq!((now.yaw, now.position, now.size), (-45.0, was.position, was.size), "the yaw typed, nothing else");
+    assert_eq!(h.state().doc().history().len(), steps + 1);
+    h.get(field(1.2)).set_value_accesskit(1.0);
+    h.run_steps(2);
+    let now = h.state().doc().scene().get("desk-1").unwrap().clone();
+    assert!((now.size[0] - 1.0).abs() < 1e-6 && now.size[1] == was.size[1] && now.size[2] == was.size[2], "{:?}", now.size);
+    assert_eq!(h.state().doc().history().len(), steps + 2, "each typed value is one step");
+    for _ in 0..2 {
+        h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+        h.run_steps(2);
+    }
+    assert_eq!(h.state().doc().scene(), &before);
+}
+
 fn door(h: &Harness<'_, EditRoomApp>) -> editroom::scene::Opening {
     h.state().doc().scene().room.opening("door-1").expect("the bedroom has door-1").clone()
 }
