@@ -90,5 +90,32 @@ assert str(desk) == sys.argv[2].replace("(", "[").replace(")", "]"), (desk, sys.
 assert d["dirty"], "restored work is unsaved"
 PY
   log "--recover restored 4 nodes, the current one with the moved desk and without the stool and the wardrobe"
+
+  # During a long drag the recovery file is written again (every 30 s while a preview is shown
+  # and the pointer moves), so a crash mid-drag loses at most that much.
+  OWN="$EDITROOM_DATA_DIR/recovery/recovery-$APP.editroom"
+  wait_for 30 "\"double_bed-1\": \""
+  window
+  xdotool windowfocus "$WID" 2>/dev/null || true
+  read -r X Y < <(target_of double_bed-1)
+  T0=$(date +%s)
+  xdotool mousemove --window "$WID" "$X" "$Y" mousedown 1
+  for k in $(seq 1 33); do xdotool mousemove --window "$WID" "$((X + 10 + k % 2))" "$Y"; sleep 1; done
+  WRITTEN=$(stat -c %Y "$OWN" 2>/dev/null || echo 0)
+  xdotool mouseup 1
+  [ "$WRITTEN" -ge $((T0 + 25)) ] || { log "not written during a 33 s drag begun at $T0 (mtime $WRITTEN)"; ls -l --time-style=+%s "$EDITROOM_DATA_DIR/recovery" >&2; exit 1; }
+  log "the recovery file was written $((WRITTEN - T0)) s into a 33 s drag"
+
+  # A clean quit (Ctrl+Q, the changes discarded in the question) removes it.
+  xdotool key ctrl+q
+  wait_for 30 "\"Discard\": \""
+  read -r X Y < <(grep -o "\"Discard\": \"[0-9-]* [0-9-]*\"" "$EDITROOM_STATUS_FILE" | sed -E "s/.*: \"([0-9-]+) ([0-9-]+)\"/\1 \2/")
+  xdotool mousemove --window "$WID" "$X" "$Y"; sleep 0.3; xdotool click 1
+  # Running, not a zombie waiting to be reaped.
+  alive() { local st; st=$(ps -o stat= -p "$APP" 2>/dev/null || true); [ -n "$st" ] && [[ $st != Z* ]]; }
+  for _ in $(seq 1 100); do alive || break; sleep 0.2; done
+  if alive; then log "Discard did not quit"; exit 1; fi
+  [ ! -e "$OWN" ] || { log "a clean quit left its recovery file $OWN"; exit 1; }
+  log "Ctrl+Q, Discard: the app quit and removed its recovery file"
   log "PASS"
 '

@@ -170,21 +170,27 @@ impl EditRoomApp {
     }
 
     pub(super) fn confirm_dialog(&mut self, ctx: &egui::Context) {
+        self.dialog_buttons.clear();
         let Some(after) = self.confirm.clone() else { return };
         let mut choice = None;
+        let mut buttons = Vec::new();
         egui::Modal::new(egui::Id::unique("unsaved")).show(ctx, |ui| {
             ui.heading("Unsaved changes");
             ui.label(format!("Save the changes to {} first?", self.doc.file_label()));
             ui.horizontal(|ui| {
                 for (k, label) in ["Save", "Discard", "Cancel"].into_iter().enumerate() {
-                    if ui.button(label).clicked() {
+                    let r = ui.button(label);
+                    buttons.push((label.to_string(), r.rect.center()));
+                    if r.clicked() {
                         choice = Some(k);
                     }
                 }
             });
         });
+        self.dialog_buttons = buttons;
         let Some(c) = choice else { return };
         self.confirm = None;
+        self.dialog_buttons.clear();
         let proceed = match c {
             0 => self.save(false),
             1 => true,

@@ -44,7 +44,7 @@ fn file_menu(ui: &mut egui::Ui, recent: &[PathBuf], tx: &CommandSender) {
         }
     });
     ui.separator();
-    item(ui, "Quit", Command::Quit);
+    item(ui, "Quit  (Ctrl+Q)", Command::Quit);
 }
 
 fn edit_menu(ui: &mut egui::Ui, doc: &Document, view: &ViewState, tx: &CommandSender) {

@@ -70,6 +70,9 @@ pub struct EditRoomApp {
     status_line: String,
     recent: recent::RecentFiles,
     confirm: Option<AfterConfirm>,
+    /// The unsaved-changes question's buttons as drawn last frame (label, centre in points),
+    /// for the status file.
+    dialog_buttons: Vec<(String, egui::Pos2)>,
     allow_close: bool,
     viewport: viewport::Viewport,
     inspector: inspector::Inspector,
@@ -167,6 +170,7 @@ impl EditRoomApp {
             status_line: String::new(),
             recent: recent::RecentFiles::load(),
             confirm: None,
+            dialog_buttons: Vec::new(),
             allow_close: false,
             viewport: viewport::Viewport::default(),
             inspector: inspector::Inspector::default(),
@@ -401,6 +405,7 @@ impl EditRoomApp {
             (shift_cmd, Key::S, Some(Command::Save { ask: true })),
             (cmd, Key::S, Some(Command::Save { ask: false })),
             (cmd, Key::O, Some(Command::Open(None))),
+            (cmd, Key::Q, Some(Command::Quit)),
             (cmd, Key::D, selection.clone().map(|id| Command::Edit(Edit::Duplicate { id }))),
         ];
         for (m, k, c) in chords {
@@ -505,6 +510,7 @@ impl EditRoomApp {
         let (state, stage, step, total) = self.edits.job_state();
         let focus = ctx.memory(|m| m.focused()).map(|id| if id == egui::Id::unique(chat::INPUT_ID) { "chat".to_string() } else { format!("{id:?}") });
         let chat = self.edits.chat.entries().iter().rev().take(12).rev().map(|e| e.text()).collect();
+        let ppp = ctx.pixels_per_point();
         status::LiveStatus {
             scene: crate::scene::io::to_value(self.doc.scene()),
             job: status::JobStatus { state: state.into(), stage: stage.into(), step, total },
@@ -515,6 +521,7 @@ impl EditRoomApp {
             view_fps: self.fps.view_fps(),
             ui_ms: self.frame_ms.round() as u32,
             focus,
+            dialog: self.dialog_buttons.iter().map(|(label, p)| (label.clone(), format!("{} {}", (p.x * ppp).round() as i64, (p.y * ppp).round() as i64))).collect(),
         }
     }
 

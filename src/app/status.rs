@@ -95,6 +95,9 @@ pub struct LiveStatus {
     pub ui_ms: u32,
     /// Which widget has keyboard focus (`chat` for the chat input), if any.
     pub focus: Option<String>,
+    /// The unsaved-changes question while it is open: each button's window pixel `"x y"`.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub dialog: BTreeMap<String, String>,
 }
 
 #[derive(Serialize, PartialEq, Clone, Debug, Default)]
