@@ -190,6 +190,30 @@ fn add_from_catalog_and_unsaved_changes_ask_before_opening() {
 }
 
 #[test]
+fn a_room_opened_from_the_file_menu_comes_back_under_open_recent() {
+    use editroom::scene::RoomType;
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    let menu = |h: &mut Harness<'_, EditRoomApp>, path: &[&str]| {
+        h.get_by_label("File").click();
+        h.run_steps(2);
+        for (k, label) in path.iter().enumerate() {
+            let last = k + 1 == path.len();
+            let node = if last { h.get_by_label_contains(label) } else { h.get_by_label(label) };
+            node.click();
+            h.run_steps(3);
+        }
+    };
+    menu(&mut h, &["Open demo room", "living_room"]);
+    assert_eq!(h.state().doc().scene().room.room_type, RoomType::LivingRoom);
+    menu(&mut h, &["Open demo room", "dining_room"]);
+    assert_eq!(h.state().doc().scene().room.room_type, RoomType::DiningRoom);
+    menu(&mut h, &["Open recent", "living_room.room.json"]);
+    assert_eq!(h.state().doc().scene().room.room_type, RoomType::LivingRoom, "Open recent opened the living room again");
+    assert!(h.state().doc().scene_path().is_some_and(|p| p.ends_with("scenes/living_room.room.json")));
+}
+
+#[test]
 fn a_model_imported_while_frames_are_drawn_shows_up_in_the_catalog_browser() {
     use egui_kittest::kittest::Queryable;
     // The viewport's paint callbacks hold the catalog during each frame; the import must still
