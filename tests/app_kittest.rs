@@ -374,6 +374,15 @@ fn the_keys_the_user_guide_lists_do_what_it_says() {
     assert!(chat_text(&h).contains("cancelled; the room is as it was"), "{}", chat_text(&h));
     assert_eq!(h.state().doc().scene(), &before);
     assert!(h.query_by_label_contains("Cancel").is_none(), "Send is back");
+    // The Cancel button does the same.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::L);
+    h.run_steps(1);
+    type_command(&mut h, "add a stool in front of the desk");
+    assert!(h.state().edits().busy(), "the add runs again");
+    h.get_by_label("Cancel  (Esc)").click();
+    wait_for_job(&mut h);
+    assert_eq!(chat_text(&h).matches("cancelled; the room is as it was").count(), 2, "{}", chat_text(&h));
+    assert_eq!(h.state().doc().scene(), &before);
     // Up in the empty chat field recalls the last command sent.
     h.key_press_modifiers(Modifiers::COMMAND, Key::L);
     h.run_steps(1);
