@@ -365,6 +365,9 @@ fn the_keys_the_user_guide_lists_do_what_it_says() {
     use editroom::render::{Style, camera::MAX_PITCH};
     use egui_kittest::kittest::Queryable;
     let mut h = harness();
+    // Four variants of 1000 steps each: the job surely runs when Esc or Cancel lands.
+    let long = editroom::app::settings::Settings { graph_steps: Some(1000), layout_steps: Some(1000), variants: 4, ..Default::default() };
+    h.state_mut().use_settings_unsaved(long);
     // Esc while a command runs cancels it, and the room stays as it was.
     let before = h.state().doc().scene().clone();
     type_command(&mut h, "add a stool in front of the desk");

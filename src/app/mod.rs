@@ -227,6 +227,12 @@ impl EditRoomApp {
         &self.edits
     }
 
+    /// Takes settings for this run only: not stored, the planner kept (as at start). Tests use it
+    /// to make a job long enough that a cancel surely lands while it runs.
+    pub fn use_settings_unsaved(&mut self, s: settings::Settings) {
+        self.apply_settings(s, false);
+    }
+
     pub fn catalog(&self) -> &Arc<Catalog> {
         &self.catalog
     }
