@@ -14,65 +14,23 @@ use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 
 use super::DataError;
 use super::furniture::FurnitureDb;
-use super::pairs::{DEFAULT_PAIRS_PER_SCENE, EditPair, edit_pairs};
+pub use super::manifest::{GenerateOptions, MANIFEST_FILE, MANIFEST_FORMAT, MANIFEST_VERSION, Manifest, read_manifest};
+use super::pairs::{EditPair, edit_pairs};
 use super::room_gen::{generate_room, scene_rng};
 use crate::atomic_file::write_atomic;
 use crate::ops::OpKind;
-use crate::scene::RoomType;
 
-/// The manifest file, written last.
-pub const MANIFEST_FILE: &str = "dataset.json";
 /// The edit pairs, one JSON object per line.
 pub const PAIRS_FILE: &str = "pairs.jsonl";
-/// The manifest's format tag and version.
-pub const MANIFEST_FORMAT: &str = "editroom-dataset";
-pub const MANIFEST_VERSION: u32 = 1;
 /// A pairs.jsonl line longer than this is not a pair (a room of 21 objects is ≈ 12 kB).
 pub const MAX_LINE_BYTES: usize = 4 * 1024 * 1024;
 
 /// The file stem of scene `i`: `scene-00042`.
 pub fn scene_stem(i: usize) -> String {
     format!("scene-{i:05}")
-}
-
-/// What to generate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub struct GenerateOptions {
-    pub room_type: RoomType,
-    pub scenes: usize,
-    pub seed: u64,
-    /// Edit pairs per scene, both directions counted (rounded down to even);
-    /// `None`: [`DEFAULT_PAIRS_PER_SCENE`] (12: two of each of the six kinds).
-    pub pairs_per_scene: Option<usize>,
-}
-
-impl GenerateOptions {
-    pub fn new(room_type: RoomType, scenes: usize, seed: u64) -> GenerateOptions {
-        GenerateOptions { room_type, scenes, seed, pairs_per_scene: None }
-    }
-
-    pub fn pairs_per_scene(&self) -> usize {
-        self.pairs_per_scene.unwrap_or(DEFAULT_PAIRS_PER_SCENE)
-    }
-}
-
-/// The manifest (`dataset.json`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Manifest {
-    pub format: String,
-    pub version: u32,
-    pub generator: String,
-    pub options: GenerateOptions,
-    pub scenes: usize,
-    pub objects: usize,
-    pub pairs: usize,
-    pub pairs_by_kind: BTreeMap<OpKind, usize>,
-    pub scene_files: String,
-    pub pairs_file: String,
 }
 
 /// What [`generate`] wrote.
@@ -216,22 +174,6 @@ pub fn generate(
     })
 }
 
-/// Reads a folder's `dataset.json`.
-pub fn read_manifest(dir: &Path) -> Result<Manifest, DataError> {
-    let path = dir.join(MANIFEST_FILE);
-    // A manifest is a few kB; a FIFO or device in its place is refused, not waited on.
-    let text = crate::read_file::read_text(&path, 16 * 1024 * 1024).map_err(|e| DataError::invalid(path.display().to_string(), e.reason()))?;
-    let m: Manifest =
-        serde_json::from_str(&text).map_err(|e| DataError::invalid(path.display().to_string(), e.to_string()))?;
-    if m.format != MANIFEST_FORMAT || m.version != MANIFEST_VERSION {
-        return Err(DataError::invalid(
-            path.display().to_string(),
-            format!("not an {MANIFEST_FORMAT} version {MANIFEST_VERSION} manifest"),
-        ));
-    }
-    Ok(m)
-}
-
 /// Streams the pairs of a `pairs.jsonl` file (or of a dataset folder's), validating each line.
 pub fn read_pairs(path: &Path) -> Result<PairReader, DataError> {
     let path = if path.is_dir() { path.join(PAIRS_FILE) } else { path.to_path_buf() };
@@ -287,6 +229,7 @@ impl Iterator for PairReader {
 mod tests {
     use super::*;
     use crate::data::stats::DatasetStats;
+    use crate::scene::RoomType;
 
     #[test]
     fn write_read_round_trip_and_determinism() {

@@ -9,11 +9,15 @@
 //!   by `ops::apply`.
 //! * [`dataset`]: writing and reading a dataset folder (`scene-NNNNN.room.json`, `pairs.jsonl`,
 //!   `dataset.json`).
+//! * [`manifest`]: the folder's `dataset.json` (the generation options and counts), read alone.
+//! * [`floor`]: floor-plan geometry shared by the generator and the statistics (the centroid).
 //! * [`sizes`]: per-class size percentiles and the real piece that best matches a description.
 //! * [`stats`]: the real 3D-FRONT figures and the same figures measured on a generated dataset.
 
 pub mod dataset;
+pub mod floor;
 pub mod furniture;
+pub mod manifest;
 pub mod pairs;
 pub mod room_gen;
 pub mod sizes;

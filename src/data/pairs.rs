@@ -25,9 +25,8 @@ use crate::scene::collision::{collisions, out_of_room};
 use crate::scene::graph::relation;
 use crate::scene::{Category, RoomType, Scene};
 
-/// Pairs per scene when the options leave it open: one edit of each kind (removal twice, since
-/// its reverse is the add), both directions.
-pub const DEFAULT_PAIRS_PER_SCENE: usize = 12;
+/// Pairs per scene when the options leave it open; defined with the options, named here too.
+pub use super::manifest::DEFAULT_PAIRS_PER_SCENE;
 
 /// The kinds of forward edit, in the order a scene's edits cycle through them.
 const EDIT_CYCLE: [OpKind; 6] =

@@ -12,6 +12,7 @@ use std::sync::OnceLock;
 use serde::Deserialize;
 
 use super::DataError;
+pub use super::floor::floor_centroid;
 use crate::ops::OpKind;
 use crate::scene::collision::{collisions, out_of_room};
 use crate::scene::{Category, RoomType, Scene};
@@ -209,24 +210,6 @@ pub struct DatasetStats {
     pub pairs_by_kind: Option<BTreeMap<OpKind, usize>>,
 }
 
-/// Area-weighted centroid of an `[x, z]` polygon (the vertex mean for a degenerate one).
-pub fn floor_centroid(poly: &[[f32; 2]]) -> [f32; 2] {
-    let n = poly.len();
-    let (mut a, mut cx, mut cz) = (0.0f64, 0.0f64, 0.0f64);
-    for i in 0..n {
-        let (p, q) = (poly[i], poly[(i + 1) % n]);
-        let c = p[0] as f64 * q[1] as f64 - q[0] as f64 * p[1] as f64;
-        a += c;
-        cx += (p[0] as f64 + q[0] as f64) * c;
-        cz += (p[1] as f64 + q[1] as f64) * c;
-    }
-    if a.abs() < 1e-12 {
-        let m = poly.iter().fold([0.0f32; 2], |s, p| [s[0] + p[0], s[1] + p[1]]);
-        return [m[0] / n.max(1) as f32, m[1] / n.max(1) as f32];
-    }
-    [(cx / (3.0 * a)) as f32, (cz / (3.0 * a)) as f32]
-}
-
 impl DatasetStats {
     /// Measures scenes held in memory.
     pub fn from_scenes<'a>(scenes: impl IntoIterator<Item = &'a Scene>) -> DatasetStats {
@@ -308,7 +291,7 @@ impl DatasetStats {
         }
         let mut s = DatasetStats::from_scenes(&scenes);
         s.source = Some(dir.to_path_buf());
-        s.pairs_by_kind = super::dataset::read_manifest(dir).ok().map(|m| m.pairs_by_kind);
+        s.pairs_by_kind = super::manifest::read_manifest(dir).ok().map(|m| m.pairs_by_kind);
         Ok(s)
     }
 

@@ -127,6 +127,6 @@ impl<'a> Gen<'a> {
     }
 
     pub(super) fn room_centre(&self) -> [f32; 2] {
-        super::super::stats::floor_centroid(&self.l.scene.room.floor_polygon())
+        super::super::floor::floor_centroid(&self.l.scene.room.floor_polygon())
     }
 }
