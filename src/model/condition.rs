@@ -12,12 +12,8 @@ use super::layers::{batch_broadcast, Lin};
 use crate::ops::{Direction, EditOp, OpKind};
 use crate::scene::RoomType;
 
-/// Layout of the op vector: kind one-hot (6) ‖ direction one-hot (4) ‖ distance (m) ‖
-/// cos angle ‖ sin angle ‖ ln factor ‖ relation one-hot (R) ‖ category one-hot (C).
-/// Fields an op does not have are zero.
-pub fn op_dim(num_classes: usize, num_relations: usize) -> usize {
-    6 + 4 + 1 + 2 + 1 + num_relations + num_classes
-}
+/// The op vector's length (its layout is documented with the sizes, in `config`).
+pub use super::config::op_dim;
 
 /// The op vector of one op for a room type (see `op_dim`).
 pub fn op_vector(op: &EditOp, room: RoomType) -> Vec<f32> {

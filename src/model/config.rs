@@ -262,7 +262,7 @@ impl EditorConfig {
 
     /// Width of the op vector (see `condition::op_vector`).
     pub fn op_dim(&self) -> usize {
-        super::condition::op_dim(self.num_classes, self.num_relations) + if self.op_displacement { 2 } else { 0 }
+        op_dim(self.num_classes, self.num_relations) + if self.op_displacement { 2 } else { 0 }
     }
 
     pub fn validate(&self) -> Result<(), String> {
@@ -338,6 +338,13 @@ impl VqVaeConfig {
     pub fn tiny() -> VqVaeConfig {
         VqVaeConfig { in_dim: 24, hidden: 32, num_codes: 4, code_dim: 8, codebook_size: 16, commitment: 0.25 }
     }
+}
+
+/// Length of the op vector `condition::op_vector` builds (the width the models are sized by):
+/// kind one-hot (6) ‖ direction one-hot (4) ‖ distance (m) ‖ cos angle ‖ sin angle ‖ ln factor ‖
+/// relation one-hot (R) ‖ category one-hot (C). Fields an op does not have are zero.
+pub fn op_dim(num_classes: usize, num_relations: usize) -> usize {
+    6 + 4 + 1 + 2 + 1 + num_relations + num_classes
 }
 
 #[cfg(test)]

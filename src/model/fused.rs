@@ -12,7 +12,7 @@
 
 use candle_core::{CpuStorage, CustomOp1, CustomOp2, CustomOp3, Layout, Result, Shape, Tensor};
 
-use super::layers::exp_f32;
+use super::functional::exp_f32;
 
 const LN_EPS: f32 = 1e-5;
 const GELU_K: f32 = 1.702;
@@ -593,7 +593,7 @@ impl CustomOp3 for AdaLn {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::layers::{gelu, layer_norm, masked_softmax};
+    use crate::model::functional::{gelu, layer_norm, masked_softmax};
     use candle_core::{DType, Device, Var};
 
     fn close(a: &Tensor, b: &Tensor, tol: f32) {

@@ -9,8 +9,12 @@
 //! * [`command_encoder`]: the bundled MiniLM WordPiece tokenizer and the trained command encoder;
 //! * [`graph_transformer`], [`layers`]: the shared blocks, all composite ops (no fused candle-nn
 //!   ops without backward);
+//! * [`functional`]: the tensor functions by composite ops (fast `exp`, GELU, LayerNorm, softmaxes),
+//!   below both [`layers`] and [`fused`];
 //! * [`fused`]: fused CPU kernels with hand-written backward for the hot paths (tested against
 //!   the composite versions);
+//! * [`boxes`]: the 8-d object box and its normaliser (shared by the layout model and the
+//!   opening nodes);
 //! * [`schedule`]: DDPM / DDIM samplers and the absorbing schedule;
 //! * [`checkpoint`]: safetensors + JSON save/load; [`config`]: the sizes.
 //! * [`features`]: the precomputed all-MiniLM-L6-v2 features of every known description
@@ -21,6 +25,7 @@
 //! cross-block edges empty) with target slot `i` aligned to source slot `i`.
 
 pub mod bench;
+pub mod boxes;
 pub mod bundle;
 pub mod checkpoint;
 pub mod command_encoder;
@@ -29,6 +34,7 @@ pub mod config;
 pub mod editor;
 pub mod encode;
 pub mod features;
+pub mod functional;
 pub mod fused;
 pub mod graph_diffusion;
 pub mod graph_transformer;

@@ -8,7 +8,7 @@ use candle_core::{DType, Device, Module, Result, Tensor};
 use candle_nn::VarBuilder;
 
 use super::layers::Lin;
-use super::layout_diffusion::{BoxNormalizer, BOX_DIM};
+use super::boxes::{BoxNormalizer, BOX_DIM};
 use crate::scene::{OpeningKind, Scene};
 
 /// Per opening: its normalised box (centre on the wall at mid-height; width, height, a 0.1 m
