@@ -18,8 +18,8 @@ pub const VERSION: u64 = 1;
 /// Far above any real project (a scene is a few kB) and small enough to read at once.
 pub const MAX_PROJECT_BYTES: u64 = 128 * 1024 * 1024;
 pub const MAX_NODES: usize = 20_000;
-/// Chat lines kept per node.
-pub const MAX_CHAT_LINES: usize = 200;
+/// Chat lines kept per node (the history keeps no more, so every tree can be saved).
+pub use super::tree::MAX_CHAT_LINES;
 
 /// A project as stored: the tree and the view it was left in.
 #[derive(Debug, Clone, PartialEq)]
@@ -311,6 +311,7 @@ fn camera_from(c: Value) -> Result<OrbitCamera, ProjectError> {
 mod tests {
     use super::*;
     use crate::project::tree::Origin;
+    use crate::scene::Scene;
 
     fn project() -> Project {
         let s0 = crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap();
@@ -483,5 +484,19 @@ mod tests {
         assert_eq!(std::fs::read(&path).unwrap(), before, "the old file stays");
         write_within(&path, &text, text.len() as u64).unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), text.as_bytes(), "a project at the limit is written");
+    }
+
+    // The history caps a node's chat (moved from `tree`, which knows nothing of the file): at
+    // what a project file may hold, so the tree saves and opens again.
+    #[test]
+    fn a_nodes_chat_keeps_what_a_project_file_may_hold() {
+        let mut t = HistoryTree::new(Scene::new(crate::scene::Room::rectangle(crate::scene::RoomType::Bedroom, 3.0, 2.5, 3.0)));
+        for i in 0..250 {
+            t.note_chat(format!("line {i}"));
+        }
+        let chat = &t.node(0).unwrap().chat;
+        assert_eq!((chat.len(), chat[0].as_str(), chat[199].as_str()), (super::super::file::MAX_CHAT_LINES, "line 50", "line 249"));
+        let p = crate::project::Project::new(t);
+        assert!(crate::project::Project::from_json_str(&p.to_json_string()).is_ok(), "it saves and opens again");
     }
 }
