@@ -6,14 +6,9 @@ use std::sync::Arc;
 
 use super::limits::{ImportError, Limits};
 
-/// One vertex as the GPU reads it.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct Vertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
-    pub uv: [f32; 2],
-}
+/// One vertex as the GPU reads it; defined with the scene (the room shell is made of it too),
+/// named here as before.
+pub use crate::scene::vertex::Vertex;
 
 /// A decoded RGBA8 texture. `key` is unique per image content source (for GPU caching).
 #[derive(Debug, Clone, PartialEq)]

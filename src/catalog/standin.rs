@@ -377,6 +377,9 @@ pub fn opening_mesh(kind: crate::scene::OpeningKind) -> Mesh {
 mod tests {
     use super::*;
     use crate::catalog::limits::Limits;
+    use crate::scene::shell::{WALL_THICKNESS, opening_placement};
+    use crate::scene::{Hinge, Opening, Room, RoomType};
+    use glam::Vec3;
 
     #[test]
     fn doors_and_windows_fill_their_unit_box() {
@@ -406,5 +409,38 @@ mod tests {
         // A bed is not a wardrobe: the shapes differ.
         let tri = |c| seen.iter().find(|s| s.0 == c).unwrap().1;
         assert_ne!(tri(Category::DoubleBed), tri(Category::Wardrobe));
+    }
+
+    /// A 4 × 4 m room with `openings`; wall 0 runs along z = −2 from x = −2 to x = 2.
+    fn room_with(openings: Vec<Opening>) -> Room {
+        Room { openings, ..Room::rectangle(RoomType::Bedroom, 4.0, 2.8, 4.0) }
+    }
+
+    fn opening(kind: crate::scene::OpeningKind, offset: f32, width: f32, height: f32, sill: f32) -> Opening {
+        Opening { id: kind.name().into(), kind, wall: 0, offset, width, height, sill, swing: None, hinge: None }
+    }
+
+    // With the opening meshes (moved from `scene::shell`, which knows nothing of the catalog):
+    // the mesh stands where the shell's `opening_placement` puts it.
+    #[test]
+    fn an_openings_mesh_fills_its_hole_with_the_handle_away_from_the_hinge() {
+        let door = Opening { wall: 1, ..opening(crate::scene::OpeningKind::Door, 1.0, 0.8, 2.0, 0.0) };
+        let floor = room_with(Vec::new()).floor_polygon();
+        // Wall 1 runs along x = 2 from z = −2 to z = 2: the door spans z = −1.4 … −0.6.
+        let m = opening_placement(&door, &floor).unwrap().matrix();
+        let mesh = opening_mesh(door.kind);
+        let world: Vec<Vec3> = mesh.vertices.iter().map(|v| m.transform_point3(Vec3::from(v.position))).collect();
+        let (lo, hi) = world.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let want = (Vec3::new(2.0, 0.0, -1.4), Vec3::new(2.0 + WALL_THICKNESS, 2.0, -0.6));
+        assert!(lo.abs_diff_eq(want.0, 1e-4) && hi.abs_diff_eq(want.1, 1e-4), "{lo} {hi}");
+        // The handle (the metal part) is toward the end (+z) when hinged at the start.
+        let handle_z = |o: &Opening| {
+            let m = opening_placement(o, &floor).unwrap().matrix();
+            let p = mesh.parts.iter().find(|p| p.material.name == "handle").unwrap();
+            let k = mesh.indices[p.first as usize] as usize;
+            m.transform_point3(Vec3::from(mesh.vertices[k].position)).z
+        };
+        assert!(handle_z(&door) > -1.0);
+        assert!(handle_z(&Opening { hinge: Some(Hinge::End), ..door.clone() }) < -1.0);
     }
 }

@@ -8,6 +8,7 @@ pub mod io;
 pub mod openings;
 mod openings_io;
 pub mod shell;
+pub mod vertex;
 
 pub use category::{Category, BEDROOM, LIVING_DINING};
 pub use io::{SceneError, load, save, from_json_str, to_json_string};

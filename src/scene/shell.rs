@@ -5,9 +5,9 @@
 
 use glam::{Mat4, Quat, Vec3};
 
-use crate::catalog::Vertex;
-use crate::scene::{Hinge, Opening, Room};
 use crate::scene::collision::signed_area;
+use crate::scene::vertex::Vertex;
+use crate::scene::{Hinge, Opening, Room};
 
 /// Wall thickness drawn outside the floor polygon (m).
 pub const WALL_THICKNESS: f32 = 0.1;
@@ -398,27 +398,5 @@ mod tests {
         assert!(through(&faded, 0.0, 0.45) && !through(&solid, 0.0, 0.45), "the wall under the sill is faded");
         assert!(through(&solid, 0.0, 0.05), "the skirting under the window stays solid");
         assert!(faded.iter().all(|v| (v.position[2] + 2.0).abs() < WALL_THICKNESS + 1e-4), "only wall 0 is faded");
-    }
-
-    #[test]
-    fn an_openings_mesh_fills_its_hole_with_the_handle_away_from_the_hinge() {
-        let door = Opening { wall: 1, ..opening(crate::scene::OpeningKind::Door, 1.0, 0.8, 2.0, 0.0) };
-        let floor = room_with(Vec::new()).floor_polygon();
-        // Wall 1 runs along x = 2 from z = −2 to z = 2: the door spans z = −1.4 … −0.6.
-        let m = opening_placement(&door, &floor).unwrap().matrix();
-        let mesh = crate::catalog::standin::opening_mesh(door.kind);
-        let world: Vec<Vec3> = mesh.vertices.iter().map(|v| m.transform_point3(Vec3::from(v.position))).collect();
-        let (lo, hi) = world.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-        let want = (Vec3::new(2.0, 0.0, -1.4), Vec3::new(2.0 + WALL_THICKNESS, 2.0, -0.6));
-        assert!(lo.abs_diff_eq(want.0, 1e-4) && hi.abs_diff_eq(want.1, 1e-4), "{lo} {hi}");
-        // The handle (the metal part) is toward the end (+z) when hinged at the start.
-        let handle_z = |o: &Opening| {
-            let m = opening_placement(o, &floor).unwrap().matrix();
-            let p = mesh.parts.iter().find(|p| p.material.name == "handle").unwrap();
-            let k = mesh.indices[p.first as usize] as usize;
-            m.transform_point3(Vec3::from(mesh.vertices[k].position)).z
-        };
-        assert!(handle_z(&door) > -1.0);
-        assert!(handle_z(&Opening { hinge: Some(Hinge::End), ..door.clone() }) < -1.0);
     }
 }
