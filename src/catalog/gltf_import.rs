@@ -73,40 +73,187 @@ fn srgb_from_linear(c: f32) -> f32 {
 fn load_bytes(src: &dyn FileSource, path: &str, bytes: &[u8], limits: &Limits) -> Result<Mesh, ImportError> {
     let folder = parent_of(path).to_string();
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| fmt_err(path, format!("not a valid glTF/GLB file: {e}")))?;
-    let doc = &gltf.document;
+    let buffers = read_buffers(&gltf, src, path, &folder, limits)?;
+    let mut im = Importer {
+        src,
+        path,
+        folder: &folder,
+        limits,
+        doc: &gltf.document,
+        buffers,
+        images: HashMap::new(),
+        b: MeshBuilder::new(),
+        materials: HashMap::new(),
+        tri_count: 0,
+    };
+    im.walk_nodes()?;
+    let mut mesh = im.b.build();
+    mesh.fill_missing_normals();
+    mesh.check(limits, path)?;
+    Ok(mesh)
+}
 
+/// Every buffer's bytes, from the BIN chunk or its URI (confined to the model's folder), each at
+/// least as long as it declares.
+fn read_buffers(gltf: &gltf::Gltf, src: &dyn FileSource, path: &str, folder: &str, limits: &Limits) -> Result<Vec<Vec<u8>>, ImportError> {
     let mut buffers: Vec<Vec<u8>> = Vec::new();
-    for b in doc.buffers() {
+    for b in gltf.document.buffers() {
         let data = match b.source() {
             gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| fmt_err(path, "buffer refers to a missing BIN chunk"))?,
-            gltf::buffer::Source::Uri(uri) => read_uri(src, &folder, uri, limits)?,
+            gltf::buffer::Source::Uri(uri) => read_uri(src, folder, uri, limits)?,
         };
         if data.len() < b.length() {
             return Err(fmt_err(path, format!("buffer {} has {} bytes, declares {}", b.index(), data.len(), b.length())));
         }
         buffers.push(data);
     }
+    Ok(buffers)
+}
 
-    let mut images: HashMap<usize, Option<Arc<TextureImage>>> = HashMap::new();
-    let load_image = |index: usize, images: &mut HashMap<usize, Option<Arc<TextureImage>>>| -> Result<Option<Arc<TextureImage>>, ImportError> {
+/// One import under way: the file's document and buffers, the textures and materials made so
+/// far (each once), and the mesh being built with its triangle count against the limits.
+struct Importer<'a> {
+    src: &'a dyn FileSource,
+    path: &'a str,
+    folder: &'a str,
+    limits: &'a Limits,
+    doc: &'a gltf::Document,
+    buffers: Vec<Vec<u8>>,
+    images: HashMap<usize, Option<Arc<TextureImage>>>,
+    b: MeshBuilder,
+    materials: HashMap<Option<usize>, usize>,
+    tri_count: usize,
+}
+
+impl Importer<'_> {
+    /// Walks the default scene (or every scene) with accumulated transforms, bounded in depth
+    /// and visits against hostile graphs.
+    fn walk_nodes(&mut self) -> Result<(), ImportError> {
+        let doc = self.doc;
+        let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
+            Some(s) => s.nodes().collect(),
+            None => doc.nodes().collect(),
+        };
+        let mut stack: Vec<(gltf::Node, glam::Mat4, usize)> = roots.into_iter().map(|n| (n, glam::Mat4::IDENTITY, 0)).collect();
+        let mut visits = 0usize;
+        while let Some((node, parent, depth)) = stack.pop() {
+            visits += 1;
+            if visits > MAX_NODE_VISITS || depth > MAX_NODE_DEPTH {
+                return Err(fmt_err(self.path, "node hierarchy too deep or too large"));
+            }
+            let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
+            if let Some(mesh) = node.mesh() {
+                let normal_m = glam::Mat3::from_mat4(world).inverse().transpose();
+                let flip = glam::Mat3::from_mat4(world).determinant() < 0.0;
+                for prim in mesh.primitives() {
+                    if prim.mode() != gltf::mesh::Mode::Triangles {
+                        continue;
+                    }
+                    self.primitive(&prim, world, normal_m, flip)?;
+                }
+            }
+            for child in node.children() {
+                stack.push((child, world, depth + 1));
+            }
+        }
+        Ok(())
+    }
+
+    /// Adds one triangle primitive in world space (normals by the inverse transpose, winding
+    /// flipped under a mirroring transform), within the vertex and triangle limits.
+    fn primitive(&mut self, prim: &gltf::Primitive, world: glam::Mat4, normal_m: glam::Mat3, flip: bool) -> Result<(), ImportError> {
+        let (path, limits) = (self.path, self.limits);
+        let buffers = &self.buffers;
+        let reader = prim.reader(|buf| buffers.get(buf.index()).map(|d| d.as_slice()));
+        let Some(pos) = reader.read_positions() else { return Ok(()) };
+        let positions: Vec<[f32; 3]> = pos.collect();
+        if self.b.vertex_count() + positions.len() > limits.max_vertices {
+            return Err(ImportError::TooMany { what: format!("{path}: vertices"), count: (self.b.vertex_count() + positions.len()) as u64, limit: limits.max_vertices as u64 });
+        }
+        let normals: Vec<[f32; 3]> = reader.read_normals().map(|n| n.collect()).unwrap_or_default();
+        let uvs: Vec<[f32; 2]> = reader.read_tex_coords(0).map(|t| t.into_f32().collect()).unwrap_or_default();
+        let indices: Vec<u32> = match reader.read_indices() {
+            Some(i) => i.into_u32().collect(),
+            None => (0..positions.len() as u32).collect(),
+        };
+        self.tri_count += indices.len() / 3;
+        if self.tri_count > limits.max_triangles {
+            return Err(ImportError::TooMany { what: format!("{path}: triangles"), count: self.tri_count as u64, limit: limits.max_triangles as u64 });
+        }
+        let handle = self.material(prim)?;
+        let b = &mut self.b;
+        let base = b.vertex_count() as u32;
+        for (i, p) in positions.iter().enumerate() {
+            let wp = world.transform_point3(glam::Vec3::from(*p));
+            let n = normals.get(i).map(|n| normalize((normal_m * glam::Vec3::from(*n)).to_array())).unwrap_or([0.0; 3]);
+            let uv = uvs.get(i).copied().unwrap_or([0.0; 2]);
+            b.vertex(Vertex { position: wp.to_array(), normal: n, uv });
+        }
+        let n = positions.len() as u32;
+        for t in indices.chunks_exact(3) {
+            if t.iter().any(|&i| i >= n) {
+                return Err(fmt_err(path, "index out of range"));
+            }
+            if flip {
+                b.triangle(handle, base + t[0], base + t[2], base + t[1]);
+            } else {
+                b.triangle(handle, base + t[0], base + t[1], base + t[2]);
+            }
+        }
+        Ok(())
+    }
+
+    /// The builder's material for the primitive's glTF material, made on first use: base colour
+    /// (to sRGB) and texture, specular and shininess from the roughness.
+    fn material(&mut self, prim: &gltf::Primitive) -> Result<usize, ImportError> {
+        let mat_index = prim.material().index();
+        if let Some(&h) = self.materials.get(&mat_index) {
+            return Ok(h);
+        }
+        let m = prim.material();
+        let pbr = m.pbr_metallic_roughness();
+        let f = pbr.base_color_factor();
+        let texture = match pbr.base_color_texture() {
+            Some(info) => self.image(info.texture().source().index())?,
+            None => None,
+        };
+        let rough = pbr.roughness_factor().clamp(0.0, 1.0);
+        let spec = 0.04 + 0.3 * (1.0 - rough) * (1.0 - rough);
+        let mat = Material {
+            name: format!("material{}", mat_index.map(|i| i as i64).unwrap_or(-1)),
+            diffuse: [srgb_from_linear(f[0]), srgb_from_linear(f[1]), srgb_from_linear(f[2]), f[3].clamp(0.0, 1.0)],
+            specular: [spec; 3],
+            shininess: 4.0 + 200.0 * (1.0 - rough).powi(2),
+            texture,
+        };
+        let h = self.b.material(mat);
+        self.materials.insert(mat_index, h);
+        Ok(h)
+    }
+
+    /// Image `index` decoded once (from a buffer view or a confined URI; a missing file or
+    /// `skip_textures` gives none), within the textures-per-model limit.
+    fn image(&mut self, index: usize) -> Result<Option<Arc<TextureImage>>, ImportError> {
+        let (src, path, limits) = (self.src, self.path, self.limits);
+        let images = &mut self.images;
         if let Some(t) = images.get(&index) {
             return Ok(t.clone());
         }
         if images.len() >= limits.max_textures_per_model {
             return Err(ImportError::TooMany { what: "textures in one model".into(), count: images.len() as u64 + 1, limit: limits.max_textures_per_model as u64 });
         }
-        let img = doc.images().nth(index).ok_or_else(|| fmt_err(path, "bad image index"))?;
+        let img = self.doc.images().nth(index).ok_or_else(|| fmt_err(path, "bad image index"))?;
         if limits.skip_textures {
             images.insert(index, None);
             return Ok(None);
         }
         let data = match img.source() {
             gltf::image::Source::View { view, .. } => {
-                let buf = &buffers[view.buffer().index()];
+                let buf = &self.buffers[view.buffer().index()];
                 let (o, l) = (view.offset(), view.length());
                 buf.get(o..o + l).ok_or_else(|| fmt_err(path, "image view out of range"))?.to_vec()
             }
-            gltf::image::Source::Uri { uri, .. } => match read_uri(src, &folder, uri, limits) {
+            gltf::image::Source::Uri { uri, .. } => match read_uri(src, self.folder, uri, limits) {
                 Ok(d) => d,
                 Err(ImportError::Missing(m)) => {
                     tracing::warn!("{path}: texture {m} missing");
@@ -120,99 +267,5 @@ fn load_bytes(src: &dyn FileSource, path: &str, bytes: &[u8], limits: &Limits) -
         let t = Some(Arc::new(texture::decode(&format!("{path}#image{index}"), &key, &data, limits)?));
         images.insert(index, t.clone());
         Ok(t)
-    };
-
-    let mut b = MeshBuilder::new();
-    let mut materials: HashMap<Option<usize>, usize> = HashMap::new();
-    let mut tri_count = 0usize;
-
-    // Walk the default scene (or every scene) with accumulated transforms.
-    let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
-        Some(s) => s.nodes().collect(),
-        None => doc.nodes().collect(),
-    };
-    let mut stack: Vec<(gltf::Node, glam::Mat4, usize)> = roots.into_iter().map(|n| (n, glam::Mat4::IDENTITY, 0)).collect();
-    let mut visits = 0usize;
-    while let Some((node, parent, depth)) = stack.pop() {
-        visits += 1;
-        if visits > MAX_NODE_VISITS || depth > MAX_NODE_DEPTH {
-            return Err(fmt_err(path, "node hierarchy too deep or too large"));
-        }
-        let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
-        if let Some(mesh) = node.mesh() {
-            let normal_m = glam::Mat3::from_mat4(world).inverse().transpose();
-            let flip = glam::Mat3::from_mat4(world).determinant() < 0.0;
-            for prim in mesh.primitives() {
-                if prim.mode() != gltf::mesh::Mode::Triangles {
-                    continue;
-                }
-                let reader = prim.reader(|buf| buffers.get(buf.index()).map(|d| d.as_slice()));
-                let Some(pos) = reader.read_positions() else { continue };
-                let positions: Vec<[f32; 3]> = pos.collect();
-                if b.vertex_count() + positions.len() > limits.max_vertices {
-                    return Err(ImportError::TooMany { what: format!("{path}: vertices"), count: (b.vertex_count() + positions.len()) as u64, limit: limits.max_vertices as u64 });
-                }
-                let normals: Vec<[f32; 3]> = reader.read_normals().map(|n| n.collect()).unwrap_or_default();
-                let uvs: Vec<[f32; 2]> = reader.read_tex_coords(0).map(|t| t.into_f32().collect()).unwrap_or_default();
-                let indices: Vec<u32> = match reader.read_indices() {
-                    Some(i) => i.into_u32().collect(),
-                    None => (0..positions.len() as u32).collect(),
-                };
-                tri_count += indices.len() / 3;
-                if tri_count > limits.max_triangles {
-                    return Err(ImportError::TooMany { what: format!("{path}: triangles"), count: tri_count as u64, limit: limits.max_triangles as u64 });
-                }
-                let mat_index = prim.material().index();
-                let handle = match materials.get(&mat_index) {
-                    Some(&h) => h,
-                    None => {
-                        let m = prim.material();
-                        let pbr = m.pbr_metallic_roughness();
-                        let f = pbr.base_color_factor();
-                        let texture = match pbr.base_color_texture() {
-                            Some(info) => load_image(info.texture().source().index(), &mut images)?,
-                            None => None,
-                        };
-                        let rough = pbr.roughness_factor().clamp(0.0, 1.0);
-                        let spec = 0.04 + 0.3 * (1.0 - rough) * (1.0 - rough);
-                        let mat = Material {
-                            name: format!("material{}", mat_index.map(|i| i as i64).unwrap_or(-1)),
-                            diffuse: [srgb_from_linear(f[0]), srgb_from_linear(f[1]), srgb_from_linear(f[2]), f[3].clamp(0.0, 1.0)],
-                            specular: [spec; 3],
-                            shininess: 4.0 + 200.0 * (1.0 - rough).powi(2),
-                            texture,
-                        };
-                        let h = b.material(mat);
-                        materials.insert(mat_index, h);
-                        h
-                    }
-                };
-                let base = b.vertex_count() as u32;
-                for (i, p) in positions.iter().enumerate() {
-                    let wp = world.transform_point3(glam::Vec3::from(*p));
-                    let n = normals.get(i).map(|n| normalize((normal_m * glam::Vec3::from(*n)).to_array())).unwrap_or([0.0; 3]);
-                    let uv = uvs.get(i).copied().unwrap_or([0.0; 2]);
-                    b.vertex(Vertex { position: wp.to_array(), normal: n, uv });
-                }
-                let n = positions.len() as u32;
-                for t in indices.chunks_exact(3) {
-                    if t.iter().any(|&i| i >= n) {
-                        return Err(fmt_err(path, "index out of range"));
-                    }
-                    if flip {
-                        b.triangle(handle, base + t[0], base + t[2], base + t[1]);
-                    } else {
-                        b.triangle(handle, base + t[0], base + t[1], base + t[2]);
-                    }
-                }
-            }
-        }
-        for child in node.children() {
-            stack.push((child, world, depth + 1));
-        }
     }
-    let mut mesh = b.build();
-    mesh.fill_missing_normals();
-    mesh.check(limits, path)?;
-    Ok(mesh)
 }
