@@ -9,7 +9,6 @@ use std::path::Path;
 use serde_json::{Map, Value, json};
 
 use super::tree::{HistoryTree, Node, NodeInfo};
-use crate::read_file::ReadError;
 use crate::render::OrbitCamera;
 use crate::scene::io::{self as scene_io, SceneError, kind};
 
@@ -57,20 +56,7 @@ impl Project {
         Project { tree, selection: None, camera: None, sh3d_home: None }
     }
 
-    /// Reads and validates a project file (a regular file of at most 128 MB).
-    pub fn load(path: &Path) -> Result<Project, ProjectError> {
-        let text = crate::read_file::read_text(path, MAX_PROJECT_BYTES).map_err(|e| match e {
-            ReadError::Io { path, message } => ProjectError::Io { path: path.display().to_string(), message },
-            ReadError::NotRegular { path, .. } => ProjectError::NotAFile { path: path.display().to_string() },
-            ReadError::TooLarge { path, size, limit } => ProjectError::TooLarge { path: path.display().to_string(), size, limit },
-        })?;
-        Project::from_json_str(&text)
-    }
-
-    pub fn from_json_str(text: &str) -> Result<Project, ProjectError> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        super::load::parse(text)
-    }
+    // Reading (`load`, `from_json_str`) is in `load.rs`, the streaming reader.
 
     /// The project as its file text (pretty JSON, keys in a fixed order).
     pub fn to_json_string(&self) -> String {

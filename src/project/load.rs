@@ -14,7 +14,8 @@ use std::fmt;
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use serde_json::{Map, Value};
 
-use super::file::{self, MAX_NODES, Project, ProjectError};
+use super::file::{self, MAX_NODES, MAX_PROJECT_BYTES, Project, ProjectError};
+use crate::read_file::ReadError;
 use super::tree::{HistoryTree, Node};
 
 /// Memory a node's JSON may take while it is read (strings by their length, every other value
@@ -24,8 +25,25 @@ pub const MAX_NODE_BYTES: usize = 2 * crate::scene::io::MAX_SCENE_BYTES as usize
 /// The same budget for each of the root's other values.
 const MAX_VALUE_BYTES: usize = 1024 * 1024;
 
+impl Project {
+    /// Reads and validates a project file (a regular file of at most 128 MB).
+    pub fn load(path: &std::path::Path) -> Result<Project, ProjectError> {
+        let text = crate::read_file::read_text(path, MAX_PROJECT_BYTES).map_err(|e| match e {
+            ReadError::Io { path, message } => ProjectError::Io { path: path.display().to_string(), message },
+            ReadError::NotRegular { path, .. } => ProjectError::NotAFile { path: path.display().to_string() },
+            ReadError::TooLarge { path, size, limit } => ProjectError::TooLarge { path: path.display().to_string(), size, limit },
+        })?;
+        Project::from_json_str(&text)
+    }
+
+    pub fn from_json_str(text: &str) -> Result<Project, ProjectError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        parse(text)
+    }
+}
+
 /// Parses and checks project JSON text.
-pub(super) fn parse(text: &str) -> Result<Project, ProjectError> {
+fn parse(text: &str) -> Result<Project, ProjectError> {
     let failure = Cell::new(None);
     let mut de = serde_json::Deserializer::from_str(text);
     let read = RootSeed(&failure).deserialize(&mut de);
