@@ -57,32 +57,50 @@ pub fn ground(
     positions: &[[f32; 2]],
     ctx: &Context,
 ) -> Result<Grounded, PlanError> {
-    let mut out = Grounded::default();
-    let head = match &np.head {
+    let head = match settle_head(scene, np, ctx)? {
+        Settled::Head(head) => head,
+        Settled::Ids(g) => return Ok(g),
+    };
+    let mut out = Grounded { head: Some(head), ..Grounded::default() };
+    let mention = np.text.clone();
+    // 1. Category: the exact category if any object has it, else the noun's family.
+    let mut cands: Vec<&Object> = scene.objects.iter().filter(|o| head.exact == Some(o.category)).collect();
+    if cands.is_empty() {
+        cands = scene.objects.iter().filter(|o| head.matches(o.category)).collect();
+    }
+    if cands.is_empty() {
+        return Err(PlanError::NotFound { mention, candidates: all_ids(scene) });
+    }
+    // 2. "chair 2" → chair-2. 3. "the other one".
+    cands = by_suffix_and_other(np, cands, ctx, &mention)?;
+    // 4. Description words.
+    cands = by_description(np, cands, &mention, &mut out.notes)?;
+    // 5.–7. Relations, position words, size words.
+    cands = by_relations_position_size(scene, np, rels, positions, cands, &mention)?;
+    out.ids = pick(np, &cands, mention)?;
+    Ok(out)
+}
+
+/// What a mention's head settles before any filtering: the furniture head to filter on, or
+/// (for an id or a pronoun) the answer itself.
+enum Settled {
+    Head(Head),
+    Ids(Grounded),
+}
+
+/// The head of `np` as [`ground`] filters on it; ids and pronouns resolve at once, and doors,
+/// windows, walls, the room and things the scene never holds are errors that say what to name.
+fn settle_head(scene: &Scene, np: &Np, ctx: &Context) -> Result<Settled, PlanError> {
+    Ok(Settled::Head(match &np.head {
         NpHead::Id(id) if opening_by_id(scene, id).is_some() => return Err(opening_target(scene, np)),
         NpHead::Opening(_) => return Err(opening_target(scene, np)),
         NpHead::Id(id) => {
             return match scene.objects.iter().find(|o| o.id.eq_ignore_ascii_case(id)) {
-                Some(o) => Ok(Grounded { ids: vec![o.id.clone()], head: None, notes: Vec::new() }),
+                Some(o) => Ok(Settled::Ids(Grounded { ids: vec![o.id.clone()], head: None, notes: Vec::new() })),
                 None => Err(PlanError::NotFound { mention: id.clone(), candidates: all_ids(scene) }),
             };
         }
-        NpHead::Pronoun { .. } => {
-            if ctx.last.is_empty() {
-                return Err(PlanError::NotUnderstood(format!(
-                    "“{}” does not refer to anything yet: name the object, e.g. “the bed”",
-                    np.text
-                )));
-            }
-            let ids: Vec<String> = ctx.last.iter().filter(|id| scene.get(id).is_some()).cloned().collect();
-            if ids.is_empty() {
-                return Err(PlanError::NotUnderstood(format!(
-                    "“{}” refers to an object an earlier part of the command removed",
-                    np.text
-                )));
-            }
-            return Ok(Grounded { ids, head: ctx.last_head, notes: Vec::new() });
-        }
+        NpHead::Pronoun { .. } => return pronoun_ids(scene, np, ctx).map(Settled::Ids),
         NpHead::Room => {
             return Err(PlanError::NotUnderstood("the room itself cannot be edited; name a piece of furniture".into()));
         }
@@ -107,43 +125,51 @@ pub fn ground(
             }
         },
         NpHead::Noun(h, _) => *h,
-    };
-    out.head = Some(head);
-    let mention = np.text.clone();
-    // 1. Category: the exact category if any object has it, else the noun's family.
-    let mut cands: Vec<&Object> = scene.objects.iter().filter(|o| head.exact == Some(o.category)).collect();
-    if cands.is_empty() {
-        cands = scene.objects.iter().filter(|o| head.matches(o.category)).collect();
+    }))
+}
+
+/// "it", "them": the objects the previous part of the command acted on that are still there.
+fn pronoun_ids(scene: &Scene, np: &Np, ctx: &Context) -> Result<Grounded, PlanError> {
+    if ctx.last.is_empty() {
+        return Err(PlanError::NotUnderstood(format!(
+            "“{}” does not refer to anything yet: name the object, e.g. “the bed”",
+            np.text
+        )));
     }
-    if cands.is_empty() {
-        return Err(PlanError::NotFound { mention, candidates: all_ids(scene) });
+    let ids: Vec<String> = ctx.last.iter().filter(|id| scene.get(id).is_some()).cloned().collect();
+    if ids.is_empty() {
+        return Err(PlanError::NotUnderstood(format!(
+            "“{}” refers to an object an earlier part of the command removed",
+            np.text
+        )));
     }
-    // 2. "chair 2" → chair-2. 3. "the other one".
-    cands = by_suffix_and_other(np, cands, ctx, &mention)?;
-    // 4. Description words.
+    Ok(Grounded { ids, head: ctx.last_head, notes: Vec::new() })
+}
+
+/// Step 4 of [`ground`]: the candidates whose descriptions share the most words with the
+/// mention's; a lone candidate that shares none is kept, with a note.
+fn by_description<'a>(np: &Np, cands: Vec<&'a Object>, mention: &str, notes: &mut Vec<String>) -> Result<Vec<&'a Object>, PlanError> {
     let words = description_words(np);
-    if !words.is_empty() {
-        let scores: Vec<usize> = cands.iter().map(|o| description_score(o, &words)).collect();
-        let best = scores.iter().copied().max().unwrap_or(0);
-        if best == 0 {
-            if cands.len() == 1 {
-                out.notes.push(format!(
-                    "no {} is described as “{}”; used {}, the only one",
-                    cands[0].label(),
-                    words.join(" "),
-                    cands[0].id
-                ));
-            } else {
-                return Err(PlanError::NotFound { mention, candidates: ids_of(&cands) });
-            }
-        } else {
-            cands = cands.iter().zip(&scores).filter(|(_, s)| **s == best).map(|(o, _)| *o).collect();
-        }
+    if words.is_empty() {
+        return Ok(cands);
     }
-    // 5.–7. Relations, position words, size words.
-    cands = by_relations_position_size(scene, np, rels, positions, cands, &mention)?;
+    let scores: Vec<usize> = cands.iter().map(|o| description_score(o, &words)).collect();
+    let best = scores.iter().copied().max().unwrap_or(0);
+    if best > 0 {
+        return Ok(cands.iter().zip(&scores).filter(|(_, s)| **s == best).map(|(o, _)| *o).collect());
+    }
+    if cands.len() == 1 {
+        notes.push(format!("no {} is described as “{}”; used {}, the only one", cands[0].label(), words.join(" "), cands[0].id));
+        return Ok(cands);
+    }
+    Err(PlanError::NotFound { mention: mention.to_string(), candidates: ids_of(&cands) })
+}
+
+/// The ids a mention names once filtered: all of them for a plural (as many as it counts), the
+/// one left for a singular; more than one left is ambiguous, with a hint to tell them apart.
+fn pick(np: &Np, cands: &[&Object], mention: String) -> Result<Vec<String>, PlanError> {
     let plural = np.plural || matches!(np.det, Some(Det::All | Det::Both));
-    let ids = ids_of(&cands);
+    let ids = ids_of(cands);
     if plural {
         let want = match np.det {
             Some(Det::Both) => Some(2),
@@ -158,16 +184,14 @@ pub fn ground(
                 candidates: ids,
             });
         }
-        out.ids = ids;
-        return Ok(out);
+        return Ok(ids);
     }
     if ids.len() > 1 {
         let label = cands.first().map(|o| o.label()).unwrap_or_default();
-        let hint = disambiguation_hint(&cands, &label);
+        let hint = disambiguation_hint(cands, &label);
         return Err(PlanError::Ambiguous { mention, candidates: ids, hint });
     }
-    out.ids = ids;
-    Ok(out)
+    Ok(ids)
 }
 
 /// Steps 2 and 3 of [`ground`]: "chair 2" keeps the id ending in `-2`; "the other one" drops

@@ -106,7 +106,7 @@ impl Parser<'_> {
     }
 
     /// The clauses of the command, in order.
-    pub(super) fn run(&self) -> Vec<Clause> {
+    fn run(&self) -> Vec<Clause> {
         let mut clauses = Vec::new();
         let n = self.w.len();
         let mut i = 0;

@@ -189,7 +189,7 @@ fn finish(scene: &Scene, plan: Plan) -> Result<Plan, PlanError> {
 mod fixtures {
     use super::*;
 
-    pub(super) fn bedroom() -> Scene {
+    fn bedroom() -> Scene {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bedroom.room.json");
         crate::scene::load(&path).expect("the demo bedroom")
     }

@@ -71,16 +71,16 @@ pub(super) enum Elem {
 
 /// Mentions nest at most this deep ("the lamp above the chair left of the desk" is 2): deeper
 /// relation phrases are left to the clause, which keeps pathological input cheap.
-pub(super) const MAX_NESTING: usize = 3;
+const MAX_NESTING: usize = 3;
 
 /// The mention at `j` with the relation and position phrases that describe it, and the items
 /// it spans.
-pub(super) fn ref_phrase(items: &[Item], j: usize) -> Option<(Phrase, usize)> {
+fn ref_phrase(items: &[Item], j: usize) -> Option<(Phrase, usize)> {
     ref_phrase_at(items, j, 1)
 }
 
 /// [`ref_phrase`] at nesting `depth`.
-pub(super) fn ref_phrase_at(items: &[Item], j: usize, depth: usize) -> Option<(Phrase, usize)> {
+fn ref_phrase_at(items: &[Item], j: usize, depth: usize) -> Option<(Phrase, usize)> {
     let Some(Item::Np(np)) = items.get(j) else { return None };
     let mut p = Phrase { np: np.clone(), posts: Vec::new() };
     let mut k = j + 1;
@@ -213,7 +213,7 @@ pub(super) struct Group {
     pub(super) args: Vec<Elem>,
 }
 
-pub(super) fn is_op_arg(e: &Elem) -> bool {
+fn is_op_arg(e: &Elem) -> bool {
     !matches!(e, Elem::Item(Item::And | Item::Unknown(_)))
 }
 

@@ -116,7 +116,7 @@ pub(super) fn local_side_gaps(scene: &Scene, r: &Object) -> (f32, f32) {
 }
 
 /// The room direction of a horizontal room-frame relation.
-pub(super) fn relation_direction(rel: Relation) -> Direction {
+fn relation_direction(rel: Relation) -> Direction {
     match rel.loose() {
         Relation::LeftOf => Direction::Left,
         Relation::RightOf => Direction::Right,
@@ -128,7 +128,7 @@ pub(super) fn relation_direction(rel: Relation) -> Direction {
 /// Free floor from `r`'s box in room direction `d`: to the wall or the nearest object in the
 /// way (one whose box overlaps `r`'s across `d` and starts past `r`'s side, 1 cm slack; lamps
 /// hang out of the way).
-pub(super) fn free_toward(scene: &Scene, r: &Object, d: Direction) -> f32 {
+fn free_toward(scene: &Scene, r: &Object, d: Direction) -> f32 {
     let (hx, hz) = aabb_half(r);
     let across_x = matches!(d, Direction::Left | Direction::Right);
     let beyond = |o: &Object| {

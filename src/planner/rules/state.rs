@@ -26,7 +26,7 @@ pub(super) struct State<'a> {
 
 /// What a clause finally does.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum Action {
+enum Action {
     Move,
     Rotate { flip: bool },
     Scale(ScaleSense),
@@ -37,7 +37,7 @@ pub(super) enum Action {
 
 /// What a verb of `kind` does with these items: "put a lamp …" adds, "put the lamp …" moves,
 /// "turn the bed into a sofa" replaces, "make it bigger" scales.
-pub(super) fn action_of(kind: VerbKind, items: &[Item]) -> Result<Action, PlanError> {
+fn action_of(kind: VerbKind, items: &[Item]) -> Result<Action, PlanError> {
     let instead = has_prep(items, &[Prep::InsteadOf, Prep::InPlaceOf]);
     Ok(match kind {
         VerbKind::Move => Action::Move,
@@ -67,7 +67,7 @@ pub(super) fn action_of(kind: VerbKind, items: &[Item]) -> Result<Action, PlanEr
 }
 
 /// A word that makes "make …" a scale: a comparative, "as big", a factor, a size adjective.
-pub(super) fn is_size_change(i: &Item) -> bool {
+fn is_size_change(i: &Item) -> bool {
     match i {
         Item::Comp { .. } | Item::AsBig(_) => true,
         Item::Qty(q) => {
@@ -80,7 +80,7 @@ pub(super) fn is_size_change(i: &Item) -> bool {
 
 /// One verb phrase never becomes ops on objects it did not list: two noun phrases in a row
 /// with nothing joining them ("move the bed the desk left") are a misreading, not two targets.
-pub(super) fn one_target_per_phrase(items: &[Item]) -> Result<(), PlanError> {
+fn one_target_per_phrase(items: &[Item]) -> Result<(), PlanError> {
     for pair in items.windows(2) {
         let [Item::Np(a), Item::Np(b)] = pair else { continue };
         // "them both": an apposition, not a second mention.
@@ -96,11 +96,11 @@ pub(super) fn one_target_per_phrase(items: &[Item]) -> Result<(), PlanError> {
     Ok(())
 }
 
-pub(super) fn first_np(items: &[Item]) -> Option<&Np> {
+fn first_np(items: &[Item]) -> Option<&Np> {
     items.iter().find_map(|i| if let Item::Np(n) = i { Some(n) } else { None })
 }
 
-pub(super) fn has_prep(items: &[Item], p: &[Prep]) -> bool {
+fn has_prep(items: &[Item], p: &[Prep]) -> bool {
     items.iter().any(|i| matches!(i, Item::Prep(x) if p.contains(x)))
 }
 

@@ -482,7 +482,7 @@ impl State<'_> {
     }
 }
 
-pub(super) enum Target {
+enum Target {
     Object(String),
     Center,
 }
@@ -491,7 +491,7 @@ pub(super) enum Target {
 // A move clause's arguments: motions in the order typed, and the lengths that go with them.
 
 #[derive(Debug, Clone)]
-pub(super) enum Motion {
+enum Motion {
     Step(Direction, Option<f32>),
     Dest { kind: RelKind, reference: RefTo, text: String },
     Aim { away: bool, to: AimTo, dist: Option<f32> },
@@ -505,13 +505,13 @@ pub(super) enum Motion {
 
 /// A direction (the index of its step in the motions) or a length, in the order typed.
 #[derive(Debug, Clone, Copy)]
-pub(super) enum Ev {
+enum Ev {
     Dir(usize),
     Len(f32),
 }
 
 #[derive(Debug, Default)]
-pub(super) struct MoveArgs {
+struct MoveArgs {
     motions: Vec<Motion>,
     evs: Vec<Ev>,
     /// "no unit given: read 40 as centimetres".
