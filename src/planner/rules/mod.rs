@@ -38,10 +38,12 @@
 //!
 //! The files: `phrases` regroups a clause's items into mentions and arguments, `state` holds
 //! the command's state and dispatches each clause by its verb, `translate`, `rotate`, `scale`,
-//! `replace` and `add` build the ops of each kind, `space` is the room geometry they share and
-//! `wording` the numbers and messages.
+//! `replace` and `add` build the ops of each kind, `space` is the room geometry they share,
+//! `defaults` the numbers used when a command gives none and `wording` how numbers and
+//! messages are written.
 
 mod add;
+mod defaults;
 mod phrases;
 mod replace;
 mod rotate;
@@ -51,46 +53,14 @@ mod state;
 mod translate;
 mod wording;
 
+pub use defaults::Defaults;
+
 use super::grounding::Context;
 use super::parser;
 use super::{Plan, PlanError, Planner, check_ops, order_ops, templates};
 use crate::scene::Scene;
 use state::State;
 use wording::EXAMPLE;
-
-/// The numbers a command gets when it gives none.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Defaults {
-    pub step: f32,
-    pub small_step: f32,
-    pub big_step: f32,
-    pub angle: f32,
-    pub small_angle: f32,
-    pub bigger: f32,
-    pub smaller: f32,
-    pub slightly_bigger: f32,
-    pub slightly_smaller: f32,
-    pub much_bigger: f32,
-    pub much_smaller: f32,
-}
-
-impl Default for Defaults {
-    fn default() -> Self {
-        Defaults {
-            step: 0.5,
-            small_step: 0.2,
-            big_step: 1.0,
-            angle: 90.0,
-            small_angle: 15.0,
-            bigger: 1.2,
-            smaller: 0.8,
-            slightly_bigger: 1.1,
-            slightly_smaller: 0.9,
-            much_bigger: 1.5,
-            much_smaller: 0.6,
-        }
-    }
-}
 
 /// The offline planner.
 #[derive(Debug, Clone, Default)]

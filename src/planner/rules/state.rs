@@ -2,7 +2,7 @@
 //! notes, who "it" is), what each clause's verb does, and the grounding of its mentions. The ops
 //! themselves are built in `translate`, `rotate`, `scale`, `replace` and `add`.
 
-use super::Defaults;
+use super::defaults::Defaults;
 use super::phrases::{Elem, Phrase, Post, RefTo, build_elems, group};
 use super::wording::{EXAMPLE, allowed};
 use crate::planner::grounding::{self, Context, Grounded, RelFilter};
