@@ -31,6 +31,8 @@ struct Running {
     settings: String,
     source: Scene,
     ops: Vec<EditOp>,
+    /// Variants asked for (the worker may find fewer distinct ones).
+    asked: usize,
     /// "op 2/3 · layout step 9/15", for the status bar and the status file.
     stage: &'static str,
     step: usize,
@@ -260,13 +262,13 @@ impl EditLoop {
             edit: self.edit.clone(),
         };
         self.next_seed += 1;
-        let source = job.scene.clone();
+        let (source, asked) = (job.scene.clone(), job.variants);
         match self.worker.submit(job) {
             Ok(id) => {
                 let first_entry = self.chat.entries().len().saturating_sub(1);
                 let e = &self.edit;
                 let settings = format!("mode {:?}, graph steps {:?}, layout steps {:?}, candidates {}, guidance {:?}", e.mode, e.graph_steps, e.layout_steps, e.candidates, e.guidance);
-                self.running = Some(Running { id, command, first_entry, settings, source, ops: Vec::new(), stage: "planning", step: 0, total: 0 });
+                self.running = Some(Running { id, command, first_entry, settings, source, asked, ops: Vec::new(), stage: "planning", step: 0, total: 0 });
                 self.chat.working("planning…".into(), None);
             }
             Err(e) => {
@@ -366,7 +368,7 @@ impl EditLoop {
         let Some(first) = variants.first() else { return };
         self.timeline.finish(first.trace.clone());
         let current = revision == doc.revision() && !doc.previewing();
-        let footer = format!("{:.2} s · seed {}{}{}", ms / 1e3, first.seed, if variants.len() > 1 { format!(" · {} variants", variants.len()) } else { String::new() }, how_ran(&first.trace));
+        let footer = format!("{:.2} s · seed {}{}{}", ms / 1e3, first.seed, variants_note(variants.len(), r.asked), how_ran(&first.trace));
         let (lines, choices, cards) = if variants.len() > 1 { offer_variants(&variants, current) } else { offer_result(&r, first, current) };
         let i = self.chat.push(Entry::Result { lines, footer, choices, cards: cards.clone(), decided: false });
         if !cards.is_empty() {
@@ -519,6 +521,16 @@ fn moved_with_obstacle(source: &Scene, ops: &[EditOp], v: &Variant) -> Option<Sc
 /// Which ops were applied exactly and which the models denoised, for the result's footer:
 /// " · exact" when every op was, " · denoised" when none was, else " · op 1, 3 exact; op 2
 /// denoised" (from the trace: an exact op leaves one "exact" step).
+/// The footer's word on variants: " · 4 variants", " · 3 distinct variants of 4 asked",
+/// " · 1 distinct result of 4 asked".
+fn variants_note(got: usize, asked: usize) -> String {
+    match (got, asked) {
+        (g, a) if g >= a && g > 1 => format!(" · {g} variants"),
+        (g, a) if g < a => format!(" · {g} distinct {} of {a} asked", if g == 1 { "result" } else { "variants" }),
+        _ => String::new(),
+    }
+}
+
 fn how_ran(trace: &[(usize, crate::model::editor::TraceStep)]) -> String {
     let mut ops: Vec<(usize, bool)> = Vec::new();
     for (op, step) in trace {
@@ -606,6 +618,14 @@ mod tests {
         assert!(merged.get("nightstand-2").is_none() && merged.get("stool-1").is_none());
         assert_eq!(merged.get("double_bed-1").unwrap().yaw, 90.0);
         assert_eq!(merged.objects.len(), source.objects.len() - 2);
+    }
+
+    #[test]
+    fn the_footer_says_when_fewer_distinct_variants_came_than_were_asked() {
+        assert_eq!(variants_note(1, 1), "");
+        assert_eq!(variants_note(4, 4), " · 4 variants");
+        assert_eq!(variants_note(3, 4), " · 3 distinct variants of 4 asked");
+        assert_eq!(variants_note(1, 4), " · 1 distinct result of 4 asked");
     }
 
     #[test]

@@ -206,18 +206,23 @@ impl Runner for ModelRunner {
         let models = self.models.as_mut().expect("loaded above");
         let flag = Arc::new(AtomicBool::new(false));
         let variants = job.variants.clamp(1, 4);
-        let mut results = Vec::with_capacity(variants);
-        for v in 0..variants {
-            let seed = job.seed.wrapping_add(v as u64 * 1000);
+        let mut results: Vec<Variant> = Vec::with_capacity(variants);
+        // Seeds `seed, seed + 1000, …` until that many distinct results (a few tries more at
+        // most): four cards that look the same help no one choose.
+        for attempt in 0..variants * DISTINCT_TRIES {
+            if results.len() == variants {
+                break;
+            }
+            let seed = job.seed.wrapping_add(attempt as u64 * 1000);
             let opts = EditOptions { seed, cancel: Some(flag.clone()), ..job.edit.clone() };
-            let n = ops.len();
+            let (n, v) = (ops.len(), results.len());
             let outcomes = models.edit_all(&job.scene, &ops, &opts, &mut |p| {
                 if cancel.load(Ordering::Relaxed) {
                     flag.store(true, Ordering::Relaxed);
                 }
                 let r = &p.step.report;
                 out.send(Event::Progress { job: job.id, variant: v, variants, op: p.op, ops: n, stage: p.step.stage, step: r.step, total: r.total });
-                if let (0, Some(live)) = (v, &p.step.live) {
+                if let (0, Some(live)) = (attempt, &p.step.live) {
                     out.send(Event::Step { job: job.id, op: p.op, step: Box::new(live.clone()) });
                 }
             });
@@ -230,10 +235,32 @@ impl Runner for ModelRunner {
             let scene = outcomes.last().map(|o| o.scene.clone()).unwrap_or_else(|| job.scene.clone());
             let reports = outcomes.iter().map(|o| o.report.clone()).collect();
             let changed = outcomes.iter().map(|o| o.changed.clone()).collect();
-            results.push(Variant { seed, scene, reports, changed, trace });
+            let sampled = trace.iter().any(|(_, t)| t.stage != "exact");
+            if !results.iter().any(|r| same_result(&r.scene, &scene)) {
+                results.push(Variant { seed, scene, reports, changed, trace });
+            }
+            if !sampled {
+                break; // every op was exact: another seed gives the same room
+            }
         }
         Ok(Event::Done { job: job.id, revision: job.revision, variants: results, ms: start.elapsed().as_secs_f64() * 1e3 })
     }
+}
+
+/// Tries per variant asked for before fewer distinct ones are offered.
+const DISTINCT_TRIES: usize = 3;
+
+/// Two results a designer would not tell apart: the same objects, each within 5 cm, 2° and
+/// 1 cm of size of the other's.
+fn same_result(a: &Scene, b: &Scene) -> bool {
+    a.objects.len() == b.objects.len()
+        && a.objects.iter().all(|x| {
+            b.get(&x.id).is_some_and(|y| {
+                let (dx, dz) = (x.position[0] - y.position[0], x.position[2] - y.position[2]);
+                let turn = crate::scene::wrap_degrees(x.yaw - y.yaw).abs();
+                x.category == y.category && (dx * dx + dz * dz).sqrt() <= 0.05 && (x.position[1] - y.position[1]).abs() <= 0.05 && turn <= 2.0 && (0..3).all(|k| (x.size[k] - y.size[k]).abs() <= 0.01)
+            })
+        })
 }
 
 /// The UI's handle on the worker thread.
@@ -424,6 +451,46 @@ mod tests {
         let desk = v.scene.get("desk-1").unwrap();
         assert!((desk.position[2] - (bedroom().get("desk-1").unwrap().position[2] - 0.2)).abs() < 1e-4, "{desk:?}");
         assert!(v.feasible() && v.trace.len() == 1 && v.trace[0].1.stage == "exact", "{:?}", v.trace.iter().map(|t| t.1.stage).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn variants_differ_and_an_exact_edit_gives_one_result() {
+        let mut w = worker(Box::new(ModelRunner::new(crate::model::bundle::models_dir())));
+        let living = crate::scene::io::from_json_str(include_str!("../../assets/scenes/living_room.room.json")).unwrap();
+        let add = JobInput::Command { text: "add a lounge chair right of the tv stand".into(), selection: None };
+        // Seed 0 and seed 2000 place this chair on the same spot: the worker tries on.
+        let id = w.submit(Job { scene: living, seed: 0, variants: 4, ..job(add) }).unwrap();
+        let Some(Event::Done { variants, .. }) = events_of(&mut w, id).pop() else { panic!() };
+        assert!(variants.len() >= 3, "{} distinct", variants.len());
+        for (i, a) in variants.iter().enumerate() {
+            for b in &variants[i + 1..] {
+                assert!(!same_result(&a.scene, &b.scene), "seeds {} and {} look the same", a.seed, b.seed);
+            }
+        }
+        let seeds: Vec<u64> = variants.iter().map(|v| v.seed).collect();
+        assert!(seeds.windows(2).all(|s| s[0] < s[1]) && seeds[0] == 0, "{seeds:?}");
+        // An exact move: one result, one run.
+        let id = w.submit(Job { variants: 4, ..job(JobInput::Command { text: "move the desk 20 cm back".into(), selection: None }) }).unwrap();
+        let Some(Event::Done { variants, .. }) = events_of(&mut w, id).pop() else { panic!() };
+        assert_eq!(variants.len(), 1);
+    }
+
+    #[test]
+    fn same_result_is_within_five_centimetres_and_two_degrees() {
+        let a = bedroom();
+        let mut b = a.clone();
+        b.objects[0].position[0] += 0.04;
+        b.objects[0].yaw += 1.5;
+        assert!(same_result(&a, &b));
+        b.objects[0].position[2] += 0.04;
+        assert!(!same_result(&a, &b), "5.7 cm apart");
+        let mut c = a.clone();
+        c.objects[1].yaw += 3.0;
+        assert!(!same_result(&a, &c));
+        c.objects[1].yaw -= 363.0;
+        assert!(same_result(&a, &c), "a full turn is the same");
+        c.objects.pop();
+        assert!(!same_result(&a, &c));
     }
 
     #[test]
