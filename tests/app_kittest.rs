@@ -240,8 +240,10 @@ fn a_model_imported_while_frames_are_drawn_shows_up_in_the_catalog_browser() {
 }
 
 /// Runs frames until the chat's job has ended (bounded).
+/// Runs frames until the chat job ends. The deadline only guards against a hang: 25 harnesses
+/// share two cores here, and a loaded machine once took over 180 s.
 fn wait_for_job(h: &mut Harness<'_, EditRoomApp>) {
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(180);
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(600);
     h.run_steps(2);
     while h.state().edits().busy() {
         assert!(std::time::Instant::now() < deadline, "the chat job did not end");

@@ -149,14 +149,15 @@ fn the_issue_examples() {
     let real = editroom::data::FurnitureDb::embedded().unwrap().get(Category::Desk).iter().any(|it| it.size_m == new.size && it.description == new.description);
     assert!(real, "a real desk's size and description: {new:?}");
     let moved = ((new.position[0] - old.position[0]).powi(2) + (new.position[2] - old.position[2]).powi(2)).sqrt();
-    let at_old_spot_free = {
-        let mut o = new.clone();
-        o.position = [old.position[0], new.size[1] / 2.0, old.position[2]];
-        let mut without = bedroom.clone();
-        without.objects.retain(|x| x.id != "desk-1");
-        geometry::stands_free(&without, &o)
-    };
-    assert!(if at_old_spot_free { moved < 1e-6 } else { moved <= 1.5 }, "moved {moved} m");
+    // It stands free, no farther from the old spot than the nearest free spot this test finds
+    // itself (a 2 cm grid around the old spot; 0 when the old spot is free).
+    let mut without = bedroom.clone();
+    without.objects.retain(|x| x.id != "desk-1");
+    assert!(geometry::stands_free(&without, new), "{new:?}");
+    let mut at_old = new.clone();
+    at_old.position = [old.position[0], new.size[1] / 2.0, old.position[2]];
+    let nearest = geometry::nearest_free_distance(&without, &at_old, 3.0).expect("a free spot within 3 m");
+    assert!(if nearest == 0.0 { moved < 1e-6 } else { moved <= nearest + 0.03 }, "moved {moved} m; a free spot is {nearest} m away");
 }
 
 fn editroom(args: &[&str]) -> std::process::Output {

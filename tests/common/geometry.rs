@@ -157,3 +157,33 @@ pub fn alike(a: &Object, b: &Object) -> bool {
     let extents = (0..3).all(|k| (a.size[k] / b.size[k] - 1.0).abs() <= 0.02);
     centre <= 0.02 && yaw.min(360.0 - yaw) <= 2.0 && extents
 }
+
+/// The distance to the nearest spot where `o` (turned as it is) stands free in `scene`, searched
+/// on a 2 cm grid in rings out to `reach` metres; `None` when there is none that near.
+pub fn nearest_free_distance(scene: &Scene, o: &Object, reach: f32) -> Option<f32> {
+    let step = 0.02;
+    let rings = (reach / step).ceil() as i32;
+    let mut best: Option<f32> = None;
+    for r in 0..=rings {
+        // A ring's cells are all at least `(r - 1) * step` away: past the best, stop.
+        if best.is_some_and(|b| b < (r as f32 - 1.0) * step) {
+            break;
+        }
+        for i in -r..=r {
+            for j in -r..=r {
+                if i.abs().max(j.abs()) != r {
+                    continue;
+                }
+                let (dx, dz) = (i as f32 * step, j as f32 * step);
+                let mut at = o.clone();
+                at.position[0] += dx;
+                at.position[2] += dz;
+                let d = (dx * dx + dz * dz).sqrt();
+                if best.is_none_or(|b| d < b) && stands_free(scene, &at) {
+                    best = Some(d);
+                }
+            }
+        }
+    }
+    best
+}
