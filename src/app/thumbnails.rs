@@ -67,17 +67,22 @@ impl Thumbnailer {
 /// its front arrow: four variants that differ by one small piece then look different.
 pub fn render(off: &mut Offscreen, scene: &Scene, changed: &[String], catalog: &Catalog) -> Result<egui::ColorImage, String> {
     let [w, h] = SIZE;
-    let aspect = w as f32 / h as f32;
+    let mut input = FrameInput::new(scene.clone(), camera(scene, changed));
+    input.selected = changed.first().cloned();
+    input.options = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: true, door_arcs: true, walkways: false };
+    let img = off.render(&input, catalog, w, h).map_err(|e| e.to_string())?;
+    Ok(egui::ColorImage::from_rgba_unmultiplied([w as usize, h as usize], img.as_raw()))
+}
+
+/// From straight above onto the edited region (the whole room when nothing named is there).
+fn camera(scene: &Scene, changed: &[String]) -> OrbitCamera {
+    let aspect = SIZE[0] as f32 / SIZE[1] as f32;
     let mut camera = OrbitCamera::default();
     match edited_region(scene, changed, aspect) {
         Some((lo, hi)) => camera.frame_top(lo, hi, scene.room.height(), aspect),
         None => camera.set_preset(scene, ViewPreset::Top, aspect),
     }
-    let mut input = FrameInput::new(scene.clone(), camera);
-    input.selected = changed.first().cloned();
-    input.options = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: true, door_arcs: true, walkways: false };
-    let img = off.render(&input, catalog, w, h).map_err(|e| e.to_string())?;
-    Ok(egui::ColorImage::from_rgba_unmultiplied([w as usize, h as usize], img.as_raw()))
+    camera
 }
 
 /// Metres of room shown around the changed pieces, and the smallest width framed.
@@ -137,5 +142,51 @@ mod tests {
         let (room_lo, room_hi) = room_bounds(&scene);
         assert!(lo[0] >= room_lo[0] && lo[1] >= room_lo[1] && hi[0] <= room_hi[0] && hi[1] <= room_hi[1], "inside the room");
         assert!(hi[0] - lo[0] < room_hi[0] - room_lo[0] || hi[1] - lo[1] < room_hi[1] - room_lo[1], "smaller than the whole room");
+    }
+
+    /// The pixels of the selection outline's orange (sRGB 255, 158, 26 where drawn whole).
+    fn outline_pixels(img: &egui::ColorImage) -> Vec<[usize; 2]> {
+        let w = img.size[0];
+        img.pixels.iter().enumerate().filter(|(_, c)| c.r() > 225 && (110..200).contains(&c.g()) && c.b() < 90).map(|(i, _)| [i % w, i / w]).collect()
+    }
+
+    #[test]
+    fn a_thumbnail_outlines_the_changed_piece_where_it_stands_and_shows_where_it_moved() {
+        let scene = crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap();
+        let catalog = Catalog::bundled();
+        let mut off = Offscreen::new(1).expect("a GPU adapter (lavapipe)");
+        let changed = vec!["stool-1".to_string()];
+        let img = render(&mut off, &scene, &changed, &catalog).unwrap();
+        assert_eq!(img.size, [SIZE[0] as usize, SIZE[1] as usize]);
+        // The same picture with nothing outlined: the orange is the outline's alone.
+        let mut plain = FrameInput::new(scene.clone(), camera(&scene, &changed));
+        plain.options = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: true, door_arcs: true, walkways: false };
+        let plain = off.render(&plain, &catalog, SIZE[0], SIZE[1]).unwrap();
+        let plain = egui::ColorImage::from_rgba_unmultiplied(img.size, plain.as_raw());
+        assert!(outline_pixels(&plain).is_empty(), "{} orange pixels without an outline", outline_pixels(&plain).len());
+        let orange = outline_pixels(&img);
+        assert!(orange.len() >= 40, "{} outline pixels", orange.len());
+        // Every outline pixel lies on the stool's projected box (a pixel or two of slack).
+        let stool = scene.get("stool-1").unwrap();
+        let cam = camera(&scene, &changed);
+        let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
+        for c in stool.footprint() {
+            for y in [stool.bottom(), stool.bottom() + stool.size[1]] {
+                let p = cam.project([c[0], y, c[1]], SIZE[0] as f32, SIZE[1] as f32).unwrap();
+                for k in 0..2 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+        }
+        for p in &orange {
+            assert!((0..2).all(|k| p[k] as f32 >= lo[k] - 2.0 && p[k] as f32 <= hi[k] + 2.0), "{p:?} off the stool's box {lo:?}–{hi:?}");
+        }
+        // A variant with the stool 40 cm to the right looks different where the stool was.
+        let mut moved = scene.clone();
+        moved.get_mut("stool-1").unwrap().position[0] += 0.4;
+        let other = render(&mut off, &moved, &changed, &catalog).unwrap();
+        let differ = img.pixels.iter().zip(&other.pixels).filter(|(a, b)| a != b).count();
+        assert!(differ > 200, "{differ} pixels differ");
     }
 }
