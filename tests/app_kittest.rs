@@ -605,6 +605,9 @@ fn the_chat_names_the_llm_that_planned_and_says_why_it_fell_back() {
 fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
     use egui_kittest::kittest::Queryable;
     let mut h = harness();
+    // A stool in front of the desk lands on other spots for other seeds (the nightstand beside
+    // the wardrobe does not: its variants would be one result); seed 7 for a repeatable test.
+    h.state_mut().use_settings_unsaved(editroom::app::settings::Settings { seed: Some(7), ..Default::default() });
     let width = |h: &Harness<'_, EditRoomApp>| h.state().viewport().rect.expect("the 3D view is laid out").width();
     let view_width = width(&h);
     h.get_by_label("x2").click();
@@ -615,7 +618,7 @@ fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
     // The chat input keeps focus after the click on the control? Ctrl+L brings it back.
     h.key_press_modifiers(Modifiers::COMMAND, Key::L);
     h.run_steps(1);
-    type_command(&mut h, "add a nightstand closely right of the wardrobe");
+    type_command(&mut h, "add a stool in front of the desk");
     wait_for_job(&mut h);
     assert_eq!(h.state().doc().scene(), &before, "nothing applied before a pick");
     assert_eq!(h.state().doc().history().len(), steps);
@@ -631,14 +634,14 @@ fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
     assert!(text.contains("2 variants") && text.contains("variant 1 (seed") && text.contains("variant 2 (seed"), "{text}");
     // The cards fit the chat panel: the 3D view keeps its width (four cards: the chat unit test).
     assert!((width(&h) - view_width).abs() < 1.0, "the 3D view went from {view_width} to {} px wide", width(&h));
-    // Each card says where its new nightstand stands, in metres from its nearest piece.
+    // Each card says where its new stool stands, in metres from its nearest piece.
     let cards = h.state().edits().chat.entries().iter().find_map(|e| match e {
         Entry::Result { cards, .. } if !cards.is_empty() => Some(cards.clone()),
         _ => None,
     });
     for card in cards.expect("the variant cards") {
         let line = card.numbers.first().unwrap_or_else(|| panic!("no numbers for variant seed {}: {:?}", card.seed, card.lines));
-        assert!(line.starts_with("nightstand-") && line.contains(" m ") && line.contains(" of "), "{line}");
+        assert!(line.starts_with("stool-") && line.contains(" m ") && line.contains(" of "), "{line}");
         assert!(h.query_all_by_label_contains(line).next().is_some(), "the card shows {line}");
     }
     if let Some(dir) = std::env::var_os("EDITROOM_TEST_SHOTS") {
@@ -650,7 +653,7 @@ fn variants_come_as_pictures_to_pick_from_and_only_the_pick_is_applied() {
     h.run_steps(2);
     let shown = h.state().view().overlay().cloned().expect("the hovered variant is shown");
     let added: Vec<_> = shown.scene.objects.iter().filter(|o| before.get(&o.id).is_none()).collect();
-    assert_eq!(added.len(), 1, "the hovered variant has the new nightstand");
+    assert_eq!(added.len(), 1, "the hovered variant has the new stool");
     let picked = added[0].clone();
     h.get_by_label_contains("variant 2 (seed").click();
     h.run_steps(3);
@@ -928,12 +931,13 @@ fn a_sweet_home_3d_home_opens_asks_for_the_room_and_exports() {
 fn a_variant_picked_after_the_room_changed_keeps_the_change() {
     use egui_kittest::kittest::Queryable;
     let mut h = harness();
+    h.state_mut().use_settings_unsaved(editroom::app::settings::Settings { seed: Some(7), ..Default::default() });
     h.get_by_label("x2").click();
     h.run_steps(1);
     h.key_press_modifiers(Modifiers::COMMAND, Key::L);
     h.run_steps(1);
     let before = h.state().doc().scene().clone();
-    type_command(&mut h, "add a nightstand closely right of the wardrobe");
+    type_command(&mut h, "add a stool in front of the desk");
     assert!(h.state().edits().busy());
     h.state().send(Command::Edit(editroom::app::edit::Edit::Delete { id: "stool-1".into() }));
     h.run_steps(1);
@@ -942,7 +946,7 @@ fn a_variant_picked_after_the_room_changed_keeps_the_change() {
     h.run_steps(3);
     let scene = h.state().doc().scene();
     let added: Vec<_> = scene.objects.iter().filter(|o| before.get(&o.id).is_none()).collect();
-    assert_eq!(added.len(), 1, "the picked variant's nightstand is there");
+    assert_eq!(added.len(), 1, "the picked variant's stool is there");
     assert!(scene.get("stool-1").is_none(), "the stool deleted meanwhile stays deleted");
     assert_eq!(scene.objects.len(), before.objects.len());
 }

@@ -91,8 +91,8 @@ assert d["dirty"], "restored work is unsaved"
 PY
   log "--recover restored 4 nodes, the current one with the moved desk and without the stool and the wardrobe"
 
-  # During a long drag the recovery file is written again (every 30 s while a preview is shown
-  # and the pointer moves), so a crash mid-drag loses at most that much.
+  # During a long drag the recovery file is written again (every 30 s while a preview is shown,
+  # the pointer moving or held still), so a crash mid-drag loses at most that much.
   OWN="$EDITROOM_DATA_DIR/recovery/recovery-$APP.editroom"
   wait_for 30 "\"double_bed-1\": \""
   window
@@ -100,11 +100,13 @@ PY
   read -r X Y < <(target_of double_bed-1)
   T0=$(date +%s)
   xdotool mousemove --window "$WID" "$X" "$Y" mousedown 1
-  for k in $(seq 1 33); do xdotool mousemove --window "$WID" "$((X + 10 + k % 2))" "$Y"; sleep 1; done
+  # Ten pixels over in five steps, then held perfectly still: no event reaches the app.
+  for k in 1 2 3 4 5; do xdotool mousemove --window "$WID" "$((X + 2 * k))" "$Y"; sleep 0.2; done
+  sleep 32
   WRITTEN=$(stat -c %Y "$OWN" 2>/dev/null || echo 0)
   xdotool mouseup 1
-  [ "$WRITTEN" -ge $((T0 + 25)) ] || { log "not written during a 33 s drag begun at $T0 (mtime $WRITTEN)"; ls -l --time-style=+%s "$EDITROOM_DATA_DIR/recovery" >&2; exit 1; }
-  log "the recovery file was written $((WRITTEN - T0)) s into a 33 s drag"
+  [ "$WRITTEN" -ge $((T0 + 25)) ] || { log "not written during a 33 s drag held still, begun at $T0 (mtime $WRITTEN)"; ls -l --time-style=+%s "$EDITROOM_DATA_DIR/recovery" >&2; exit 1; }
+  log "the recovery file was written $((WRITTEN - T0)) s into a 33 s drag held still after its first second"
 
   # A clean quit (Ctrl+Q, the changes discarded in the question) removes it.
   xdotool key ctrl+q

@@ -248,7 +248,7 @@ impl Runner for ModelRunner {
 }
 
 /// Tries per variant asked for before fewer distinct ones are offered.
-const DISTINCT_TRIES: usize = 3;
+const DISTINCT_TRIES: usize = 2;
 
 /// Two results a designer would not tell apart: the same objects, each within 5 cm, 2° and
 /// 1 cm of size of the other's.
