@@ -294,12 +294,14 @@ fn camera_from(c: Value) -> Result<OrbitCamera, ProjectError> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::project::tree::Origin;
     use crate::scene::Scene;
 
-    fn project() -> Project {
+    /// A project of three nodes with a chat, a plan, a seed and a name (the loader's tests
+    /// read it too).
+    pub(in crate::project) fn project() -> Project {
         let s0 = crate::scene::io::from_json_str(include_str!("../../assets/scenes/bedroom.room.json")).unwrap();
         let mut t = HistoryTree::new(s0.clone());
         let mut s1 = s0.clone();
@@ -428,31 +430,6 @@ mod tests {
             let e = Project::from_json_str(text).unwrap_err().to_string();
             assert!(e.starts_with(want), "got {e:?}, want {want:?}");
         }
-    }
-
-    /// Unknown data deep in a node's scene is read no further than a node may hold, and a
-    /// root value no further than its own budget.
-    #[test]
-    fn values_are_read_under_a_budget() {
-        let good: Value = serde_json::from_str(&project().to_json_string()).unwrap();
-        let junk = json!(vec![0; super::super::load::MAX_NODE_BYTES / 32]);
-        let mut v = good.clone();
-        v["nodes"][1]["scene"]["objects"][0]["junk"] = junk.clone();
-        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
-        assert_eq!(e, "$.nodes[1].scene: too large: more than 16 MiB of data");
-        let mut v = good.clone();
-        v["nodes"][1]["chat"] = json!(vec!["a line"; super::super::load::MAX_NODE_BYTES / 32]);
-        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
-        assert_eq!(e, "$.nodes[1].chat: too large: more than 16 MiB of data");
-        let mut v = good;
-        v["sh3d_home"] = json!("x".repeat(2 << 20));
-        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
-        assert_eq!(e, "$.sh3d_home: too large: more than 1 MiB of data");
-        // Just under the node budget is read (and refused for what it is).
-        let mut v: Value = serde_json::from_str(&project().to_json_string()).unwrap();
-        v["nodes"][1]["chat"] = json!(vec!["a line"; 201]);
-        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
-        assert_eq!(e, "$.nodes[1].chat: 201 lines, more than the limit of 200");
     }
 
     #[test]

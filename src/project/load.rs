@@ -424,3 +424,36 @@ impl<'de> Visitor<'de> for RootSeed<'_> {
         Ok(Ok(root))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::{Value, json};
+
+    use super::super::file::tests::project;
+
+    /// Unknown data deep in a node's scene is read no further than a node may hold, and a
+    /// root value no further than its own budget.
+    #[test]
+    fn values_are_read_under_a_budget() {
+        let good: Value = serde_json::from_str(&project().to_json_string()).unwrap();
+        let junk = json!(vec![0; MAX_NODE_BYTES / 32]);
+        let mut v = good.clone();
+        v["nodes"][1]["scene"]["objects"][0]["junk"] = junk.clone();
+        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
+        assert_eq!(e, "$.nodes[1].scene: too large: more than 16 MiB of data");
+        let mut v = good.clone();
+        v["nodes"][1]["chat"] = json!(vec!["a line"; MAX_NODE_BYTES / 32]);
+        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
+        assert_eq!(e, "$.nodes[1].chat: too large: more than 16 MiB of data");
+        let mut v = good;
+        v["sh3d_home"] = json!("x".repeat(2 << 20));
+        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
+        assert_eq!(e, "$.sh3d_home: too large: more than 1 MiB of data");
+        // Just under the node budget is read (and refused for what it is).
+        let mut v: Value = serde_json::from_str(&project().to_json_string()).unwrap();
+        v["nodes"][1]["chat"] = json!(vec!["a line"; 201]);
+        let e = Project::from_json_str(&v.to_string()).unwrap_err().to_string();
+        assert_eq!(e, "$.nodes[1].chat: 201 lines, more than the limit of 200");
+    }
+}

@@ -5,6 +5,7 @@ mod category;
 pub mod collision;
 pub mod graph;
 pub mod io;
+mod json_fields;
 pub mod openings;
 mod openings_io;
 pub mod shell;

@@ -4,7 +4,7 @@
 
 use serde_json::Value;
 
-use super::io::{allow_only, as_object, as_str, finite, invalid, kind, required};
+use super::json_fields::{allow_only, as_object, as_str, finite, invalid, kind, printable, required, short_number};
 use super::openings::{Hinge, Opening, OpeningKind, Swing};
 use super::{Room, SceneError};
 
@@ -64,11 +64,11 @@ fn opening_from(v: &Value, path: &str) -> Result<Opening, SceneError> {
     let (offset, width, height, sill) = (number("offset", None)?, number("width", None)?, number("height", None)?, number("sill", Some(0.0))?);
     for (key, x) in [("width", width), ("height", height)] {
         if !(x > 0.0 && x <= 20.0) {
-            return Err(invalid(format!("{path}.{key}"), format!("must be > 0 and at most 20 m, got {}", super::io::short_number(x))));
+            return Err(invalid(format!("{path}.{key}"), format!("must be > 0 and at most 20 m, got {}", short_number(x))));
         }
     }
     if !(0.0..=20.0).contains(&sill) {
-        return Err(invalid(format!("{path}.sill"), format!("must be 0 to 20 m above the floor, got {}", super::io::short_number(sill))));
+        return Err(invalid(format!("{path}.sill"), format!("must be 0 to 20 m above the floor, got {}", short_number(sill))));
     }
     let swing: Option<Swing> = word(m, path, "swing", &["in", "out", "sliding"])?;
     let hinge: Option<Hinge> = word(m, path, "hinge", &["start", "end"])?;
@@ -77,7 +77,7 @@ fn opening_from(v: &Value, path: &str) -> Result<Opening, SceneError> {
             return Err(invalid(format!("{path}.{key}"), "is for doors only"));
         }
     } else if sill.abs() > EPS {
-        return Err(invalid(format!("{path}.sill"), format!("a door stands on the floor (sill 0), got {}", super::io::short_number(sill))));
+        return Err(invalid(format!("{path}.sill"), format!("a door stands on the floor (sill 0), got {}", short_number(sill))));
     }
     Ok(Opening { id, kind, wall, offset, width, height, sill, swing, hinge })
 }
@@ -87,7 +87,7 @@ fn word<T: serde::de::DeserializeOwned>(m: &serde_json::Map<String, Value>, path
     let Some(v) = m.get(key) else { return Ok(None) };
     let s = as_str(v, &format!("{path}.{key}"))?;
     if !allowed.contains(&s) {
-        return Err(invalid(format!("{path}.{key}"), format!("\"{}\" is not one of {}", super::io::printable(s), allowed.join(", "))));
+        return Err(invalid(format!("{path}.{key}"), format!("\"{}\" is not one of {}", printable(s), allowed.join(", "))));
     }
     serde_json::from_value(Value::String(s.to_string())).map(Some).map_err(|e| invalid(format!("{path}.{key}"), e.to_string()))
 }
