@@ -101,7 +101,7 @@ pub fn check_writable(path: &Path) -> io::Result<()> {
 /// path), so a command never replaces the file it reads. Checked before anything is written.
 pub fn refuse_input_as_output(out: &Path, inputs: &[&Path]) -> io::Result<()> {
     let Some(input) = inputs.iter().find(|input| same_file(out, input)) else { return Ok(()) };
-    let shown = |p: &Path| crate::scene::io::printable(&p.display().to_string());
+    let shown = |p: &Path| crate::read_file::printable(&p.display().to_string());
     let which = if out == *input { String::new() } else { format!(" {} (the same file by another name)", shown(input)) };
     Err(io::Error::new(io::ErrorKind::InvalidInput, format!("{} is the input file{which}; choose another output file", shown(out))))
 }

@@ -45,6 +45,12 @@ fn kind_of(t: std::fs::FileType) -> &'static str {
     if t.is_dir() { "a directory" } else { "not a plain file" }
 }
 
+/// Text from a file made safe to print on one line: control characters (a newline in a JSON
+/// key, an ANSI escape) are written as escapes.
+pub fn printable(s: &str) -> String {
+    s.chars().map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() }).collect()
+}
+
 /// Reads a regular file of at most `limit` bytes. The file is opened without blocking (a FIFO
 /// swapped in after the check cannot hang the read) and checked on the open handle.
 pub fn read_regular(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {

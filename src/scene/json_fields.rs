@@ -5,6 +5,8 @@
 use serde_json::{Map, Value};
 use std::path::PathBuf;
 
+pub use crate::read_file::printable;
+
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     /// The I/O error as text (not a source: an error chain would print it twice).
@@ -26,11 +28,6 @@ pub(super) fn invalid(path: impl Into<String>, message: impl Into<String>) -> Sc
     SceneError::Invalid { path: printable(&path.into()), message: printable(&message.into()) }
 }
 
-/// Text from a file made safe to print on one line: control characters (a newline in a JSON
-/// key, an ANSI escape) are written as escapes.
-pub fn printable(s: &str) -> String {
-    s.chars().map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() }).collect()
-}
 
 pub(super) fn as_object<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, SceneError> {
     v.as_object().ok_or_else(|| invalid(path, format!("expected an object, got {}", kind(v))))
