@@ -50,7 +50,8 @@ fn two_hundred_edits_in_a_row() {
         times.push(start.elapsed().as_secs_f64());
         let Event::Done { job, variants, .. } = done else { panic!("edit {n}: {done:?}") };
         assert_eq!(job, id);
-        assert_eq!(variants.len(), if n % 25 == 0 { 2 } else { 1 });
+        // Two asked every 25th edit: an exact move has one result whatever the seed, so one comes.
+        assert_eq!(variants.len(), 1, "edit {n}");
         assert!(tree.commit(variants[0].scene.clone(), NodeInfo::new(Origin::Chat, text)), "edit {n} changed nothing");
         if n % 10 == 9 {
             // Undo and redo: the tree walks back and forth, losing nothing.
