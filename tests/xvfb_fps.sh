@@ -3,7 +3,8 @@
 # (every frame is drawn, so the status file's `fps` is the UI's own limit): idle, and while a
 # chat command of three adds is denoised on the worker. Then, in a second window without
 # continuous repaint (as the app runs), how long that command takes once the models are
-# loaded, against `editroom edit` on the command line, whose own time includes loading them. The script reads the status file with bash builtins four times a
+# loaded, against `editroom edit` on the command line with the same seed, whose own time
+# includes loading them. The script reads the status file with bash builtins four times a
 # second and spawns one xdotool per keystroke burst, so it does not load the machine it
 # measures. A measurement, not a test: prints the medians and exits 0 when both phases were
 # sampled.
@@ -19,6 +20,9 @@ export WGPU_BACKEND=vulkan XDG_RUNTIME_DIR="$WORK/xdg" BIN WORK SCENE="$ROOT/ass
 export FIVE="move the desk 10 cm back, move the stool 10 cm right, rotate the chair 30 degrees, make the tv stand 5% smaller and move nightstand-1 10 cm left"
 export COMMAND="add a stool in front of the desk, add a nightstand left of the bed and add a pendant lamp above the bed"
 mkdir -p -m 700 "$XDG_RUNTIME_DIR"
+# The app edits with seed 0, as `editroom edit` does by default: the same command and seed.
+mkdir -p "$EDITROOM_CONFIG_DIR"
+echo '{"format": "editroom-settings", "seed": 0}' >"$EDITROOM_CONFIG_DIR/settings.json"
 export XVFB_LIB="$ROOT/tests/xvfb_lib.sh" COMMAND
 session() {
   EDITROOM_CONTINUOUS_REPAINT=$1 PHASE=$2 xvfb-run -a -s "-screen 0 1280x800x24" bash -euo pipefail -c '
@@ -69,7 +73,9 @@ session() {
   else
     run "$WORK/first" >"$WORK/first_s"
     xdotool key ctrl+z; sleep 1
-    run "$WORK/second" >"$WORK/app_s"
+    # Timed as the quick command is (polled 20 times a second, not 4), so the figure is not
+    # rounded up by a quarter second.
+    quick "$COMMAND" >"$WORK/app_s"
     # The time the worker itself took for that run, from the result footer ("(1.20 s · seed 7)").
     status
     [[ $STATUS =~ \(([0-9.]+)\ s\ ·\ seed[^\(]*$ ]] && echo "${BASH_REMATCH[1]}" >"$WORK/worker_s" || echo "-" >"$WORK/worker_s"

@@ -265,9 +265,15 @@ impl EditRoomApp {
     }
 
     /// Handles every queued command, in order; true when there were any.
+    /// Handles the queued commands; true when one changed what the next frame shows. While
+    /// the worker runs, a status line (its progress) alone is not worth a frame at once: the
+    /// worker's wake asks for one within `WORKER_REDRAW`. (Counting it drew a frame per
+    /// denoising step, some 45 a second, and on a software rasterizer made the worker's edit
+    /// take 1.6× its time.)
     fn handle_commands(&mut self, ctx: &egui::Context) -> bool {
         let commands = self.rx.drain();
-        let any = !commands.is_empty();
+        let busy = self.edits.busy();
+        let any = commands.iter().any(|c| !(busy && matches!(c, Command::Status(_))));
         for c in commands {
             self.handle(ctx, c);
         }
