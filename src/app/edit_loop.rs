@@ -518,9 +518,6 @@ fn moved_with_obstacle(source: &Scene, ops: &[EditOp], v: &Variant) -> Option<Sc
     all_free.then_some(s)
 }
 
-/// Which ops were applied exactly and which the models denoised, for the result's footer:
-/// " · exact" when every op was, " · denoised" when none was, else " · op 1, 3 exact; op 2
-/// denoised" (from the trace: an exact op leaves one "exact" step).
 /// The footer's word on variants: " · 4 variants", " · 3 distinct variants of 4 asked",
 /// " · 1 distinct result of 4 asked".
 fn variants_note(got: usize, asked: usize) -> String {
@@ -531,6 +528,9 @@ fn variants_note(got: usize, asked: usize) -> String {
     }
 }
 
+/// Which ops were applied exactly and which the models denoised, for the result's footer:
+/// " · exact" when every op was, " · denoised" when none was, else " · op 1, 3 exact; op 2
+/// denoised" (from the trace: an exact op leaves one "exact" step).
 fn how_ran(trace: &[(usize, crate::model::editor::TraceStep)]) -> String {
     let mut ops: Vec<(usize, bool)> = Vec::new();
     for (op, step) in trace {
