@@ -69,10 +69,13 @@ pub fn render(off: &mut Offscreen, scene: &Scene, changed: &[String], catalog: &
     let [w, h] = SIZE;
     let mut input = FrameInput::new(scene.clone(), camera(scene, changed));
     input.selected = changed.first().cloned();
-    input.options = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: true, door_arcs: true, walkways: false };
+    input.options = OPTIONS;
     let img = off.render(&input, catalog, w, h).map_err(|e| e.to_string())?;
     Ok(egui::ColorImage::from_rgba_unmultiplied([w as usize, h as usize], img.as_raw()))
 }
+
+/// Category colours, no grid or shadows, front arrows and door arcs on.
+const OPTIONS: RenderOptions = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: true, door_arcs: true, walkways: false };
 
 /// From straight above onto the edited region (the whole room when nothing named is there).
 fn camera(scene: &Scene, changed: &[String]) -> OrbitCamera {
@@ -160,7 +163,7 @@ mod tests {
         assert_eq!(img.size, [SIZE[0] as usize, SIZE[1] as usize]);
         // The same picture with nothing outlined: the orange is the outline's alone.
         let mut plain = FrameInput::new(scene.clone(), camera(&scene, &changed));
-        plain.options = RenderOptions { style: Style::Flat, grid: false, shadows: false, arrows: true, door_arcs: true, walkways: false };
+        plain.options = OPTIONS;
         let plain = off.render(&plain, &catalog, SIZE[0], SIZE[1]).unwrap();
         let plain = egui::ColorImage::from_rgba_unmultiplied(img.size, plain.as_raw());
         assert!(outline_pixels(&plain).is_empty(), "{} orange pixels without an outline", outline_pixels(&plain).len());
