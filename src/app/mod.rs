@@ -268,8 +268,8 @@ impl EditRoomApp {
     /// Handles the queued commands; true when one changed what the next frame shows. While
     /// the worker runs, a status line (its progress) alone is not worth a frame at once: the
     /// worker's wake asks for one within `WORKER_REDRAW`. (Counting it drew a frame per
-    /// denoising step, some 45 a second, and on a software rasterizer made the worker's edit
-    /// take 1.6× its time.)
+    /// denoising step, 40–50 a second, and on a software rasterizer made the worker's edit
+    /// take 1.8× its time.)
     fn handle_commands(&mut self, ctx: &egui::Context) -> bool {
         let commands = self.rx.drain();
         let busy = self.edits.busy();

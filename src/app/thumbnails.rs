@@ -120,14 +120,8 @@ pub fn edited_region(scene: &Scene, changed: &[String], aspect: f32) -> Option<(
 
 /// The room's floor bounds with the walls' thickness around them.
 fn room_bounds(scene: &Scene) -> ([f32; 2], [f32; 2]) {
-    let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
-    for p in scene.room.floor_polygon() {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k] - 0.15);
-            hi[k] = hi[k].max(p[k] + 0.15);
-        }
-    }
-    (lo, hi)
+    let (lo, hi) = scene.room.floor_bounds();
+    (lo.map(|v| v - 0.15), hi.map(|v| v + 0.15))
 }
 
 #[cfg(test)]

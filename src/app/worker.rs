@@ -462,6 +462,12 @@ mod tests {
         let id = w.submit(Job { scene: living, seed: 0, variants: 4, ..job(add) }).unwrap();
         let Some(Event::Done { variants, .. }) = events_of(&mut w, id).pop() else { panic!() };
         assert!(variants.len() >= 3, "{} distinct", variants.len());
+        // Each one a usable room, as `editroom check --strict` judges it: no collision, nothing
+        // outside, no door blocked, every piece reachable.
+        for v in &variants {
+            let s = crate::report::SceneSummary::of(&v.scene);
+            assert!(v.feasible() && s.is_usable(), "seed {}: {:?} {:?} {:?} {:?}", v.seed, s.collisions, s.outside, s.blocked, s.unreachable);
+        }
         for (i, a) in variants.iter().enumerate() {
             for b in &variants[i + 1..] {
                 assert!(!same_result(&a.scene, &b.scene), "seeds {} and {} look the same", a.seed, b.seed);

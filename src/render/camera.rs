@@ -137,14 +137,7 @@ impl OrbitCamera {
     }
 
     pub fn set_preset(&mut self, scene: &Scene, view: ViewPreset, aspect: f32) {
-        let poly = scene.room.floor_polygon();
-        let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
-        for p in &poly {
-            for k in 0..2 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
+        let (lo, hi) = scene.room.floor_bounds();
         let (cx, cz) = ((lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0);
         let (hx, hz) = ((hi[0] - lo[0]) / 2.0 + 0.15, (hi[1] - lo[1]) / 2.0 + 0.15);
         let h = scene.room.height();

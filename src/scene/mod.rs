@@ -100,6 +100,18 @@ impl Room {
         self.openings.iter().filter(|o| o.is_door())
     }
 
+    /// The floor outline's bounding rectangle: its lowest and highest (x, z).
+    pub fn floor_bounds(&self) -> ([f32; 2], [f32; 2]) {
+        let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
+        for p in self.floor_polygon() {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        (lo, hi)
+    }
+
     /// The floor outline: the explicit polygon, or the rectangle of `size` centred at the origin.
     pub fn floor_polygon(&self) -> Vec<[f32; 2]> {
         match &self.floor {

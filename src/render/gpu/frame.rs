@@ -130,7 +130,7 @@ fn opening_slot(d: &OpeningDraw) -> ObjUniform {
 pub(super) fn frame_uniform(input: &FrameInput, size: [u32; 2]) -> FrameUniform {
     let (scene, style, eye) = (&input.scene, input.options.style, input.camera.eye());
     let light_dir = Vec3::new(-0.5, 1.0, 0.4).normalize();
-    let (lo, hi) = floor_bounds(scene);
+    let (lo, hi) = scene.room.floor_bounds();
     let h = scene.room.height();
     let centre = Vec3::new((lo[0] + hi[0]) / 2.0, h / 2.0, (lo[1] + hi[1]) / 2.0);
     let radius = (Vec3::new(hi[0] - lo[0], h, hi[1] - lo[1]).length() / 2.0 + 0.3).max(1.0);
@@ -155,18 +155,6 @@ pub(super) fn frame_uniform(input: &FrameInput, size: [u32; 2]) -> FrameUniform 
         style: [if style == Style::Flat { 1.0 } else { 0.0 }, input.options.grid as u32 as f32, n_ao as f32, 0.0],
         ao,
     }
-}
-
-/// The floor polygon's bounding rectangle (x, z).
-fn floor_bounds(scene: &Scene) -> ([f32; 2], [f32; 2]) {
-    let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
-    for p in &scene.room.floor_polygon() {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    (lo, hi)
 }
 
 /// What the shadow map depends on: placements, meshes and the floor, never the camera.
