@@ -384,6 +384,16 @@ fn the_keys_the_user_guide_lists_do_what_it_says() {
     h.run_steps(1);
     type_command(&mut h, "add a stool in front of the desk");
     assert!(h.state().edits().busy(), "the add runs again");
+    // The button stays where it was drawn while the plan arrives and the chat grows
+    // (it once moved down by a line, and a click in between missed it).
+    let drawn_at = h.get_by_label("Cancel  (Esc)").rect();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
+    while chat_text(&h).matches("plan (").count() < 2 && std::time::Instant::now() < deadline {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
+    assert!(h.state().edits().busy(), "the add is still running");
+    assert_eq!(h.get_by_label("Cancel  (Esc)").rect(), drawn_at, "the Cancel button stays put");
     h.get_by_label("Cancel  (Esc)").click();
     wait_for_job(&mut h);
     assert_eq!(chat_text(&h).matches("cancelled; the room is as it was").count(), 2, "{}", chat_text(&h));

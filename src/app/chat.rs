@@ -203,7 +203,10 @@ impl ChatPanel {
         self.hovered_variant = None;
         ui.heading("Chat");
         let input_height = 86.0;
-        egui::ScrollArea::vertical().max_height((ui.available_height() - input_height).max(60.0)).stick_to_bottom(true).show(ui, |ui| {
+        // The log fills the panel down to the input, so the input and its Cancel button stay
+        // put while entries arrive (a short log once let them jump under the pointer).
+        let log_height = (ui.available_height() - input_height).max(60.0);
+        egui::ScrollArea::vertical().auto_shrink([false, false]).max_height(log_height).stick_to_bottom(true).show(ui, |ui| {
             if self.entries.is_empty() {
                 ui.label(RichText::new("Type an edit, or try one of these:").weak());
                 for ex in examples(room) {
