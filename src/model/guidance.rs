@@ -14,8 +14,11 @@ use std::cell::Cell;
 use super::placement::{Pin, Plan, Pull};
 use crate::scene::{Object, Scene};
 
-/// Share of the distance to the acceptable spot each guided step moves the estimate.
+/// Share of the distance to the acceptable spot the first guided step moves the estimate.
 pub const PULL: f32 = 0.5;
+/// The share the last step moves it: not the whole way, so what the safety net still moves
+/// (`moved_from_proposal`) stays a measure and not zero by construction.
+pub const PULL_LAST: f32 = 0.8;
 /// Guidance starts once this share of the steps has run (the early steps fix the rough
 /// layout; pulling pure noise would only drag every sample to the same spot).
 pub const START: f32 = 0.4;
@@ -73,12 +76,25 @@ impl LayoutGuide for AddGuide<'_> {
             }
         };
         let mut moved = raw;
-        moved[0] += PULL * (to[0] - at[0]);
-        moved[2] += PULL * (to[1] - at[1]);
+        let pull = pull_at(k, total);
+        moved[0] += pull * (to[0] - at[0]);
+        moved[2] += pull * (to[1] - at[1]);
         let n = self.normalizer.normalize(&moved);
         (row[0], row[2]) = (n[0], n[2]);
         true
     }
+}
+
+/// The share of the distance step `k` of `total` pulls: [`PULL`] on the first guided step,
+/// rising evenly to [`PULL_LAST`] on the last. The network's clean estimate of an added piece
+/// comes back to its own spot at every step (measured on the hand-made bedrooms: 0.4–0.9 m from
+/// the acceptable spots on each guided step), so what the last step pulls is most of what the
+/// guidance does; early, a strong pull would drag every variant to the same spot.
+pub fn pull_at(k: usize, total: usize) -> f32 {
+    let first = (START * total as f32).ceil();
+    let span = (total as f32 - 1.0 - first).max(1.0);
+    let t = ((k as f32 - first) / span).clamp(0.0, 1.0);
+    PULL + (PULL_LAST - PULL) * t
 }
 
 #[cfg(test)]
@@ -103,7 +119,11 @@ mod tests {
         let slot = scene.objects.len();
         let guide = AddGuide::new(&plan, &scene, &norm, Some(slot), &[Pin::Size(n.clone())]).unwrap();
         assert!(!guide.guides(0, 15) && !guide.guides(5, 15) && guide.guides(6, 15) && guide.guides(14, 15));
-        // The estimate in the middle of the bed: pulled half-way toward a spot that holds.
+        // The pull rises from half-way on the first guided step to PULL_LAST on the last.
+        assert_eq!((pull_at(6, 15), pull_at(14, 15)), (PULL, PULL_LAST));
+        assert!(pull_at(10, 15) > PULL && pull_at(10, 15) < PULL_LAST);
+        // The estimate in the middle of the bed, on the last step: pulled PULL_LAST of the way
+        // toward a spot that holds.
         let mut rows = vec![[0.0; BOX_DIM]; slot + 1];
         let mut o = n.clone();
         o.position = [bed.position[0], n.position[1], bed.position[2]];
@@ -111,8 +131,8 @@ mod tests {
         let Pull::Toward(to) = plan.guide_toward(&scene, [o.position[0], o.position[2]], &n, true) else { panic!("a spot to pull toward") };
         assert!(guide.correct((14, 15), 0, &mut rows));
         let got = norm.denormalize(&rows[slot]);
-        let half = [o.position[0] + 0.5 * (to[0] - o.position[0]), o.position[2] + 0.5 * (to[1] - o.position[2])];
-        assert!((got[0] - half[0]).abs() < 1e-3 && (got[2] - half[1]).abs() < 1e-3, "{got:?} vs {half:?}");
+        let want = [o.position[0] + PULL_LAST * (to[0] - o.position[0]), o.position[2] + PULL_LAST * (to[1] - o.position[2])];
+        assert!((got[0] - want[0]).abs() < 1e-3 && (got[2] - want[1]).abs() < 1e-3, "{got:?} vs {want:?}");
         // At the spot itself: nothing to correct.
         let mut at = n.clone();
         at.position = [to[0], n.position[1], to[1]];
