@@ -88,26 +88,65 @@ fn median(mut v: Vec<f32>) -> f32 {
 }
 
 /// The models' own share of an add, apart from the geometric safety net: how far the net moves
-/// the (guided) sample on the hand-made bedrooms, and that the guidance shortens it. A worse
-/// model fails here even when the net still places every piece well.
+/// the (guided) sample on the hand-made rooms of every type, and that the guidance shortens
+/// it. A worse model or a weaker guidance fails here even when the net still places every
+/// piece well.
 #[test]
-fn guided_samples_need_less_fixing_than_unguided_ones() {
+fn guided_samples_need_little_fixing_and_less_than_unguided_ones() {
     let mut models = Models::load(&models_dir()).unwrap();
-    let pairs = splits::handmade(&root().join("tests/data/rooms"), RoomType::Bedroom, 11).unwrap();
-    let adds: Vec<_> = pairs.iter().filter(|p| p.op.kind() == OpKind::Add).collect();
-    let moved = |models: &mut Models, guide: bool| -> Vec<f32> {
-        let editor = models.editor(RoomType::Bedroom).unwrap();
-        let opts = EditOptions { seed: 3, constraint_guidance: guide, ..Default::default() };
-        let outs: Vec<_> = adds.iter().map(|p| editor.edit(&p.source, &p.op, &opts, &mut |_| {}).unwrap()).collect();
-        // The timeline marks the guided steps, and only when guided.
-        assert_eq!(outs.iter().any(|o| o.trace.iter().any(|t| t.guided)), guide);
-        outs.iter().filter_map(|o| o.report.moved_from_proposal).collect()
-    };
-    let (guided, unguided) = (moved(&mut models, true), moved(&mut models, false));
-    assert!(guided.len() >= 12 && guided.len() == unguided.len(), "{} / {} adds with a proposal", guided.len(), unguided.len());
-    let (g, u) = (median(guided), median(unguided));
-    eprintln!("median moved from the proposal over {} adds: guided {g:.3} m, unguided {u:.3} m", adds.len());
-    assert!(g <= 0.30 && g < 0.8 * u, "median moved from the proposal: guided {g:.3} m, unguided {u:.3} m");
+    for room in RoomType::ALL {
+        let pairs = splits::handmade(&root().join("tests/data/rooms"), room, 11).unwrap();
+        let adds: Vec<_> = pairs.iter().filter(|p| p.op.kind() == OpKind::Add).collect();
+        let moved = |models: &mut Models, guide: bool| -> Vec<f32> {
+            let editor = models.editor(room).unwrap();
+            let opts = EditOptions { seed: 3, constraint_guidance: guide, ..Default::default() };
+            let outs: Vec<_> = adds.iter().map(|p| editor.edit(&p.source, &p.op, &opts, &mut |_| {}).unwrap()).collect();
+            // The timeline marks the guided steps, and only when guided.
+            assert_eq!(outs.iter().any(|o| o.trace.iter().any(|t| t.guided)), guide);
+            outs.iter().filter_map(|o| o.report.moved_from_proposal).collect()
+        };
+        let (guided, unguided) = (moved(&mut models, true), moved(&mut models, false));
+        assert!(guided.len() >= 8 && guided.len() == unguided.len(), "{room:?}: {} / {} adds with a proposal", guided.len(), unguided.len());
+        let (g, u) = (median(guided), median(unguided));
+        eprintln!("{room:?}: median moved from the proposal over {} adds: guided {g:.3} m, unguided {u:.3} m", adds.len());
+        // The target: a median of 0.15 m at most.
+        assert!(g <= 0.15 && g < 0.5 * u, "{room:?}: median moved from the proposal: guided {g:.3} m, unguided {u:.3} m");
+    }
+}
+
+/// A replacement on the hand-made rooms: every second piece of each room swapped for another
+/// real piece of its class (a different size most times). What is written passes
+/// `editroom check --strict`: no collision, nothing outside, no door blocked, every piece
+/// reachable; where no spot does, the editor refuses and says so.
+#[test]
+fn replaces_on_hand_made_rooms_pass_check_strict() {
+    let mut models = Models::load(&models_dir()).unwrap();
+    let db = editroom::data::FurnitureDb::embedded().unwrap();
+    let (mut written, mut refused) = (0, Vec::new());
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("tests/data/rooms")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.to_string_lossy().ends_with(".room.json")).collect();
+    files.sort();
+    for path in files {
+        let scene = editroom::scene::load(&path).unwrap();
+        assert!(editroom::report::SceneSummary::of(&scene).is_usable(), "{}: the hand-made room itself", path.display());
+        let editor = models.editor(scene.room.room_type).unwrap();
+        for (k, o) in scene.objects.iter().enumerate().step_by(2) {
+            let items = db.get(o.category);
+            let Some(item) = items.get((7 * k + 3) % items.len().max(1)) else { continue };
+            let op = EditOp::Replace { target: o.id.clone(), category: o.category, description: item.description.clone() };
+            let out = editor.edit(&scene, &op, &EditOptions { seed: 3, ..Default::default() }, &mut |_| {}).unwrap();
+            if !out.valid {
+                refused.push(format!("{} {}: {}", path.display(), o.id, out.report.message));
+                continue;
+            }
+            let summary = editroom::report::SceneSummary::of(&out.scene);
+            assert!(summary.is_usable(), "{} {}: {:?} {:?} {:?} {:?}", path.display(), o.id, summary.collisions, summary.outside, summary.blocked, summary.unreachable);
+            written += 1;
+        }
+    }
+    eprintln!("{written} replaces written, {} refused: {refused:?}", refused.len());
+    // Refused: only pieces far larger than the one they replace (a 4.1 m bookshelf for a 1.2 m
+    // one, a 2.5 × 2.4 m kids bed in a 3.2 × 3.0 m room), and then with the reason.
+    assert!(written >= 15 && refused.iter().all(|r| r.contains("no free result found: ")), "{written} written; refused: {refused:?}");
 }
 
 #[test]

@@ -111,6 +111,17 @@ impl Plan {
         move |o: &Object| conflict::adding_keeps_reach(source, &self.reached, o)
     }
 
+    /// Whether the replacement standing at `o` leaves every piece reachable that the source let
+    /// a person reach (what [`Self::rejection`] asks of it), for the replacement's spot.
+    fn replacing_keeps_ways<'s>(&'s self, source: &'s Scene) -> impl Fn(&Object) -> bool + 's {
+        move |o: &Object| {
+            let Some(t) = self.target.filter(|_| !self.reached.is_empty()) else { return true };
+            let mut after = source.clone();
+            after.objects[t] = o.clone();
+            self.cut_off(source, &after).is_empty()
+        }
+    }
+
     /// A numeric op whose exact result is taken by something, or closes someone's way.
     pub fn in_conflict(&self) -> bool {
         self.exact.is_some() && (!self.obstacles.is_empty() || !self.cuts_off.is_empty())
@@ -148,7 +159,7 @@ impl Plan {
     pub fn pin(&self, scene: &Scene, new: Option<&Object>) -> Pin {
         match (&self.op, &self.exact, new) {
             (_, Some(e), _) if !self.in_conflict() => Pin::Whole(e.clone()),
-            (EditOp::Replace { .. }, _, Some(n)) => match replacement_spot(scene, self.target.expect("validated"), n) {
+            (EditOp::Replace { .. }, _, Some(n)) => match replacement_spot(scene, self.target.expect("validated"), n, &self.replacing_keeps_ways(scene)) {
                 Some(spot) => Pin::Whole(spot),
                 None => Pin::Size(n.clone()),
             },
@@ -442,6 +453,10 @@ impl Plan {
                 (true, Some(why)) => format!(" (done as asked it cuts off {why})"),
                 (true, None) => String::new(),
             };
+            if let (EditOp::Replace { target, .. }, Some(new)) = (&self.op, kept.changed.as_deref().and_then(|id| kept.scene.get(id))) {
+                let limit = crate::ops::place::MAX_REPLACE_SHIFT;
+                return format!("no free result found: the new piece ({:.2} × {:.2} m) fits nowhere within {limit} m of {target}'s spot, clear of the furniture, the doors and every way (the best candidate {why})", new.size[0], new.size[2]);
+            }
             return format!("no free result found{who}: the best candidate {why}");
         }
         match (self.target.map(|t| &source.objects[t]), achieved, &self.exact) {

@@ -293,7 +293,13 @@ pub fn sensible_stop_short(scene: &Scene, i: usize, op: &EditOp, exact: &Object)
 /// keeping its size and yaw; `None` when there is none. `skip` is the index of the object it
 /// replaces or moves.
 pub fn nearest_free(scene: &Scene, o: &Object, skip: Option<usize>, max_shift: f32) -> Option<Object> {
-    if is_free(scene, o, skip) {
+    nearest_accepted(scene, o, skip, max_shift, &|_| true)
+}
+
+/// [`nearest_free`] among the positions `accept` also takes (a replacement's: one that cuts
+/// nobody off); `accept` is asked only of free positions, nearest first.
+pub fn nearest_accepted(scene: &Scene, o: &Object, skip: Option<usize>, max_shift: f32, accept: &dyn Fn(&Object) -> bool) -> Option<Object> {
+    if is_free(scene, o, skip) && accept(o) {
         return Some(o.clone());
     }
     const STEP: f32 = 0.02;
@@ -305,7 +311,7 @@ pub fn nearest_free(scene: &Scene, o: &Object, skip: Option<usize>, max_shift: f
             let mut c = o.clone();
             c.position[0] += r * a.cos();
             c.position[2] += r * a.sin();
-            is_free(scene, &c, skip).then_some(c)
+            (is_free(scene, &c, skip) && accept(&c)).then_some(c)
         })
     })
 }

@@ -4,7 +4,7 @@
 //! The model editor moves its proposals here when they miss; the `placer` baseline uses these
 //! rules alone.
 
-use super::conflict::{is_free, nearest_free};
+use super::conflict::{is_free, nearest_accepted};
 use super::{EditOp, Frame};
 use crate::layout::arrange::{self, Place, Rule, Side};
 use crate::scene::graph::{relation, Relation, CLOSE_DISTANCE, MAX_EDGE_DISTANCE};
@@ -278,9 +278,10 @@ fn floor_spots(scene: &Scene, to: [f32; 2]) -> Vec<[f32; 2]> {
 }
 
 /// `new` (with its real size) at the spot of object `i`: the old centre and yaw, standing as
-/// its category stands; if it collides there, the nearest free spot within
-/// [`MAX_REPLACE_SHIFT`]; `None` when there is none.
-pub fn replacement_spot(scene: &Scene, i: usize, new: &Object) -> Option<Object> {
+/// its category stands; if it collides there (or `accept` refuses it: it would cut someone
+/// off), the nearest free spot within [`MAX_REPLACE_SHIFT`] that `accept` takes; `None` when
+/// there is none.
+pub fn replacement_spot(scene: &Scene, i: usize, new: &Object, accept: Accept) -> Option<Object> {
     let old = &scene.objects[i];
     let mut o = new.clone();
     o.yaw = old.yaw;
@@ -288,7 +289,7 @@ pub fn replacement_spot(scene: &Scene, i: usize, new: &Object) -> Option<Object>
     let hung = (scene.room.height() - old.top()).abs() < 0.02;
     let y = if hung { scene.room.height() - o.size[1] / 2.0 } else if on_floor { o.size[1] / 2.0 } else { old.bottom() + o.size[1] / 2.0 };
     o.position = [old.position[0], y, old.position[2]];
-    nearest_free(scene, &o, Some(i), MAX_REPLACE_SHIFT)
+    nearest_accepted(scene, &o, Some(i), MAX_REPLACE_SHIFT, accept)
 }
 
 #[cfg(test)]
@@ -382,12 +383,12 @@ mod tests {
     fn a_replacement_keeps_the_spot_or_moves_to_the_nearest_free_one() {
         let s = bedroom();
         let small = ob("desk-1", Category::Desk, 0.0, 0.0, [1.0, 0.7, 0.5], 0.0);
-        let o = replacement_spot(&s, 1, &small).unwrap();
+        let o = replacement_spot(&s, 1, &small, &|_| true).unwrap();
         assert_eq!((o.position[0], o.position[2], o.yaw), (1.4, 1.6, 180.0));
         assert_eq!(o.position[1], 0.35);
         // Too deep for the spot against the wall: moved clear, inside the room.
         let deep = ob("desk-1", Category::Desk, 0.0, 0.0, [1.2, 0.75, 1.0], 0.0);
-        let o = replacement_spot(&s, 1, &deep).unwrap();
+        let o = replacement_spot(&s, 1, &deep, &|_| true).unwrap();
         assert!(is_free(&s, &o, Some(1)) && o.position[2] < 1.6);
     }
 }
