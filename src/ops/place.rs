@@ -390,5 +390,9 @@ mod tests {
         let deep = ob("desk-1", Category::Desk, 0.0, 0.0, [1.2, 0.75, 1.0], 0.0);
         let o = replacement_spot(&s, 1, &deep, &|_| true).unwrap();
         assert!(is_free(&s, &o, Some(1)) && o.position[2] < 1.6);
+        // A free spot that `accept` refuses (one that would cut someone off) is passed over
+        // for the nearest one it takes.
+        let o = replacement_spot(&s, 1, &small, &|o: &Object| o.position[0] <= 1.25).unwrap();
+        assert!(is_free(&s, &o, Some(1)) && o.position[0] <= 1.25 && o.position[0] > 1.15, "{o:?}");
     }
 }
