@@ -362,6 +362,26 @@ fn also_moving_what_is_in_the_way_says_so_and_supersedes_the_result() {
     assert_eq!(h.state().doc().scene(), &before);
 }
 
+/// The chat's input row stays where it is while an add runs (its plan arrives, the chat grows,
+/// the timeline fills with steps and its plot) and after: a Cancel that moved under the pointer
+/// once let a click miss it.
+#[test]
+fn the_chat_input_stays_put_while_an_add_runs() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness();
+    let top = h.get_by_label("Send").rect().min.y;
+    type_command(&mut h, "add a stool in front of the desk");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(600);
+    while h.state().edits().busy() && std::time::Instant::now() < deadline {
+        assert_eq!(h.get_by_label("Cancel").rect().min.y, top, "the Cancel button stays on the input's row");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
+    h.run_steps(2);
+    assert!(chat_text(&h).contains("added stool-2"), "{}", chat_text(&h));
+    assert_eq!(h.get_by_label("Send").rect().min.y, top, "and Send is back where it was");
+}
+
 #[test]
 fn the_keys_the_user_guide_lists_do_what_it_says() {
     use editroom::render::{Style, camera::MAX_PITCH};
@@ -386,15 +406,15 @@ fn the_keys_the_user_guide_lists_do_what_it_says() {
     assert!(h.state().edits().busy(), "the add runs again");
     // The button stays where it was drawn while the plan arrives and the chat grows
     // (it once moved down by a line, and a click in between missed it).
-    let drawn_at = h.get_by_label("Cancel  (Esc)").rect();
+    let drawn_at = h.get_by_label("Cancel").rect();
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
     while chat_text(&h).matches("plan (").count() < 2 && std::time::Instant::now() < deadline {
         std::thread::sleep(std::time::Duration::from_millis(20));
         h.run_steps(1);
     }
     assert!(h.state().edits().busy(), "the add is still running");
-    assert_eq!(h.get_by_label("Cancel  (Esc)").rect(), drawn_at, "the Cancel button stays put");
-    h.get_by_label("Cancel  (Esc)").click();
+    assert_eq!(h.get_by_label("Cancel").rect(), drawn_at, "the Cancel button stays put");
+    h.get_by_label("Cancel").click();
     wait_for_job(&mut h);
     assert_eq!(chat_text(&h).matches("cancelled; the room is as it was").count(), 2, "{}", chat_text(&h));
     assert_eq!(h.state().doc().scene(), &before);

@@ -98,6 +98,10 @@ impl Entry {
     }
 }
 
+/// The width of the Send and Cancel buttons (points): the wider label's, so each stands where
+/// the other stood.
+const ACTION_WIDTH: f32 = 56.0;
+
 /// The id of the chat input (focus checks, tests).
 pub const INPUT_ID: &str = "chat-input";
 
@@ -381,8 +385,10 @@ impl ChatPanel {
                 self.recall = Some(k);
             }
         }
-        // Wrapped: while busy the Cancel button is wider than Send, and a row that does not
-        // fit would widen the panel (and narrow the 3D view) for good.
+        // Wrapped: a row that does not fit would widen the panel (and narrow the 3D view) for
+        // good. Send and Cancel take the same width, so the one that replaces the other stands
+        // where it stood (a wider Cancel once wrapped onto a line of its own, 23 px lower).
+        let action = egui::vec2(ACTION_WIDTH, 0.0);
         ui.horizontal_wrapped(|ui| {
             ui.label(RichText::new("variants").small());
             for n in 1..=4 {
@@ -390,10 +396,10 @@ impl ChatPanel {
             }
             ui.separator();
             if busy {
-                if ui.button("Cancel  (Esc)").clicked() {
+                if ui.add(egui::Button::new("Cancel").min_size(action)).on_hover_text("Esc cancels too").clicked() {
                     actions.push(ChatAction::Cancel);
                 }
-            } else if ui.add_enabled(!self.input.trim().is_empty(), egui::Button::new("Send")).clicked() {
+            } else if ui.add_enabled(!self.input.trim().is_empty(), egui::Button::new("Send").min_size(action)).clicked() {
                 let text = self.input.trim().to_string();
                 self.sent.push(text.clone());
                 self.input.clear();

@@ -10,6 +10,8 @@ use crate::model::editor::TraceStep;
 use crate::render::GhostBox;
 use crate::scene::{Object, Scene};
 
+/// The settle plot's height (points).
+const PLOT_HEIGHT: f32 = 44.0;
 /// Seconds per step when playing.
 const PLAY_STEP_S: f64 = 0.12;
 
@@ -218,15 +220,19 @@ impl Timeline {
         self.plot(ui);
     }
 
-    /// Distance of each generated object from where it ended, per layout step.
+    /// Distance of each generated object from where it ended, per layout step. The plot's row
+    /// is there with or without curves, so the panel keeps its height and the 3D view and the
+    /// chat's input (its Cancel button) do not jump when the first step of an add arrives.
     fn plot(&self, ui: &mut egui::Ui) {
         let curves = settle_curves(&self.steps);
-        if curves.is_empty() {
-            return;
-        }
-        let (rect, _) = ui.allocate_exact_size(egui::vec2(ui.available_width(), 44.0), egui::Sense::hover());
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(ui.available_width(), PLOT_HEIGHT), egui::Sense::hover());
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 2.0, Color32::from_gray(28));
+        if curves.is_empty() {
+            let note = "each generated piece's distance from where it ends, per layout step";
+            painter.text(rect.left_center() + egui::vec2(4.0, 0.0), egui::Align2::LEFT_CENTER, note, egui::FontId::proportional(9.0), Color32::from_gray(110));
+            return;
+        }
         let max = curves.iter().flat_map(|(_, d)| d.iter().copied()).fold(0.01f32, f32::max);
         for (k, (id, d)) in curves.iter().enumerate() {
             let colour = self.source.as_ref().and_then(|s| s.get(id)).map(|o| crate::render::category_color(o.category)).unwrap_or([0.8, 0.8, 0.8]);
