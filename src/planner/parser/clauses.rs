@@ -179,11 +179,7 @@ fn finish(clauses: &mut Vec<Clause>, clause: &mut Clause) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::parser::tokenize;
-
-    fn clauses(s: &str) -> Vec<Clause> {
-        parse(&tokenize(s, &[]))
-    }
+    use crate::planner::parser::clauses_of as clauses;
 
     #[test]
     fn splits_clauses_at_verbs_not_at_noun_lists() {

@@ -317,11 +317,7 @@ pub fn rel_text(text: &str) -> &str {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::parser::{Clause, parse, tokenize};
-
-    fn clauses(s: &str) -> Vec<Clause> {
-        parse(&tokenize(s, &[]))
-    }
+    use crate::planner::parser::clauses_of as clauses;
 
     #[test]
     fn directions_and_places() {

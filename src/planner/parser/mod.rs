@@ -20,3 +20,9 @@ pub use tokens::{Tokens, tokenize};
 
 /// Commands longer than this are refused (a designer's command is a sentence or two).
 pub const MAX_COMMAND_CHARS: usize = 2000;
+
+/// The clauses of `s` read without a scene (the parser's unit tests).
+#[cfg(test)]
+fn clauses_of(s: &str) -> Vec<Clause> {
+    parse(&tokenize(s, &[]))
+}

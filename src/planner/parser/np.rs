@@ -405,11 +405,7 @@ enum HeadWord {
 mod tests {
     use super::*;
     use crate::planner::lexicon::RelKind;
-    use crate::planner::parser::{Clause, Item, Prep, WallMode, parse, parse_with_ids, tokenize};
-
-    fn clauses(s: &str) -> Vec<Clause> {
-        parse(&tokenize(s, &[]))
-    }
+    use crate::planner::parser::{Item, Prep, WallMode, clauses_of as clauses, parse_with_ids, tokenize};
 
     #[test]
     fn noun_phrases() {
